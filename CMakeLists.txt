@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.10)
+project(drl_nav)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp roslib std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs message_generation)
+find_package(sdformat12 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED ode)
+pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
+
+catkin_python_setup()
+
+add_message_files(DIRECTORY msg FILES StepObservation.msg)
+add_service_files(DIRECTORY srv FILES Step.srv Reset.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES drl_nav_sim_core
+  CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs nav_msgs message_runtime)
+
+include_directories(include ${catkin_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${YAMLCPP_INCLUDE_DIRS})
+
+# ROS-free core: worlds, physics, ray casting.
+add_library(drl_nav_sim_core
+  src/sim_core/geometry.cpp
+  src/sim_core/world.cpp
+  src/sim_core/lidar.cpp
+  src/sim_core/simulator.cpp)
+target_link_libraries(drl_nav_sim_core sdformat12::sdformat12 ${ODE_LIBRARIES} ${YAMLCPP_LIBRARIES})
+target_compile_definitions(drl_nav_sim_core PRIVATE DRL_NAV_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# ROS wrapper and its main.
+add_library(drl_nav_sim_ros src/sim_node/sim_ros.cpp)
+target_link_libraries(drl_nav_sim_ros drl_nav_sim_core ${catkin_LIBRARIES})
+add_dependencies(drl_nav_sim_ros ${PROJECT_NAME}_generate_messages_cpp)
+add_executable(sim_node src/sim_node/main.cpp)
+target_link_libraries(sim_node drl_nav_sim_ros)
+
+# Core benchmark, without ROS.
+add_executable(sim_core_bench src/sim_core/bench_main.cpp)
+target_link_libraries(sim_core_bench drl_nav_sim_core)
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_sim_core
+    tests/gtest/test_geometry.cpp
+    tests/gtest/test_world.cpp
+    tests/gtest/test_simulator.cpp
+    tests/gtest/main.cpp
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  target_link_libraries(test_sim_core drl_nav_sim_core)
+  target_compile_definitions(test_sim_core PRIVATE DRL_NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_rostest(tests/rostest/sim_lockstep.test)
+  add_rostest(tests/rostest/sim_free.test)
+endif()

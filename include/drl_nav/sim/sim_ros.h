@@ -1,0 +1,62 @@
+// ROS wrapper of the simulator core: parameters, topics, tf, /clock and the
+// lockstep step/reset services. main() only constructs it and runs it.
+#pragma once
+
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <memory>
+#include <string>
+
+#include "drl_nav/Reset.h"
+#include "drl_nav/Step.h"
+#include "drl_nav/sim/simulator.h"
+
+namespace drl_nav {
+
+struct SimNodeOptions {
+  std::string world = "cluttered";
+  std::string worlds_dir;
+  bool lockstep = false;
+  double real_time_factor = 1.0;  // free-running only; 0 runs as fast as possible
+  bool publish_cloud = true;
+  double cmd_timeout = 0.5;       // s of sim time without cmd_vel before the robot stops
+  std::string world_frame = "world", odom_frame = "odom", base_frame = "base_link", sensor_frame = "velodyne";
+  std::vector<double> start, goal;  // free-running initial placement; empty: first episode, else drawn
+};
+
+// Reads every parameter of the node from `pnh`, with defaults, and refuses
+// values of the wrong type or range with a message naming the parameter.
+void readParameters(const ros::NodeHandle& pnh, SimNodeOptions& options, SimConfig& config);
+
+class SimNode {
+ public:
+  SimNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  // Lockstep: serves step/reset until shutdown. Free-running: steps on the wall clock.
+  void run();
+
+ private:
+  bool onStep(Step::Request& req, Step::Response& res);
+  bool onReset(Reset::Request& req, Reset::Response& res);
+  void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
+  void publish(const Observation& obs);
+  void fill(const Observation& obs, StepObservation& out) const;
+  void initialReset();
+
+  ros::NodeHandle nh_, pnh_;
+  SimNodeOptions options_;
+  std::unique_ptr<Simulator> sim_;
+  ros::Publisher clock_pub_, scan_pub_, cloud_pub_, odom_pub_, truth_pub_, joints_pub_;
+  ros::Subscriber cmd_sub_;
+  ros::ServiceServer step_srv_, reset_srv_;
+  tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+  geometry_msgs::Twist cmd_;
+  std::int64_t cmd_time_ns_ = -1;
+  std::vector<CloudPoint> cloud_;
+  std::size_t refused_commands_ = 0;
+};
+
+}  // namespace drl_nav

@@ -1,0 +1,136 @@
+// The ROS-free simulator core: an ODE world with the world's static obstacles,
+// a wheel-driven Pioneer 3-DX, wheel odometry and the Velodyne-like sensor.
+// It owns time and every random draw, so the same seed and the same actions
+// give the same trajectory, bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "drl_nav/sim/geometry.h"
+#include "drl_nav/sim/lidar.h"
+#include "drl_nav/sim/world.h"
+
+namespace drl_nav {
+
+// A refused request (NaN command, step before reset, pose inside an obstacle).
+class SimError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RobotConfig {
+  double max_linear = 1.0;          // m/s, thesis §3.1
+  double max_angular = M_PI / 2.0;  // rad/s
+  double wheel_radius = 0.0975;     // Pioneer 3-DX: 195 mm wheels
+  double wheel_separation = 0.33;   // track width
+  double wheel_torque = 2.5;        // N m per motor; bounds acceleration to about 4 m/s^2
+  double chassis_length = 0.455, chassis_width = 0.381, chassis_height = 0.2;
+  double chassis_mass = 9.0, wheel_mass = 0.5;
+  double radius = 0.3;  // clearance a start or goal needs from any obstacle footprint
+};
+
+struct OdomConfig {
+  double wheel_noise = 0.02;      // stddev of each wheel's travel per control step, relative
+  double wheel_radius_bias = 0.0; // left/right radius mismatch, relative: systematic heading drift
+};
+
+struct ResetConfig {
+  double min_goal_distance = 1.5;
+  double max_goal_distance = 0.0;  // 0: anywhere in the world
+  double margin = 0.2;             // extra free space around drawn starts and goals
+  int max_tries = 5000;
+};
+
+struct SimConfig {
+  double control_period = 0.1;  // s, one action per period (thesis)
+  double physics_step = 0.005;  // s, ODE integration step
+  std::uint64_t seed = 0;
+  RobotConfig robot;
+  OdomConfig odom;
+  LidarConfig lidar;
+  ResetConfig reset;
+
+  // Every problem with the values, each naming the parameter; empty when valid.
+  std::vector<std::string> validate() const;
+};
+
+struct Pose2D {
+  double x = 0, y = 0, yaw = 0;
+};
+
+struct Observation {
+  std::uint64_t step = 0;      // control steps since the last reset
+  std::int64_t time_ns = 0;    // sim time, monotonic across resets
+  Transform base;              // ground-truth world -> base_link
+  Pose2D pose;                 // its planar part
+  double linear_velocity = 0, angular_velocity = 0;  // ground truth, body frame
+  Pose2D odom;                 // wheel odometry in the odom frame (origin: the episode start)
+  double odom_linear = 0, odom_angular = 0;
+  double wheel_angle_left = 0, wheel_angle_right = 0;
+  double command_linear = 0, command_angular = 0;  // after clamping
+  bool command_clamped = false;
+  bool collision = false;      // chassis touched an obstacle during the last period
+  std::string collision_with;  // that obstacle's scoped name
+  double goal_x = 0, goal_y = 0;
+  double goal_distance = 0;
+  double heading_error = 0;    // eq. 2 wrapped to [-pi, pi]
+  std::vector<float> scan;     // planar scan, +inf for no return
+  std::vector<float> sectors;  // sector minima of `scan`, the state's laser part
+};
+
+struct ResetOptions {
+  std::optional<Pose2D> start;  // drawn when empty
+  std::optional<std::array<double, 2>> goal;
+  std::optional<std::uint64_t> seed;  // reseeds every random stream
+};
+
+class Simulator {
+ public:
+  Simulator(World world, const SimConfig& config);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  const Observation& reset(const ResetOptions& request);
+  const Observation& step(double linear, double angular);
+
+  bool ready() const { return ready_; }
+  const Observation& observation() const { return obs_; }
+  const World& world() const { return world_; }  // movable boxes at their current placement
+  const SimConfig& config() const { return config_; }
+  Transform sensorPose() const { return obs_.base * config_.lidar.mount; }
+  // The full multi-ring cloud at the current pose; its noise has its own stream,
+  // so whether anyone asks for it does not change the trajectory.
+  void cloud(std::vector<CloudPoint>& points);
+
+ private:
+  struct Ode;
+  void buildRobot(const Pose2D& start);
+  void destroyRobot();
+  void reseed(std::uint64_t seed);
+  Pose2D drawStart();
+  std::array<double, 2> drawGoal(const Pose2D& start);
+  void placeMovables(const Pose2D& start, const std::array<double, 2>& goal);
+  void checkFree(const char* what, double x, double y) const;
+  void observe();
+  std::int64_t periodNs() const { return std::llround(config_.control_period * 1e9); }
+
+  World world_;
+  std::vector<Obstacle> file_poses_;  // movables as the file places them
+  SimConfig config_;
+  std::unique_ptr<Ode> ode_;
+  std::unique_ptr<Lidar> lidar_;
+  std::mt19937_64 placement_rng_;
+  NoiseStream scan_noise_, cloud_noise_, odom_noise_;
+  Observation obs_;
+  bool ready_ = false;
+  std::int64_t time_ns_ = 0;
+};
+
+}  // namespace drl_nav

@@ -1,0 +1,67 @@
+// A simulated world: the static obstacles of a Gazebo SDF file, the training
+// randomiser and the fixed evaluation episodes stored beside the file.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "drl_nav/sim/geometry.h"
+
+namespace drl_nav {
+
+// Every refusal to load names the file and, where there is one, the element.
+class WorldError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Declared in the world file as
+//   <plugin name="drl_nav_randomizer" filename="drl_nav_randomizer">
+//     <model_prefix>random_box</model_prefix>
+//     <region>-9 -9 9 9</region>      <!-- xmin ymin xmax ymax -->
+//     <clearance>0.6</clearance>      <!-- free space kept around robot and goal -->
+//   </plugin>
+// Gazebo ignores the plugin it cannot load; the models stay where the file puts them.
+struct Randomizer {
+  bool enabled = false;
+  std::string model_prefix;
+  double xmin = 0, ymin = 0, xmax = 0, ymax = 0;
+  double clearance = 0.6;
+};
+
+struct Episode {
+  double start_x = 0, start_y = 0, start_yaw = 0;
+  double goal_x = 0, goal_y = 0;
+};
+
+struct World {
+  std::string name;
+  std::string file;
+  std::vector<Obstacle> obstacles;
+  Randomizer randomizer;
+  std::string episodes_file;  // empty when the world has none
+  std::vector<Episode> episodes;
+  std::vector<std::string> warnings;  // skipped meshes and other ignored content
+
+  // Smallest planar distance from (x, y) to any obstacle footprint (negative inside).
+  // `nearest` receives the name of that obstacle when given. The randomiser's
+  // boxes move on every reset, so fixed episodes are checked without them.
+  double clearance(double x, double y, std::string* nearest = nullptr, bool include_movable = true) const;
+  // Footprint bounds of all obstacles: {xmin, ymin, xmax, ymax}.
+  std::array<double, 4> bounds() const;
+};
+
+// "cluttered" -> <worlds_dir>/cluttered.sdf; anything with a '/' or ending in
+// .sdf/.world is taken as a path. Unknown names list the worlds that exist.
+std::string resolveWorldPath(const std::string& name_or_path, const std::string& worlds_dir);
+
+// Loads the SDF (and X.episodes.yaml beside X.sdf when present) and checks
+// every episode's start and goal against the obstacles with `robot_radius`.
+World loadWorld(const std::string& path, double robot_radius);
+World loadWorldFromString(const std::string& sdf_xml, const std::string& label);
+
+std::vector<Episode> loadEpisodes(const std::string& path);
+void validateEpisodes(const World& world, double robot_radius);
+
+}  // namespace drl_nav

@@ -1,0 +1,44 @@
+// Steps the ROS-free core as fast as it goes and prints one JSON object:
+// steps/s with the state's planar scan only, and with the full cloud cast too.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+
+#include "drl_nav/sim/simulator.h"
+
+using Clock = std::chrono::steady_clock;
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: sim_core_bench WORLD.sdf [STEPS]\n");
+    return 2;
+  }
+  const int steps = argc > 2 ? std::atoi(argv[2]) : 5000;
+  try {
+    drl_nav::SimConfig config;
+    drl_nav::Simulator sim(drl_nav::loadWorld(argv[1], config.robot.radius), config);
+    std::mt19937 rng(0);
+    std::uniform_real_distribution<double> v(0.0, 1.0), w(-1.5, 1.5);
+    auto run = [&](bool with_cloud) {
+      std::vector<drl_nav::CloudPoint> cloud;
+      sim.reset({});
+      const auto t0 = Clock::now();
+      for (int i = 0; i < steps; ++i) {
+        const auto& obs = sim.step(v(rng), w(rng));
+        if (with_cloud) sim.cloud(cloud);
+        if (obs.collision || obs.step >= 300) sim.reset({});
+      }
+      return steps / std::chrono::duration<double>(Clock::now() - t0).count();
+    };
+    const double state_only = run(false);
+    const double with_cloud = run(true);
+    std::printf("{\"core_steps_per_s\": %.1f, \"core_cloud_steps_per_s\": %.1f, \"obstacles\": %zu}\n", state_only,
+                with_cloud, sim.world().obstacles.size());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

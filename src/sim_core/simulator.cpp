@@ -1,0 +1,468 @@
+#include "drl_nav/sim/simulator.h"
+
+#include <ode/ode.h>
+
+#include <algorithm>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+namespace drl_nav {
+namespace {
+
+enum class GeomKind { Ground, Obstacle, Chassis, Wheel, Caster };
+
+struct GeomInfo {
+  GeomKind kind;
+  const Obstacle* obstacle = nullptr;
+};
+
+// The P3-DX carries its mass behind the drive axle, so it rests on the rear
+// caster and does not tip onto its nose when it accelerates.
+constexpr double kChassisX = -0.05;
+
+void initOde() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+}
+
+Transform bodyTransform(dBodyID body) {
+  const dReal* p = dBodyGetPosition(body);
+  const dReal* R = dBodyGetRotation(body);  // 3x4, row-major
+  Transform t;
+  t.p = Vec3(p[0], p[1], p[2]);
+  t.R.m = {R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};
+  return t;
+}
+
+void setGeomPose(dGeomID g, const Transform& t) {
+  dMatrix3 R = {t.R.m[0], t.R.m[1], t.R.m[2], 0, t.R.m[3], t.R.m[4], t.R.m[5], 0,
+                t.R.m[6], t.R.m[7], t.R.m[8], 0};
+  dGeomSetPosition(g, t.p.x, t.p.y, t.p.z);
+  dGeomSetRotation(g, R);
+}
+
+}  // namespace
+
+std::vector<std::string> SimConfig::validate() const {
+  std::vector<std::string> errors;
+  auto positive = [&](const char* name, double v) {
+    if (!(std::isfinite(v) && v > 0)) {
+      std::ostringstream m;
+      m << name << " must be a finite number > 0, got " << v;
+      errors.push_back(m.str());
+    }
+  };
+  auto non_negative = [&](const char* name, double v) {
+    if (!(std::isfinite(v) && v >= 0)) {
+      std::ostringstream m;
+      m << name << " must be a finite number >= 0, got " << v;
+      errors.push_back(m.str());
+    }
+  };
+  positive("control_period", control_period);
+  positive("physics/step_size", physics_step);
+  if (control_period > 0 && physics_step > 0) {
+    const double n = control_period / physics_step;
+    if (std::abs(n - std::round(n)) > 1e-6 || n > 10000)
+      errors.push_back("physics/step_size must divide control_period into a whole number of steps (at most 10000)");
+  }
+  positive("robot/max_linear", robot.max_linear);
+  positive("robot/max_angular", robot.max_angular);
+  positive("robot/wheel_radius", robot.wheel_radius);
+  positive("robot/wheel_separation", robot.wheel_separation);
+  positive("robot/wheel_torque", robot.wheel_torque);
+  positive("robot/radius", robot.radius);
+  non_negative("odom/wheel_noise", odom.wheel_noise);
+  if (!(std::abs(odom.wheel_radius_bias) < 0.5))
+    errors.push_back("odom/wheel_radius_bias must lie in (-0.5, 0.5)");
+  if (lidar.rings < 1 || lidar.rings > 128) errors.push_back("lidar/rings must be in [1, 128]");
+  if (lidar.samples < 2 || lidar.samples > 4096) errors.push_back("lidar/samples must be in [2, 4096]");
+  if (!(lidar.vertical_fov >= 0 && lidar.vertical_fov < M_PI)) errors.push_back("lidar/vertical_fov must be in [0, 180) degrees");
+  if (!(lidar.horizontal_fov > 0 && lidar.horizontal_fov <= 2 * M_PI))
+    errors.push_back("lidar/horizontal_fov must be in (0, 360] degrees");
+  positive("lidar/max_range", lidar.max_range);
+  non_negative("lidar/min_range", lidar.min_range);
+  if (lidar.min_range >= lidar.max_range) errors.push_back("lidar/min_range must be below lidar/max_range");
+  non_negative("lidar/noise_stddev", lidar.noise_stddev);
+  if (lidar.state_sectors < 1 || lidar.state_sectors > lidar.samples)
+    errors.push_back("lidar/state_sectors must be in [1, lidar/samples]");
+  non_negative("reset/min_goal_distance", reset.min_goal_distance);
+  non_negative("reset/max_goal_distance", reset.max_goal_distance);
+  non_negative("reset/margin", reset.margin);
+  if (reset.max_goal_distance > 0 && reset.max_goal_distance < reset.min_goal_distance)
+    errors.push_back("reset/max_goal_distance must be 0 (unbounded) or >= reset/min_goal_distance");
+  if (reset.max_tries < 1) errors.push_back("reset/max_tries must be >= 1");
+  return errors;
+}
+
+struct Simulator::Ode {
+  dWorldID world = nullptr;
+  dSpaceID static_space = nullptr;
+  dSpaceID robot_space = nullptr;
+  dJointGroupID contacts = nullptr;
+  dBodyID chassis = nullptr, wheel_left = nullptr, wheel_right = nullptr;
+  dJointID hinge_left = nullptr, hinge_right = nullptr;
+  std::vector<dGeomID> obstacle_geoms;
+  std::map<dGeomID, GeomInfo> info;
+  double chassis_z = 0;  // chassis centre above base_link
+  // Filled by the near callback during one physics step.
+  bool touched = false;
+  const Obstacle* touched_obstacle = nullptr;
+
+  ~Ode() {
+    if (contacts) dJointGroupDestroy(contacts);
+    if (robot_space) dSpaceDestroy(robot_space);
+    if (static_space) dSpaceDestroy(static_space);
+    if (world) dWorldDestroy(world);
+  }
+
+  static void nearCallback(void* data, dGeomID a, dGeomID b) {
+    auto* self = static_cast<Ode*>(data);
+    if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
+      dSpaceCollide2(a, b, data, &nearCallback);
+      return;
+    }
+    const auto ia = self->info.find(a), ib = self->info.find(b);
+    if (ia == self->info.end() || ib == self->info.end()) return;
+    const GeomInfo* ra = &ia->second;
+    const GeomInfo* rb = &ib->second;
+    if (ra->kind == GeomKind::Ground || ra->kind == GeomKind::Obstacle) std::swap(ra, rb), std::swap(a, b);
+    // a is now the robot part, b the environment.
+    const bool ground = rb->kind == GeomKind::Ground;
+    if (ra->kind != GeomKind::Chassis && !ground) return;  // the chassis box covers the wheels
+    dContact contact[4];
+    const int n = dCollide(a, b, 4, &contact[0].geom, sizeof(dContact));
+    if (n == 0) return;
+    if (!ground) {
+      self->touched = true;
+      if (!self->touched_obstacle) self->touched_obstacle = rb->obstacle;
+    }
+    for (int i = 0; i < n; ++i) {
+      dSurfaceParameters& s = contact[i].surface;
+      s.mode = dContactSoftCFM | dContactSoftERP | dContactApprox1;
+      s.mu = ra->kind == GeomKind::Wheel ? 1.0 : (ra->kind == GeomKind::Caster ? 0.0 : 0.3);
+      s.soft_cfm = 1e-4;
+      s.soft_erp = 0.4;
+      dJointID j = dJointCreateContact(self->world, self->contacts, &contact[i]);
+      dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+    }
+  }
+};
+
+Simulator::Simulator(World world, const SimConfig& config) : world_(std::move(world)), config_(config) {
+  const auto errors = config_.validate();
+  if (!errors.empty()) {
+    std::string msg = "invalid simulator parameters:";
+    for (const auto& e : errors) msg += "\n  " + e;
+    throw SimError(msg);
+  }
+  initOde();
+  file_poses_ = world_.obstacles;
+  ode_ = std::make_unique<Ode>();
+  ode_->world = dWorldCreate();
+  dWorldSetGravity(ode_->world, 0, 0, -9.81);
+  dWorldSetERP(ode_->world, 0.2);
+  dWorldSetCFM(ode_->world, 1e-5);
+  ode_->static_space = dHashSpaceCreate(nullptr);
+  ode_->robot_space = dSimpleSpaceCreate(nullptr);
+  ode_->contacts = dJointGroupCreate(0);
+  ode_->info[dCreatePlane(ode_->static_space, 0, 0, 1, 0)] = {GeomKind::Ground, nullptr};
+  for (const auto& ob : world_.obstacles) {
+    dGeomID g = ob.type == ShapeType::Box ? dCreateBox(ode_->static_space, ob.size.x, ob.size.y, ob.size.z)
+                                          : dCreateCylinder(ode_->static_space, ob.size.x, ob.size.z);
+    setGeomPose(g, ob.pose);
+    ode_->obstacle_geoms.push_back(g);
+    ode_->info[g] = {GeomKind::Obstacle, &ob};
+  }
+  lidar_ = std::make_unique<Lidar>(config_.lidar, world_.obstacles);
+  reseed(config_.seed);
+}
+
+Simulator::~Simulator() { destroyRobot(); }
+
+void Simulator::reseed(std::uint64_t seed) {
+  // Separate streams: asking for a cloud or drawing a goal never shifts the scan noise.
+  auto seq = [seed](std::uint32_t id) {
+    return std::seed_seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), id};
+  };
+  auto s1 = seq(1), s2 = seq(2), s3 = seq(3), s4 = seq(4);
+  placement_rng_.seed(s1);
+  scan_noise_.seed(s2);
+  cloud_noise_.seed(s3);
+  odom_noise_.seed(s4);
+  dRandSetSeed(static_cast<unsigned long>(seed));
+}
+
+void Simulator::destroyRobot() {
+  if (!ode_ || !ode_->chassis) return;
+  for (dJointID j : {ode_->hinge_left, ode_->hinge_right}) dJointDestroy(j);
+  for (dBodyID b : {ode_->chassis, ode_->wheel_left, ode_->wheel_right}) {
+    for (dGeomID g = dBodyGetFirstGeom(b); g;) {
+      dGeomID next = dBodyGetNextGeom(g);
+      ode_->info.erase(g);
+      dGeomDestroy(g);
+      g = next;
+    }
+    dBodyDestroy(b);
+  }
+  ode_->chassis = ode_->wheel_left = ode_->wheel_right = nullptr;
+}
+
+void Simulator::buildRobot(const Pose2D& start) {
+  destroyRobot();
+  const RobotConfig& rc = config_.robot;
+  const Transform base = Transform::planar(start.x, start.y, start.yaw);
+  // The chassis box hangs between the axle and the top plate; its lower face clears the ground.
+  ode_->chassis_z = rc.wheel_radius + 0.5 * rc.chassis_height - 0.03;
+  dMass m;
+
+  ode_->chassis = dBodyCreate(ode_->world);
+  const Vec3 cp = base.apply(Vec3(kChassisX, 0, ode_->chassis_z));
+  dBodySetPosition(ode_->chassis, cp.x, cp.y, cp.z);
+  dMatrix3 R;
+  dRFromAxisAndAngle(R, 0, 0, 1, start.yaw);
+  dBodySetRotation(ode_->chassis, R);
+  dMassSetBoxTotal(&m, rc.chassis_mass, rc.chassis_length, rc.chassis_width, rc.chassis_height);
+  dBodySetMass(ode_->chassis, &m);
+  dGeomID box = dCreateBox(ode_->robot_space, rc.chassis_length, rc.chassis_width, rc.chassis_height);
+  dGeomSetBody(box, ode_->chassis);
+  ode_->info[box] = {GeomKind::Chassis, nullptr};
+  // Rear caster: a frictionless sphere on the chassis keeps the robot level.
+  const double caster_r = 0.04;
+  dGeomID caster = dCreateSphere(ode_->robot_space, caster_r);
+  dGeomSetBody(caster, ode_->chassis);
+  dGeomSetOffsetPosition(caster, -0.5 * rc.chassis_length + 0.06, 0, caster_r - ode_->chassis_z);
+  ode_->info[caster] = {GeomKind::Caster, nullptr};
+
+  auto wheel = [&](double side, dBodyID& body, dJointID& hinge) {
+    body = dBodyCreate(ode_->world);
+    const Vec3 wp = base.apply(Vec3(0, side * 0.5 * rc.wheel_separation, rc.wheel_radius));
+    dBodySetPosition(body, wp.x, wp.y, wp.z);
+    dBodySetRotation(body, R);
+    dMassSetCylinderTotal(&m, rc.wheel_mass, 2, rc.wheel_radius, 0.05);  // axis along body y
+    dBodySetMass(body, &m);
+    // A sphere touches flat ground in one point, which keeps rolling contact stable.
+    dGeomID g = dCreateSphere(ode_->robot_space, rc.wheel_radius);
+    dGeomSetBody(g, body);
+    ode_->info[g] = {GeomKind::Wheel, nullptr};
+    hinge = dJointCreateHinge(ode_->world, nullptr);
+    dJointAttach(hinge, ode_->chassis, body);
+    dJointSetHingeAnchor(hinge, wp.x, wp.y, wp.z);
+    // ODE measures the hinge rate of body1 (chassis) against body2 (wheel): with the axis
+    // pointing right, a positive motor velocity rolls the wheel forward.
+    const Vec3 axis = base.R * Vec3(0, -1, 0);
+    dJointSetHingeAxis(hinge, axis.x, axis.y, axis.z);
+    dJointSetHingeParam(hinge, dParamFMax, rc.wheel_torque);
+    dJointSetHingeParam(hinge, dParamVel, 0.0);
+  };
+  wheel(+1.0, ode_->wheel_left, ode_->hinge_left);
+  wheel(-1.0, ode_->wheel_right, ode_->hinge_right);
+}
+
+void Simulator::checkFree(const char* what, double x, double y) const {
+  if (!std::isfinite(x) || !std::isfinite(y)) throw SimError(std::string(what) + " is not finite");
+  std::string nearest;
+  const double d = world_.clearance(x, y, &nearest);
+  if (d < config_.robot.radius) {
+    std::ostringstream m;
+    m << what << " (" << x << ", " << y << ") lies inside or within " << config_.robot.radius
+      << " m of obstacle '" << nearest << "'";
+    throw SimError(m.str());
+  }
+}
+
+Pose2D Simulator::drawStart() {
+  const auto b = world_.randomizer.enabled
+                     ? std::array<double, 4>{world_.randomizer.xmin, world_.randomizer.ymin, world_.randomizer.xmax,
+                                             world_.randomizer.ymax}
+                     : world_.bounds();
+  std::uniform_real_distribution<double> ux(b[0], b[2]), uy(b[1], b[3]), uyaw(-M_PI, M_PI);
+  for (int i = 0; i < config_.reset.max_tries; ++i) {
+    Pose2D p{ux(placement_rng_), uy(placement_rng_), uyaw(placement_rng_)};
+    if (world_.clearance(p.x, p.y, nullptr, false) >= config_.robot.radius + config_.reset.margin) return p;
+  }
+  throw SimError("could not draw a free start pose in " + world_.file + " after reset/max_tries attempts");
+}
+
+std::array<double, 2> Simulator::drawGoal(const Pose2D& start) {
+  const auto b = world_.randomizer.enabled
+                     ? std::array<double, 4>{world_.randomizer.xmin, world_.randomizer.ymin, world_.randomizer.xmax,
+                                             world_.randomizer.ymax}
+                     : world_.bounds();
+  std::uniform_real_distribution<double> ux(b[0], b[2]), uy(b[1], b[3]);
+  const double lo = config_.reset.min_goal_distance;
+  const double hi = config_.reset.max_goal_distance > 0 ? config_.reset.max_goal_distance : kNoHit;
+  for (int i = 0; i < config_.reset.max_tries; ++i) {
+    const double x = ux(placement_rng_), y = uy(placement_rng_);
+    const double d = std::hypot(x - start.x, y - start.y);
+    if (d < lo || d > hi) continue;
+    if (world_.clearance(x, y, nullptr, false) >= config_.robot.radius + config_.reset.margin) return {x, y};
+  }
+  throw SimError("could not draw a free goal in " + world_.file + " at the configured reset/*_goal_distance");
+}
+
+void Simulator::placeMovables(const Pose2D& start, const std::array<double, 2>& goal) {
+  if (!world_.randomizer.enabled) return;
+  const Randomizer& rz = world_.randomizer;
+  // Each model moves rigidly: all its collisions keep their pose relative to the first one.
+  std::map<std::string, std::vector<std::size_t>> models;
+  for (std::size_t i = 0; i < world_.obstacles.size(); ++i)
+    if (world_.obstacles[i].movable) models[world_.obstacles[i].model].push_back(i);
+  std::uniform_real_distribution<double> ux(rz.xmin, rz.xmax), uy(rz.ymin, rz.ymax), uyaw(-M_PI, M_PI);
+  std::vector<std::pair<Vec3, double>> placed;  // centre, radius
+  for (const auto& [model, idx] : models) {
+    const Transform ref = file_poses_[idx.front()].pose;
+    double radius = 0;
+    for (std::size_t i : idx)
+      radius = std::max(radius, std::hypot(file_poses_[i].pose.p.x - ref.p.x, file_poses_[i].pose.p.y - ref.p.y) +
+                                    file_poses_[i].footprintRadius());
+    bool ok = false;
+    Transform delta;
+    for (int attempt = 0; attempt < config_.reset.max_tries && !ok; ++attempt) {
+      const double x = ux(placement_rng_), y = uy(placement_rng_), yaw = uyaw(placement_rng_);
+      const double keep = radius + config_.robot.radius + rz.clearance;
+      if (std::hypot(x - start.x, y - start.y) < keep || std::hypot(x - goal[0], y - goal[1]) < keep) continue;
+      if (world_.clearance(x, y, nullptr, false) < radius + 0.05) continue;
+      ok = std::all_of(placed.begin(), placed.end(), [&](const auto& p) {
+        return std::hypot(p.first.x - x, p.first.y - y) >= p.second + radius + 0.05;
+      });
+      if (ok) {
+        delta = Transform::planar(x, y, yaw) * Transform::planar(ref.p.x, ref.p.y, ref.R.yaw()).inverse();
+        placed.push_back({Vec3(x, y, 0), radius});
+      }
+    }
+    // A box that finds no place is parked far outside the world rather than left in the way.
+    if (!ok) delta = Transform::planar(1e4 + 10.0 * placed.size(), 1e4, 0);
+    for (std::size_t i : idx) {
+      world_.obstacles[i].pose = delta * file_poses_[i].pose;
+      setGeomPose(ode_->obstacle_geoms[i], world_.obstacles[i].pose);
+    }
+  }
+}
+
+const Observation& Simulator::reset(const ResetOptions& request) {
+  if (request.seed) reseed(*request.seed);
+  // Movables are placed after start and goal, so they are judged against the fixed obstacles only here.
+  auto fixedFree = [&](const char* what, double x, double y) {
+    std::string nearest;
+    if (!std::isfinite(x) || !std::isfinite(y)) throw SimError(std::string(what) + " is not finite");
+    if (world_.clearance(x, y, &nearest, !world_.randomizer.enabled) < config_.robot.radius) {
+      std::ostringstream m;
+      m << what << " (" << x << ", " << y << ") lies inside or within " << config_.robot.radius
+        << " m of obstacle '" << nearest << "'";
+      throw SimError(m.str());
+    }
+  };
+  Pose2D start;
+  if (request.start) {
+    start = *request.start;
+    if (!std::isfinite(start.yaw)) throw SimError("start yaw is not finite");
+    fixedFree("start", start.x, start.y);
+  } else {
+    start = drawStart();
+  }
+  std::array<double, 2> goal;
+  if (request.goal) {
+    goal = *request.goal;
+    fixedFree("goal", goal[0], goal[1]);
+  } else {
+    goal = drawGoal(start);
+  }
+  placeMovables(start, goal);
+  checkFree("start", start.x, start.y);
+  checkFree("goal", goal[0], goal[1]);
+
+  dJointGroupEmpty(ode_->contacts);
+  buildRobot(start);
+  obs_ = Observation{};
+  obs_.goal_x = goal[0];
+  obs_.goal_y = goal[1];
+  // A reset takes one control period of sim time, so stamps stay strictly increasing
+  // and tf never sees two poses at one instant.
+  time_ns_ += periodNs();
+  obs_.time_ns = time_ns_;
+  ready_ = true;
+  observe();
+  return obs_;
+}
+
+const Observation& Simulator::step(double linear, double angular) {
+  if (!ready_) throw SimError("step before reset: call reset first");
+  if (!std::isfinite(linear) || !std::isfinite(angular)) {
+    std::ostringstream m;
+    m << "command (" << linear << ", " << angular << ") is not finite; refused";
+    throw SimError(m.str());
+  }
+  const RobotConfig& rc = config_.robot;
+  const double v = std::clamp(linear, 0.0, rc.max_linear);
+  const double w = std::clamp(angular, -rc.max_angular, rc.max_angular);
+  obs_.command_clamped = v != linear || w != angular;
+  obs_.command_linear = v;
+  obs_.command_angular = w;
+  const double half_track = 0.5 * rc.wheel_separation;
+  dJointSetHingeParam(ode_->hinge_left, dParamVel, (v - w * half_track) / rc.wheel_radius);
+  dJointSetHingeParam(ode_->hinge_right, dParamVel, (v + w * half_track) / rc.wheel_radius);
+
+  const int substeps = static_cast<int>(std::lround(config_.control_period / config_.physics_step));
+  ode_->touched = false;
+  ode_->touched_obstacle = nullptr;
+  double turned_left = 0, turned_right = 0;  // wheel rotation this period, as encoders count it
+  for (int i = 0; i < substeps; ++i) {
+    dSpaceCollide2(reinterpret_cast<dGeomID>(ode_->robot_space), reinterpret_cast<dGeomID>(ode_->static_space),
+                   ode_.get(), &Ode::nearCallback);
+    dWorldStep(ode_->world, config_.physics_step);
+    dJointGroupEmpty(ode_->contacts);
+    turned_left += dJointGetHingeAngleRate(ode_->hinge_left) * config_.physics_step;
+    turned_right += dJointGetHingeAngleRate(ode_->hinge_right) * config_.physics_step;
+  }
+  obs_.wheel_angle_left += turned_left;
+  obs_.wheel_angle_right += turned_right;
+
+  // Encoder odometry: per-wheel travel with relative noise and a radius mismatch.
+  const OdomConfig& oc = config_.odom;
+  double dl = turned_left * rc.wheel_radius * (1.0 + oc.wheel_radius_bias);
+  double dr = turned_right * rc.wheel_radius * (1.0 - oc.wheel_radius_bias);
+  if (oc.wheel_noise > 0) {
+    dl += std::abs(dl) * oc.wheel_noise * odom_noise_();
+    dr += std::abs(dr) * oc.wheel_noise * odom_noise_();
+  }
+  const double ds = 0.5 * (dl + dr), dth = (dr - dl) / rc.wheel_separation;
+  const double mid = obs_.odom.yaw + 0.5 * dth;
+  obs_.odom.x += ds * std::cos(mid);
+  obs_.odom.y += ds * std::sin(mid);
+  obs_.odom.yaw = wrapAngle(obs_.odom.yaw + dth);
+  obs_.odom_linear = ds / config_.control_period;
+  obs_.odom_angular = dth / config_.control_period;
+
+  obs_.collision = ode_->touched;
+  obs_.collision_with = ode_->touched_obstacle ? ode_->touched_obstacle->name : "";
+  obs_.step += 1;
+  time_ns_ += periodNs();
+  obs_.time_ns = time_ns_;
+  observe();
+  return obs_;
+}
+
+void Simulator::observe() {
+  const Transform chassis = bodyTransform(ode_->chassis);
+  obs_.base = chassis * Transform{Vec3(-kChassisX, 0, -ode_->chassis_z), Rot3{}};
+  obs_.pose = {obs_.base.p.x, obs_.base.p.y, obs_.base.R.yaw()};
+  const dReal* lv = dBodyGetLinearVel(ode_->chassis);
+  const dReal* av = dBodyGetAngularVel(ode_->chassis);
+  const Vec3 body_v = chassis.R.transposed() * Vec3(lv[0], lv[1], lv[2]);
+  const Vec3 body_w = chassis.R.transposed() * Vec3(av[0], av[1], av[2]);
+  obs_.linear_velocity = body_v.x;
+  obs_.angular_velocity = body_w.z;
+  obs_.goal_distance = std::hypot(obs_.goal_x - obs_.pose.x, obs_.goal_y - obs_.pose.y);
+  obs_.heading_error = wrapAngle(std::atan2(obs_.goal_y - obs_.pose.y, obs_.goal_x - obs_.pose.x) - obs_.pose.yaw);
+  lidar_->planarScan(sensorPose(), scan_noise_, obs_.scan);
+  obs_.sectors = lidar_->sectorMinima(obs_.scan);
+}
+
+void Simulator::cloud(std::vector<CloudPoint>& points) {
+  if (!ready_) throw SimError("no cloud before reset");
+  lidar_->cloud(sensorPose(), cloud_noise_, points);
+}
+
+}  // namespace drl_nav

@@ -1,0 +1,323 @@
+#include "drl_nav/sim/world.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <sdf/sdf.hh>
+#include <set>
+#include <sstream>
+#include <sys/stat.h>
+
+#ifndef DRL_NAV_MODELS_DIR
+#define DRL_NAV_MODELS_DIR ""
+#endif
+
+namespace drl_nav {
+namespace {
+
+bool fileExists(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0;
+}
+
+std::string dirName(const std::string& p) {
+  const auto slash = p.find_last_of('/');
+  return slash == std::string::npos ? "." : p.substr(0, slash);
+}
+
+std::string baseName(const std::string& p) {
+  const auto slash = p.find_last_of('/');
+  return slash == std::string::npos ? p : p.substr(slash + 1);
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string stem(const std::string& path) {
+  std::string b = baseName(path);
+  for (const char* ext : {".sdf", ".world"})
+    if (endsWith(b, ext)) return b.substr(0, b.size() - std::string(ext).size());
+  return b;
+}
+
+std::string describeErrors(const sdf::Errors& errors, const std::string& label) {
+  std::ostringstream out;
+  out << label << ": not a loadable SDF world:";
+  for (const auto& e : errors) {
+    out << "\n  ";
+    if (e.FilePath()) out << *e.FilePath();
+    if (e.LineNumber()) out << ":" << *e.LineNumber();
+    if (e.XmlPath()) out << " [" << *e.XmlPath() << "]";
+    out << " " << e.Message();
+  }
+  return out.str();
+}
+
+Transform toTransform(const ignition::math::Pose3d& p) {
+  const auto& q = p.Rot();
+  return {Vec3(p.Pos().X(), p.Pos().Y(), p.Pos().Z()), Rot3::fromQuaternion(q.W(), q.X(), q.Y(), q.Z())};
+}
+
+// Gazebo and the model database look in these folders for model:// URIs; our
+// own stand-ins for ground_plane and sun come last so a user's copies win.
+sdf::ParserConfig parserConfig(const std::string& world_dir) {
+  sdf::ParserConfig config;
+  std::vector<std::string> dirs;
+  for (const char* var : {"GAZEBO_MODEL_PATH", "SDF_PATH"}) {
+    const char* value = std::getenv(var);
+    if (!value) continue;
+    std::stringstream ss(value);
+    std::string item;
+    while (std::getline(ss, item, ':'))
+      if (!item.empty()) dirs.push_back(item);
+  }
+  dirs.push_back(world_dir + "/models");
+  dirs.push_back(world_dir + "/../models");
+  if (std::string(DRL_NAV_MODELS_DIR).size()) dirs.push_back(DRL_NAV_MODELS_DIR);
+  for (const auto& d : dirs)
+    if (fileExists(d)) config.AddURIPath("model://", d);
+  config.SetWarningsPolicy(sdf::EnforcementPolicy::LOG);
+  // Without a callback libsdformat prints its own complaint before returning the error we report.
+  config.SetFindCallback([](const std::string&) { return std::string(); });
+  return config;
+}
+
+class ModelCollector {
+ public:
+  ModelCollector(World& world, const std::string& label) : world_(world), label_(label) {}
+
+  void collect(const sdf::Model& model, const Transform& parent_T_world, const std::string& scope) {
+    ignition::math::Pose3d raw;
+    auto errors = model.SemanticPose().Resolve(raw);
+    if (!errors.empty()) throw WorldError(describeErrors(errors, label_ + " model '" + scope + model.Name() + "'"));
+    const Transform world_T_model = parent_T_world * toTransform(raw);
+    const std::string name = scope + model.Name();
+    for (uint64_t i = 0; i < model.LinkCount(); ++i) {
+      const sdf::Link& link = *model.LinkByIndex(i);
+      ignition::math::Pose3d link_raw;
+      errors = link.SemanticPose().Resolve(link_raw);
+      if (!errors.empty()) throw WorldError(describeErrors(errors, label_ + " link '" + name + "::" + link.Name() + "'"));
+      const Transform world_T_link = world_T_model * toTransform(link_raw);
+      for (uint64_t c = 0; c < link.CollisionCount(); ++c)
+        addCollision(*link.CollisionByIndex(c), world_T_link, name, name + "::" + link.Name());
+    }
+    for (uint64_t i = 0; i < model.ModelCount(); ++i) collect(*model.ModelByIndex(i), world_T_model, name + "::");
+  }
+
+ private:
+  void addCollision(const sdf::Collision& col, const Transform& world_T_link, const std::string& model,
+                    const std::string& link) {
+    ignition::math::Pose3d raw;
+    auto errors = col.SemanticPose().Resolve(raw);
+    if (!errors.empty()) throw WorldError(describeErrors(errors, label_ + " collision '" + link + "::" + col.Name() + "'"));
+    Obstacle ob;
+    ob.name = link + "::" + col.Name();
+    ob.model = model;
+    ob.pose = world_T_link * toTransform(raw);
+    const sdf::Geometry* geom = col.Geom();
+    switch (geom->Type()) {
+      case sdf::GeometryType::BOX: {
+        const auto s = geom->BoxShape()->Size();
+        ob.type = ShapeType::Box;
+        ob.size = Vec3(s.X(), s.Y(), s.Z());
+        break;
+      }
+      case sdf::GeometryType::CYLINDER:
+        ob.type = ShapeType::Cylinder;
+        ob.size = Vec3(geom->CylinderShape()->Radius(), geom->CylinderShape()->Radius(),
+                       geom->CylinderShape()->Length());
+        break;
+      case sdf::GeometryType::PLANE:
+        return;  // the simulator has its own ground plane
+      case sdf::GeometryType::MESH:
+        world_.warnings.push_back(label_ + ": model '" + model + "': mesh collision '" + ob.name +
+                                  "' skipped (only box and cylinder collisions are simulated)");
+        return;
+      default:
+        world_.warnings.push_back(label_ + ": model '" + model + "': collision '" + ob.name +
+                                  "' has an unsupported geometry and is skipped");
+        return;
+    }
+    if (!(ob.size.x > 0 && ob.size.y > 0 && ob.size.z > 0))
+      throw WorldError(label_ + ": collision '" + ob.name + "' has a non-positive size");
+    world_.obstacles.push_back(ob);
+  }
+
+  World& world_;
+  std::string label_;
+};
+
+std::vector<double> parseNumbers(const std::string& text) {
+  std::stringstream ss(text);
+  std::vector<double> out;
+  double v;
+  while (ss >> v) out.push_back(v);
+  if (!ss.eof()) out.push_back(std::nan(""));  // a token that is not a number
+  return out;
+}
+
+Randomizer parseRandomizer(const sdf::World& sdf_world, const std::string& label) {
+  Randomizer r;
+  sdf::ElementPtr elem = sdf_world.Element();
+  if (!elem || !elem->HasElement("plugin")) return r;
+  for (auto p = elem->GetElement("plugin"); p; p = p->GetNextElement("plugin")) {
+    if (p->Get<std::string>("name") != "drl_nav_randomizer") continue;
+    const std::string where = label + ": <plugin name=\"drl_nav_randomizer\">";
+    auto text = [&](const char* child) -> std::string {
+      if (!p->HasElement(child)) throw WorldError(where + " lacks <" + child + ">");
+      return p->GetElement(child)->GetValue() ? p->GetElement(child)->GetValue()->GetAsString() : "";
+    };
+    r.enabled = true;
+    r.model_prefix = text("model_prefix");
+    const auto region = parseNumbers(text("region"));
+    if (region.size() != 4 || std::any_of(region.begin(), region.end(), [](double v) { return !std::isfinite(v); }) ||
+        region[0] >= region[2] || region[1] >= region[3])
+      throw WorldError(where + " <region> must be four numbers 'xmin ymin xmax ymax' with xmin < xmax, ymin < ymax");
+    r.xmin = region[0], r.ymin = region[1], r.xmax = region[2], r.ymax = region[3];
+    if (p->HasElement("clearance")) {
+      const auto c = parseNumbers(text("clearance"));
+      if (c.size() != 1 || !(c[0] >= 0)) throw WorldError(where + " <clearance> must be one number >= 0");
+      r.clearance = c[0];
+    }
+  }
+  return r;
+}
+
+World buildWorld(sdf::Root& root, const sdf::Errors& errors, const std::string& label) {
+  if (!errors.empty()) throw WorldError(describeErrors(errors, label));
+  if (root.WorldCount() == 0) throw WorldError(label + ": no <world> element (a model file is not a world)");
+  const sdf::World& sdf_world = *root.WorldByIndex(0);
+  World world;
+  world.file = label;
+  world.name = sdf_world.Name();
+  ModelCollector collector(world, label);
+  for (uint64_t i = 0; i < sdf_world.ModelCount(); ++i) collector.collect(*sdf_world.ModelByIndex(i), Transform{}, "");
+  world.randomizer = parseRandomizer(sdf_world, label);
+  if (world.randomizer.enabled) {
+    int marked = 0;
+    for (auto& ob : world.obstacles)
+      if (ob.model.rfind(world.randomizer.model_prefix, 0) == 0) ob.movable = true, ++marked;
+    if (marked == 0)
+      throw WorldError(label + ": drl_nav_randomizer: no model name starts with '" + world.randomizer.model_prefix + "'");
+  }
+  return world;
+}
+
+double yamlNumber(const YAML::Node& n, const std::string& where) {
+  try {
+    const double v = n.as<double>();
+    if (!std::isfinite(v)) throw WorldError(where + " is not a finite number");
+    return v;
+  } catch (const YAML::Exception&) {
+    throw WorldError(where + " is not a number");
+  }
+}
+
+}  // namespace
+
+double World::clearance(double x, double y, std::string* nearest, bool include_movable) const {
+  double best = kNoHit;
+  for (const auto& ob : obstacles) {
+    if (ob.movable && !include_movable) continue;
+    const double d = ob.planarDistance(x, y);
+    if (d < best) {
+      best = d;
+      if (nearest) *nearest = ob.name;
+    }
+  }
+  return best;
+}
+
+std::array<double, 4> World::bounds() const {
+  std::array<double, 4> b{{kNoHit, kNoHit, -kNoHit, -kNoHit}};
+  for (const auto& ob : obstacles) {
+    const auto f = ob.footprintBounds();
+    b[0] = std::min(b[0], f[0]), b[1] = std::min(b[1], f[1]);
+    b[2] = std::max(b[2], f[2]), b[3] = std::max(b[3], f[3]);
+  }
+  return b;
+}
+
+std::string resolveWorldPath(const std::string& name, const std::string& worlds_dir) {
+  if (name.empty()) throw WorldError("no world given: pass a name from " + worlds_dir + " or a path to an SDF file");
+  const bool is_path = name.find('/') != std::string::npos || endsWith(name, ".sdf") || endsWith(name, ".world");
+  const std::string path = is_path ? name : worlds_dir + "/" + name + ".sdf";
+  if (fileExists(path)) return path;
+  if (is_path) throw WorldError("world file '" + path + "' does not exist");
+  std::string known;
+  for (const char* w : {"train", "sparse", "cluttered"})
+    if (fileExists(worlds_dir + "/" + w + ".sdf")) known += std::string(known.empty() ? "" : ", ") + w;
+  throw WorldError("unknown world '" + name + "': no " + path + " (worlds shipped: " + known + ")");
+}
+
+World loadWorld(const std::string& path, double robot_radius) {
+  if (!fileExists(path)) throw WorldError("world file '" + path + "' does not exist");
+  sdf::Root root;
+  const sdf::Errors errors = root.Load(path, parserConfig(dirName(path)));
+  World world = buildWorld(root, errors, path);
+  const std::string episodes = dirName(path) + "/" + stem(path) + ".episodes.yaml";
+  if (fileExists(episodes)) {
+    world.episodes_file = episodes;
+    world.episodes = loadEpisodes(episodes);
+    validateEpisodes(world, robot_radius);
+  }
+  return world;
+}
+
+World loadWorldFromString(const std::string& sdf_xml, const std::string& label) {
+  sdf::Root root;
+  const sdf::Errors errors = root.LoadSdfString(sdf_xml, parserConfig("."));
+  return buildWorld(root, errors, label);
+}
+
+std::vector<Episode> loadEpisodes(const std::string& path) {
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw WorldError(path + ": not valid YAML: " + e.what());
+  }
+  if (!doc.IsSequence()) throw WorldError(path + ": expected a list of {start: [x, y, yaw], goal: [x, y]}");
+  std::vector<Episode> out;
+  for (std::size_t i = 0; i < doc.size(); ++i) {
+    const std::string where = path + ": episode " + std::to_string(i);
+    const YAML::Node& e = doc[i];
+    if (!e.IsMap() || !e["start"] || !e["goal"]) throw WorldError(where + ": needs 'start' and 'goal'");
+    const YAML::Node s = e["start"], g = e["goal"];
+    if (!s.IsSequence() || s.size() != 3) throw WorldError(where + ": 'start' must be [x, y, yaw]");
+    if (!g.IsSequence() || g.size() != 2) throw WorldError(where + ": 'goal' must be [x, y]");
+    Episode ep;
+    ep.start_x = yamlNumber(s[0], where + " start x");
+    ep.start_y = yamlNumber(s[1], where + " start y");
+    ep.start_yaw = yamlNumber(s[2], where + " start yaw");
+    ep.goal_x = yamlNumber(g[0], where + " goal x");
+    ep.goal_y = yamlNumber(g[1], where + " goal y");
+    out.push_back(ep);
+  }
+  return out;
+}
+
+void validateEpisodes(const World& world, double robot_radius) {
+  for (std::size_t i = 0; i < world.episodes.size(); ++i) {
+    const Episode& e = world.episodes[i];
+    const std::pair<const char*, std::array<double, 2>> points[] = {{"start", {e.start_x, e.start_y}},
+                                                                    {"goal", {e.goal_x, e.goal_y}}};
+    for (const auto& [what, xy] : points) {
+      std::string nearest;
+      const double d = world.clearance(xy[0], xy[1], &nearest, false);
+      if (d < robot_radius) {
+        std::ostringstream msg;
+        msg << world.episodes_file << ": episode " << i << " " << what << " (" << xy[0] << ", " << xy[1]
+            << ") overlaps obstacle '" << nearest << "' of " << world.file << " (clearance " << d
+            << " m, robot radius " << robot_radius << " m)";
+        throw WorldError(msg.str());
+      }
+    }
+  }
+}
+
+}  // namespace drl_nav

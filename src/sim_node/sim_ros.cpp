@@ -1,0 +1,427 @@
+#include "drl_nav/sim/sim_ros.h"
+
+#include <nav_msgs/Odometry.h>
+#include <ros/package.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <cstring>
+#include <set>
+
+namespace drl_nav {
+namespace {
+
+bool convert(const XmlRpc::XmlRpcValue& v, double& out) {
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return out = static_cast<double>(const_cast<XmlRpc::XmlRpcValue&>(v)), true;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return out = static_cast<int>(const_cast<XmlRpc::XmlRpcValue&>(v)), true;
+  return false;
+}
+bool convert(const XmlRpc::XmlRpcValue& v, int& out) {
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeInt) return false;
+  out = static_cast<int>(const_cast<XmlRpc::XmlRpcValue&>(v));
+  return true;
+}
+bool convert(const XmlRpc::XmlRpcValue& v, bool& out) {
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean) return false;
+  out = static_cast<bool>(const_cast<XmlRpc::XmlRpcValue&>(v));
+  return true;
+}
+bool convert(const XmlRpc::XmlRpcValue& v, std::string& out) {
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeString) return false;
+  out = static_cast<std::string>(const_cast<XmlRpc::XmlRpcValue&>(v));
+  return true;
+}
+bool convert(const XmlRpc::XmlRpcValue& v, std::vector<double>& out) {
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeArray) return false;
+  out.clear();
+  for (int i = 0; i < v.size(); ++i) {
+    double d;
+    if (!convert(v[i], d)) return false;
+    out.push_back(d);
+  }
+  return true;
+}
+const char* typeName(double) { return "number"; }
+const char* typeName(int) { return "integer"; }
+const char* typeName(bool) { return "boolean"; }
+const char* typeName(const std::string&) { return "string"; }
+const char* typeName(const std::vector<double>&) { return "list of numbers"; }
+
+class ParamReader {
+ public:
+  explicit ParamReader(const ros::NodeHandle& nh) : nh_(nh) {}
+
+  template <typename T>
+  void get(const std::string& name, T& value) {
+    known_.insert(nh_.resolveName(name));
+    XmlRpc::XmlRpcValue v;
+    if (!nh_.getParam(name, v)) return;
+    if (!convert(v, value))
+      throw std::invalid_argument(nh_.resolveName(name) + ": expected a " + typeName(value) + ", got " + v.toXml());
+  }
+
+  void getDegrees(const std::string& name, double& radians) {
+    double deg = radians * 180.0 / M_PI;
+    get(name, deg);
+    radians = deg * M_PI / 180.0;
+  }
+
+  // A misspelt parameter would silently keep its default; say so instead.
+  void warnUnknown() const {
+    std::vector<std::string> names;
+    nh_.getParamNames(names);
+    const std::string prefix = nh_.getNamespace() + "/";
+    for (const auto& n : names)
+      if (n.rfind(prefix, 0) == 0 && !known_.count(n)) ROS_WARN("unknown parameter %s is ignored", n.c_str());
+  }
+
+ private:
+  const ros::NodeHandle& nh_;
+  std::set<std::string> known_;
+};
+
+ros::Time stamp(std::int64_t ns) {
+  ros::Time t;
+  t.fromNSec(static_cast<std::uint64_t>(ns));
+  return t;
+}
+
+geometry_msgs::Quaternion yawQuaternion(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(0.5 * yaw);
+  q.w = std::cos(0.5 * yaw);
+  return q;
+}
+
+geometry_msgs::Quaternion toQuaternion(const Rot3& R) {
+  const auto& m = R.m;
+  geometry_msgs::Quaternion q;
+  const double tr = m[0] + m[4] + m[8];
+  if (tr > 0) {
+    const double s = 0.5 / std::sqrt(tr + 1.0);
+    q.w = 0.25 / s, q.x = (m[7] - m[5]) * s, q.y = (m[2] - m[6]) * s, q.z = (m[3] - m[1]) * s;
+  } else if (m[0] > m[4] && m[0] > m[8]) {
+    const double s = 2.0 * std::sqrt(1.0 + m[0] - m[4] - m[8]);
+    q.w = (m[7] - m[5]) / s, q.x = 0.25 * s, q.y = (m[1] + m[3]) / s, q.z = (m[2] + m[6]) / s;
+  } else if (m[4] > m[8]) {
+    const double s = 2.0 * std::sqrt(1.0 + m[4] - m[0] - m[8]);
+    q.w = (m[2] - m[6]) / s, q.x = (m[1] + m[3]) / s, q.y = 0.25 * s, q.z = (m[5] + m[7]) / s;
+  } else {
+    const double s = 2.0 * std::sqrt(1.0 + m[8] - m[0] - m[4]);
+    q.w = (m[3] - m[1]) / s, q.x = (m[2] + m[6]) / s, q.y = (m[5] + m[7]) / s, q.z = 0.25 * s;
+  }
+  return q;
+}
+
+}  // namespace
+
+void readParameters(const ros::NodeHandle& pnh, SimNodeOptions& o, SimConfig& c) {
+  ParamReader p(pnh);
+  p.get("world", o.world);
+  o.worlds_dir = ros::package::getPath("drl_nav") + "/worlds";
+  p.get("worlds_dir", o.worlds_dir);
+  p.get("lockstep", o.lockstep);
+  p.get("real_time_factor", o.real_time_factor);
+  p.get("cmd_timeout", o.cmd_timeout);
+  p.get("start", o.start);
+  p.get("goal", o.goal);
+  p.get("frames/world", o.world_frame);
+  p.get("frames/odom", o.odom_frame);
+  p.get("frames/base", o.base_frame);
+  p.get("frames/sensor", o.sensor_frame);
+  int seed = static_cast<int>(c.seed);
+  p.get("seed", seed);
+  if (seed < 0) throw std::invalid_argument(pnh.resolveName("seed") + " must be >= 0");
+  c.seed = static_cast<std::uint64_t>(seed);
+  p.get("control_period", c.control_period);
+  p.get("physics/step_size", c.physics_step);
+  p.get("robot/max_linear", c.robot.max_linear);
+  p.get("robot/max_angular", c.robot.max_angular);
+  p.get("robot/wheel_radius", c.robot.wheel_radius);
+  p.get("robot/wheel_separation", c.robot.wheel_separation);
+  p.get("robot/wheel_torque", c.robot.wheel_torque);
+  p.get("robot/radius", c.robot.radius);
+  p.get("odom/wheel_noise", c.odom.wheel_noise);
+  p.get("odom/wheel_radius_bias", c.odom.wheel_radius_bias);
+  p.get("lidar/rings", c.lidar.rings);
+  p.getDegrees("lidar/vertical_fov_deg", c.lidar.vertical_fov);
+  p.get("lidar/samples", c.lidar.samples);
+  p.getDegrees("lidar/horizontal_fov_deg", c.lidar.horizontal_fov);
+  p.get("lidar/min_range", c.lidar.min_range);
+  p.get("lidar/max_range", c.lidar.max_range);
+  p.get("lidar/noise_stddev", c.lidar.noise_stddev);
+  p.get("lidar/state_sectors", c.lidar.state_sectors);
+  p.get("lidar/publish_cloud", o.publish_cloud);
+  double mount_x = c.lidar.mount.p.x, mount_z = c.lidar.mount.p.z;
+  p.get("lidar/mount_x", mount_x);
+  p.get("lidar/mount_z", mount_z);
+  c.lidar.mount = Transform::planar(mount_x, 0.0, 0.0, mount_z);
+  p.get("reset/min_goal_distance", c.reset.min_goal_distance);
+  p.get("reset/max_goal_distance", c.reset.max_goal_distance);
+  p.get("reset/margin", c.reset.margin);
+  p.get("reset/max_tries", c.reset.max_tries);
+  p.warnUnknown();
+
+  std::vector<std::string> errors = c.validate();
+  if (!(std::isfinite(o.real_time_factor) && o.real_time_factor >= 0 && o.real_time_factor <= 1e4))
+    errors.push_back("real_time_factor must be in [0, 10000] (0: as fast as possible)");
+  if (!(std::isfinite(o.cmd_timeout) && o.cmd_timeout > 0)) errors.push_back("cmd_timeout must be > 0 s");
+  if (!o.start.empty() && o.start.size() != 3) errors.push_back("start must be [x, y, yaw]");
+  if (!o.goal.empty() && o.goal.size() != 2) errors.push_back("goal must be [x, y]");
+  if (!errors.empty()) {
+    std::string msg = "invalid parameters of " + pnh.getNamespace() + ":";
+    for (const auto& e : errors) msg += "\n  ~" + e;
+    throw std::invalid_argument(msg);
+  }
+}
+
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  SimConfig config;
+  readParameters(pnh_, options_, config);
+  const std::string path = resolveWorldPath(options_.world, options_.worlds_dir);
+  World world = loadWorld(path, config.robot.radius);
+  for (const auto& w : world.warnings) ROS_WARN("%s", w.c_str());
+  ROS_INFO("world '%s' from %s: %zu obstacles, %zu fixed episodes%s", world.name.c_str(), path.c_str(),
+           world.obstacles.size(), world.episodes.size(), world.randomizer.enabled ? ", randomised boxes" : "");
+  sim_ = std::make_unique<Simulator>(std::move(world), config);
+
+  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 10);
+  cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("velodyne_points", 10);
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  truth_pub_ = nh_.advertise<nav_msgs::Odometry>("ground_truth/odom", 10);
+  joints_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  cmd_sub_ = nh_.subscribe("cmd_vel", 10, &SimNode::onCmdVel, this);
+  step_srv_ = pnh_.advertiseService("step", &SimNode::onStep, this);
+  reset_srv_ = pnh_.advertiseService("reset", &SimNode::onReset, this);
+
+  geometry_msgs::TransformStamped mount;
+  mount.header.frame_id = options_.base_frame;
+  mount.child_frame_id = options_.sensor_frame;
+  mount.transform.translation.x = config.lidar.mount.p.x;
+  mount.transform.translation.z = config.lidar.mount.p.z;
+  mount.transform.rotation.w = 1.0;
+  static_tf_.sendTransform(mount);
+}
+
+void SimNode::initialReset() {
+  ResetOptions req;
+  const World& w = sim_->world();
+  if (options_.start.size() == 3)
+    req.start = Pose2D{options_.start[0], options_.start[1], options_.start[2]};
+  else if (!w.episodes.empty())
+    req.start = Pose2D{w.episodes[0].start_x, w.episodes[0].start_y, w.episodes[0].start_yaw};
+  if (options_.goal.size() == 2)
+    req.goal = std::array<double, 2>{options_.goal[0], options_.goal[1]};
+  else if (!w.episodes.empty() && options_.start.empty())
+    req.goal = std::array<double, 2>{w.episodes[0].goal_x, w.episodes[0].goal_y};
+  publish(sim_->reset(req));
+}
+
+void SimNode::run() {
+  if (options_.lockstep) {
+    ROS_INFO("lockstep: call %s and %s", reset_srv_.getService().c_str(), step_srv_.getService().c_str());
+    ros::spin();
+    return;
+  }
+  initialReset();
+  const double period = sim_->config().control_period;
+  ROS_INFO("free-running at real-time factor %g", options_.real_time_factor);
+  ros::WallTime next = ros::WallTime::now();
+  while (ros::ok()) {
+    ros::spinOnce();
+    const Observation& now = sim_->observation();
+    const bool stale = cmd_time_ns_ < 0 || (now.time_ns - cmd_time_ns_) * 1e-9 > options_.cmd_timeout;
+    try {
+      publish(sim_->step(stale ? 0.0 : cmd_.linear.x, stale ? 0.0 : cmd_.angular.z));
+    } catch (const SimError& e) {
+      ROS_ERROR_THROTTLE(5.0, "%s", e.what());
+    }
+    if (options_.real_time_factor > 0) {
+      next += ros::WallDuration(period / options_.real_time_factor);
+      const ros::WallTime wall = ros::WallTime::now();
+      if (next > wall)
+        (next - wall).sleep();
+      else if ((wall - next).toSec() > 1.0)
+        next = wall;  // fell far behind (suspended?): do not race to catch up
+    }
+  }
+}
+
+void SimNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg) {
+  if (!std::isfinite(msg->linear.x) || !std::isfinite(msg->angular.z)) {
+    if (refused_commands_++ == 0)
+      ROS_WARN("cmd_vel (%g, %g) is not finite: ignored (logged once; later ones are counted)", msg->linear.x,
+               msg->angular.z);
+    return;
+  }
+  cmd_ = *msg;
+  cmd_time_ns_ = sim_->observation().time_ns;
+}
+
+bool SimNode::onStep(Step::Request& req, Step::Response& res) {
+  if (!options_.lockstep) {
+    res.success = false;
+    res.message = "step is served in lockstep mode only (~lockstep: true); this simulator is free-running";
+    ROS_WARN_ONCE("%s", res.message.c_str());
+    return true;
+  }
+  try {
+    const Observation& obs = sim_->step(req.linear, req.angular);
+    publish(obs);
+    fill(obs, res.observation);
+    res.success = true;
+  } catch (const SimError& e) {
+    res.success = false;
+    res.message = e.what();
+    if (refused_commands_++ == 0) ROS_WARN("step refused: %s (logged once; later ones are counted)", e.what());
+  }
+  return true;
+}
+
+bool SimNode::onReset(Reset::Request& req, Reset::Response& res) {
+  ResetOptions r;
+  if (!req.random_start) r.start = Pose2D{req.start.x, req.start.y, req.start.theta};
+  if (!req.random_goal) r.goal = std::array<double, 2>{req.goal_x, req.goal_y};
+  if (req.reseed) r.seed = req.seed;
+  try {
+    const Observation& obs = sim_->reset(r);
+    cmd_time_ns_ = -1;
+    publish(obs);
+    fill(obs, res.observation);
+    res.start.x = obs.pose.x;
+    res.start.y = obs.pose.y;
+    res.start.theta = obs.pose.yaw;
+    res.success = true;
+  } catch (const SimError& e) {
+    res.success = false;
+    res.message = e.what();
+    ROS_WARN("reset refused: %s", e.what());
+  }
+  return true;
+}
+
+void SimNode::fill(const Observation& obs, StepObservation& out) const {
+  out.stamp = stamp(obs.time_ns);
+  out.step = static_cast<std::uint32_t>(obs.step);
+  out.sectors = obs.sectors;
+  out.min_range = static_cast<float>(sim_->config().lidar.max_range);
+  for (float r : obs.scan)
+    if (r < out.min_range) out.min_range = r;
+  out.pose.x = obs.pose.x, out.pose.y = obs.pose.y, out.pose.theta = obs.pose.yaw;
+  out.odom_pose.x = obs.odom.x, out.odom_pose.y = obs.odom.y, out.odom_pose.theta = obs.odom.yaw;
+  out.linear_velocity = obs.linear_velocity;
+  out.angular_velocity = obs.angular_velocity;
+  out.command_linear = obs.command_linear;
+  out.command_angular = obs.command_angular;
+  out.command_clamped = obs.command_clamped;
+  out.collision = obs.collision;
+  out.collision_with = obs.collision_with;
+  out.goal_x = obs.goal_x, out.goal_y = obs.goal_y;
+  out.goal_distance = obs.goal_distance;
+  out.heading_error = obs.heading_error;
+}
+
+void SimNode::publish(const Observation& obs) {
+  const ros::Time t = stamp(obs.time_ns);
+  rosgraph_msgs::Clock clock;
+  clock.clock = t;
+  clock_pub_.publish(clock);
+
+  geometry_msgs::TransformStamped odom_tf;
+  odom_tf.header.stamp = t;
+  odom_tf.header.frame_id = options_.odom_frame;
+  odom_tf.child_frame_id = options_.base_frame;
+  odom_tf.transform.translation.x = obs.odom.x;
+  odom_tf.transform.translation.y = obs.odom.y;
+  odom_tf.transform.rotation = yawQuaternion(obs.odom.yaw);
+  tf_.sendTransform(odom_tf);
+
+  if (odom_pub_.getNumSubscribers() > 0) {
+    nav_msgs::Odometry odom;
+    odom.header = odom_tf.header;
+    odom.child_frame_id = options_.base_frame;
+    odom.pose.pose.position.x = obs.odom.x;
+    odom.pose.pose.position.y = obs.odom.y;
+    odom.pose.pose.orientation = odom_tf.transform.rotation;
+    odom.twist.twist.linear.x = obs.odom_linear;
+    odom.twist.twist.angular.z = obs.odom_angular;
+    const double var_xy = std::pow(sim_->config().odom.wheel_noise * 0.1 + 1e-3, 2);
+    for (int i : {0, 7}) odom.pose.covariance[i] = var_xy;
+    for (int i : {14, 21, 28}) odom.pose.covariance[i] = 1e6;  // not measured in the plane
+    odom.pose.covariance[35] = var_xy * 4;
+    odom_pub_.publish(odom);
+  }
+  if (truth_pub_.getNumSubscribers() > 0) {
+    nav_msgs::Odometry truth;
+    truth.header.stamp = t;
+    truth.header.frame_id = options_.world_frame;
+    truth.child_frame_id = options_.base_frame;
+    truth.pose.pose.position.x = obs.base.p.x;
+    truth.pose.pose.position.y = obs.base.p.y;
+    truth.pose.pose.position.z = obs.base.p.z;
+    truth.pose.pose.orientation = toQuaternion(obs.base.R);
+    truth.twist.twist.linear.x = obs.linear_velocity;
+    truth.twist.twist.angular.z = obs.angular_velocity;
+    truth_pub_.publish(truth);
+  }
+  if (joints_pub_.getNumSubscribers() > 0) {
+    sensor_msgs::JointState js;
+    js.header.stamp = t;
+    js.name = {"left_wheel_joint", "right_wheel_joint"};
+    js.position = {obs.wheel_angle_left, obs.wheel_angle_right};
+    joints_pub_.publish(js);
+  }
+  const LidarConfig& lc = sim_->config().lidar;
+  if (scan_pub_.getNumSubscribers() > 0) {
+    sensor_msgs::LaserScan scan;
+    scan.header.stamp = t;
+    scan.header.frame_id = options_.sensor_frame;
+    scan.angle_min = static_cast<float>(lc.sampleAzimuth(0));
+    scan.angle_max = static_cast<float>(lc.sampleAzimuth(lc.samples - 1));
+    scan.angle_increment = static_cast<float>(lc.horizontal_fov / (lc.samples - 1));
+    scan.scan_time = static_cast<float>(sim_->config().control_period);
+    scan.range_min = static_cast<float>(lc.min_range);
+    scan.range_max = static_cast<float>(lc.max_range);
+    scan.ranges = obs.scan;
+    scan_pub_.publish(scan);
+  }
+  if (options_.publish_cloud && cloud_pub_.getNumSubscribers() > 0) {
+    sim_->cloud(cloud_);
+    sensor_msgs::PointCloud2 pc;
+    pc.header.stamp = t;
+    pc.header.frame_id = options_.sensor_frame;
+    pc.height = 1;
+    pc.width = static_cast<std::uint32_t>(cloud_.size());
+    const std::pair<const char*, std::uint8_t> fields[] = {{"x", sensor_msgs::PointField::FLOAT32},
+                                                           {"y", sensor_msgs::PointField::FLOAT32},
+                                                           {"z", sensor_msgs::PointField::FLOAT32},
+                                                           {"intensity", sensor_msgs::PointField::FLOAT32},
+                                                           {"ring", sensor_msgs::PointField::UINT16}};
+    std::uint32_t offset = 0;
+    for (const auto& [name, type] : fields) {
+      sensor_msgs::PointField f;
+      f.name = name, f.offset = offset, f.datatype = type, f.count = 1;
+      pc.fields.push_back(f);
+      offset += type == sensor_msgs::PointField::FLOAT32 ? 4 : 2;
+    }
+    pc.point_step = 20;  // 18 bytes of fields, padded to keep floats aligned
+    pc.row_step = pc.point_step * pc.width;
+    pc.is_dense = true;
+    pc.is_bigendian = false;
+    pc.data.assign(pc.row_step, 0);
+    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+      std::uint8_t* d = &pc.data[i * pc.point_step];
+      std::memcpy(d, &cloud_[i].x, 4);
+      std::memcpy(d + 4, &cloud_[i].y, 4);
+      std::memcpy(d + 8, &cloud_[i].z, 4);
+      std::memcpy(d + 12, &cloud_[i].intensity, 4);
+      std::memcpy(d + 16, &cloud_[i].ring, 2);
+    }
+    cloud_pub_.publish(pc);
+  }
+}
+
+}  // namespace drl_nav

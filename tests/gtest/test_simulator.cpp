@@ -1,0 +1,189 @@
+#include <gtest/gtest.h>
+
+#include "drl_nav/sim/simulator.h"
+
+using namespace drl_nav;
+
+namespace {
+const std::string kWorlds = std::string(DRL_NAV_SOURCE_DIR) + "/worlds";
+
+// An empty walled square: walls' inner faces at +-5 m.
+World arena() {
+  World w;
+  w.file = "arena";
+  auto wall = [&](const char* name, double x, double y, double yaw) {
+    Obstacle o;
+    o.name = name;
+    o.model = name;
+    o.size = Vec3(10.2, 0.2, 1.0);
+    o.pose = Transform::planar(x, y, yaw, 0.5);
+    w.obstacles.push_back(o);
+  };
+  wall("north", 0, 5.1, 0);
+  wall("south", 0, -5.1, 0);
+  wall("east", 5.1, 0, M_PI / 2);
+  wall("west", -5.1, 0, M_PI / 2);
+  return w;
+}
+
+ResetOptions at(double x, double y, double yaw, double gx = 3.0, double gy = 3.0) {
+  ResetOptions r;
+  r.start = Pose2D{x, y, yaw};
+  r.goal = std::array<double, 2>{gx, gy};
+  return r;
+}
+
+SimConfig quiet() {
+  SimConfig c;
+  c.lidar.noise_stddev = 0.0;
+  c.odom.wheel_noise = 0.0;
+  return c;
+}
+}  // namespace
+
+TEST(Simulator, DrivesStraightThroughThePhysics) {
+  Simulator sim(arena(), quiet());
+  sim.reset(at(-3, 0, 0));
+  for (int i = 0; i < 30; ++i) sim.step(0.5, 0.0);
+  const Observation& o = sim.observation();
+  // 3 s at 0.5 m/s, less the short acceleration the motor torque allows.
+  EXPECT_NEAR(o.pose.x, -3 + 1.5, 0.08);
+  EXPECT_NEAR(o.pose.y, 0.0, 0.01);
+  EXPECT_NEAR(o.pose.yaw, 0.0, 0.01);
+  EXPECT_NEAR(o.linear_velocity, 0.5, 0.02);
+  EXPECT_NEAR(o.base.p.z, 0.0, 0.01);
+  EXPECT_NEAR(o.base.R.m[2], 0.0, 0.01);  // level: no pitch
+  EXPECT_FALSE(o.collision);
+  // Noise-free encoders agree with ground truth up to wheel slip.
+  EXPECT_NEAR(o.odom.x, o.pose.x + 3, 0.02);
+  EXPECT_EQ(o.step, 30u);
+  EXPECT_EQ(o.time_ns, 31 * 100000000LL);  // the reset takes one period too
+}
+
+TEST(Simulator, TurnsInPlace) {
+  Simulator sim(arena(), quiet());
+  sim.reset(at(0, 0, 0));
+  for (int i = 0; i < 10; ++i) sim.step(0.0, 1.0);
+  EXPECT_NEAR(sim.observation().pose.yaw, 1.0, 0.1);
+  EXPECT_NEAR(sim.observation().angular_velocity, 1.0, 0.05);
+  EXPECT_NEAR(std::hypot(sim.observation().pose.x, sim.observation().pose.y), 0.0, 0.02);
+}
+
+TEST(Simulator, ClampsAndRefusesCommands) {
+  Simulator sim(arena(), quiet());
+  EXPECT_THROW(sim.step(0.1, 0.0), SimError);  // before reset
+  sim.reset(at(0, 0, 0));
+  const Observation& o = sim.step(5.0, -9.0);
+  EXPECT_DOUBLE_EQ(o.command_linear, 1.0);
+  EXPECT_DOUBLE_EQ(o.command_angular, -M_PI / 2);
+  EXPECT_TRUE(o.command_clamped);
+  EXPECT_THROW(sim.step(std::nan(""), 0.0), SimError);
+  EXPECT_THROW(sim.step(0.0, INFINITY), SimError);
+  EXPECT_EQ(sim.observation().step, 1u);  // refused commands do not advance time
+}
+
+TEST(Simulator, RefusesPosesInsideObstacles) {
+  Simulator sim(arena(), quiet());
+  try {
+    sim.reset(at(4.9, 0, 0));
+    FAIL();
+  } catch (const SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("east"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sim.reset(at(0, 0, 0, -4.95, 0)), SimError);
+  EXPECT_FALSE(sim.ready());
+}
+
+TEST(Simulator, DetectsCollisionWithTheWall) {
+  Simulator sim(arena(), quiet());
+  sim.reset(at(3.5, 0, 0, -3, 0));
+  bool hit = false;
+  for (int i = 0; i < 40 && !hit; ++i) hit = sim.step(1.0, 0.0).collision;
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(sim.observation().collision_with, "east");
+  // The chassis front (0.1775 m ahead of the axle) stops at the wall face at x = 5.
+  EXPECT_NEAR(sim.observation().pose.x, 5.0 - 0.1775, 0.05);
+  EXPECT_NEAR(std::abs(sim.observation().base.R.m[2]), 0.0, 0.05);  // still level
+  // The scan sees the wall right ahead.
+  EXPECT_LT(sim.observation().sectors[10], 0.3);
+}
+
+namespace {
+std::vector<Observation> rollout(std::uint64_t seed, bool with_cloud) {
+  SimConfig c;  // default noise on: determinism must hold with it
+  c.seed = seed;
+  Simulator sim(loadWorld(kWorlds + "/train.sdf", c.robot.radius), c);
+  std::vector<Observation> out;
+  std::vector<CloudPoint> cloud;
+  std::mt19937 actions(99);
+  std::uniform_real_distribution<double> v(0, 1), w(-1.5, 1.5);
+  sim.reset({});
+  for (int i = 0; i < 200; ++i) {
+    out.push_back(sim.step(v(actions), w(actions)));
+    if (with_cloud) sim.cloud(cloud);
+    if (out.back().collision) sim.reset({});
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Simulator, SameSeedSameTrajectoryBitForBit) {
+  const auto a = rollout(5, false), b = rollout(5, true), c = rollout(6, false);
+  ASSERT_EQ(a.size(), b.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].pose.x, b[i].pose.x) << i;
+    ASSERT_EQ(a[i].pose.y, b[i].pose.y) << i;
+    ASSERT_EQ(a[i].pose.yaw, b[i].pose.yaw) << i;
+    ASSERT_EQ(a[i].odom.x, b[i].odom.x) << i;
+    ASSERT_EQ(a[i].scan, b[i].scan) << i;
+    ASSERT_EQ(a[i].goal_x, b[i].goal_x) << i;
+    differs = differs || a[i].pose.x != c[i].pose.x;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(Simulator, TrainingBoxesMoveOnResetAndKeepClear) {
+  SimConfig c;
+  Simulator sim(loadWorld(kWorlds + "/train.sdf", c.robot.radius), c);
+  std::vector<Vec3> first;
+  for (int episode = 0; episode < 20; ++episode) {
+    const Observation& o = sim.reset({});
+    const World& w = sim.world();
+    std::vector<Vec3> now;
+    for (const auto& ob : w.obstacles) {
+      if (!ob.movable) continue;
+      now.push_back(ob.pose.p);
+      EXPECT_GE(ob.planarDistance(o.pose.x, o.pose.y), c.robot.radius + w.randomizer.clearance - 1e-9);
+      EXPECT_GE(ob.planarDistance(o.goal_x, o.goal_y), c.robot.radius + w.randomizer.clearance - 1e-9);
+    }
+    if (episode == 0) first = now;
+    else EXPECT_NE(first[0].x, now[0].x);
+    EXPECT_GE(o.goal_distance, c.reset.min_goal_distance);
+  }
+}
+
+TEST(Simulator, OdometryDriftsWithNoise) {
+  SimConfig c = quiet();
+  c.odom.wheel_noise = 0.05;
+  c.odom.wheel_radius_bias = 0.01;
+  Simulator sim(arena(), c);
+  sim.reset(at(-4, -4, 0.785));
+  for (int i = 0; i < 100; ++i) sim.step(0.8, 0.0);
+  const Observation& o = sim.observation();
+  // Odometry is expressed from the start pose; compare travelled distance and heading change.
+  const double truth = std::hypot(o.pose.x + 4, o.pose.y + 4);
+  EXPECT_GT(truth, 7.0);
+  EXPECT_GT(std::abs(wrapAngle(o.odom.yaw - (o.pose.yaw - 0.785))), 0.05);
+  EXPECT_NEAR(std::hypot(o.odom.x, o.odom.y), truth, 0.5);
+}
+
+TEST(SimConfig, ValidationNamesTheParameter) {
+  SimConfig c;
+  c.lidar.max_range = -1;
+  c.physics_step = 0.03;
+  const auto errors = c.validate();
+  ASSERT_EQ(errors.size(), 3u);  // max_range, min_range >= max_range, step does not divide the period
+  EXPECT_NE(errors[0].find("physics/step_size"), std::string::npos);
+  EXPECT_THROW(Simulator(arena(), c), SimError);
+}

@@ -1,0 +1,192 @@
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <fstream>
+
+#include "drl_nav/sim/world.h"
+
+using namespace drl_nav;
+
+namespace {
+const std::string kWorlds = std::string(DRL_NAV_SOURCE_DIR) + "/worlds";
+
+std::string sdfWorld(const std::string& body) {
+  return "<?xml version='1.0'?><sdf version='1.6'><world name='t'>" + body + "</world></sdf>";
+}
+
+std::string boxModel(const std::string& name, const std::string& model_pose, const std::string& link_pose,
+                     const std::string& geometry = "<box><size>1 2 0.5</size></box>") {
+  return "<model name='" + name + "'><static>true</static><pose>" + model_pose + "</pose><link name='link'><pose>" +
+         link_pose + "</pose><collision name='c'><geometry>" + geometry + "</geometry></collision></link></model>";
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Expects `fn` to throw a WorldError whose message contains every fragment.
+template <typename F>
+void expectWorldError(F fn, std::initializer_list<std::string> fragments) {
+  try {
+    fn();
+    FAIL() << "no WorldError";
+  } catch (const WorldError& e) {
+    for (const auto& f : fragments) EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
+TEST(World, ComposesModelAndLinkPosesAsGazebo) {
+  const World w = loadWorldFromString(sdfWorld(boxModel("b", "1 2 0 0 0 1.5707963", "0.5 0 0.25 0 0 0")), "mem");
+  ASSERT_EQ(w.obstacles.size(), 1u);
+  const Obstacle& o = w.obstacles[0];
+  EXPECT_NEAR(o.pose.p.x, 1.0, 1e-6);
+  EXPECT_NEAR(o.pose.p.y, 2.5, 1e-6);
+  EXPECT_NEAR(o.pose.p.z, 0.25, 1e-6);
+  EXPECT_NEAR(o.pose.R.yaw(), M_PI / 2, 1e-6);
+  EXPECT_EQ(o.name, "b::link::c");
+  EXPECT_EQ(o.model, "b");
+}
+
+TEST(World, NestedModelsCompose) {
+  const std::string inner = boxModel("inner", "1 0 0 0 0 0", "0 0 0.5 0 0 0");
+  const std::string outer = "<model name='outer'><static>true</static><pose>0 0 0 0 0 3.14159265</pose>" + inner +
+                            "</model>";
+  const World w = loadWorldFromString(sdfWorld(outer), "mem");
+  ASSERT_EQ(w.obstacles.size(), 1u);
+  EXPECT_NEAR(w.obstacles[0].pose.p.x, -1.0, 1e-6);
+  EXPECT_EQ(w.obstacles[0].name, "outer::inner::link::c");
+}
+
+TEST(World, CylindersAndIgnoredContent) {
+  const std::string body =
+      "<light type='directional' name='sun'><direction>0 0 -1</direction></light>" +
+      boxModel("pole", "0 0 0 0 0 0", "0 0 1 0 0 0", "<cylinder><radius>0.3</radius><length>2</length></cylinder>") +
+      boxModel("statue", "3 0 0 0 0 0", "0 0 0 0 0 0", "<mesh><uri>file:///nowhere.dae</uri></mesh>") +
+      boxModel("floor", "0 0 0 0 0 0", "0 0 0 0 0 0", "<plane><normal>0 0 1</normal><size>10 10</size></plane>");
+  const World w = loadWorldFromString(sdfWorld(body), "mem");
+  ASSERT_EQ(w.obstacles.size(), 1u);
+  EXPECT_EQ(w.obstacles[0].type, ShapeType::Cylinder);
+  EXPECT_DOUBLE_EQ(w.obstacles[0].size.x, 0.3);
+  ASSERT_EQ(w.warnings.size(), 1u);
+  EXPECT_NE(w.warnings[0].find("statue"), std::string::npos);
+  EXPECT_NE(w.warnings[0].find("mesh"), std::string::npos);
+}
+
+TEST(World, MalformedFilesNameTheFile) {
+  const std::string broken = writeTemp("broken.sdf", "<sdf version='1.6'><world name='x'><model name='m'>");
+  expectWorldError([&] { loadWorld(broken, 0.3); }, {"broken.sdf"});
+  const std::string bad_size = writeTemp(
+      "bad_size.sdf", sdfWorld(boxModel("flat", "0 0 0 0 0 0", "0 0 0 0 0 0", "<box><size>1 0 1</size></box>")));
+  expectWorldError([&] { loadWorld(bad_size, 0.3); }, {"bad_size.sdf", "flat::link::c"});
+  const std::string missing_include =
+      writeTemp("include.sdf", sdfWorld("<include><uri>model://no_such_model</uri></include>"));
+  expectWorldError([&] { loadWorld(missing_include, 0.3); }, {"include.sdf", "no_such_model"});
+  const std::string model_only = writeTemp("model_only.sdf", "<sdf version='1.6'>" + boxModel("m", "0 0 0 0 0 0", "0 0 0 0 0 0") + "</sdf>");
+  expectWorldError([&] { loadWorld(model_only, 0.3); }, {"model_only.sdf", "no <world>"});
+  expectWorldError([&] { loadWorld("/nonexistent/w.sdf", 0.3); }, {"/nonexistent/w.sdf"});
+}
+
+TEST(World, UnknownNameListsShippedWorlds) {
+  expectWorldError([&] { resolveWorldPath("nowhere", kWorlds); }, {"nowhere", "cluttered", "sparse", "train"});
+  EXPECT_EQ(resolveWorldPath("sparse", kWorlds), kWorlds + "/sparse.sdf");
+}
+
+TEST(World, EpisodeInsideObstacleIsRefused) {
+  const std::string dir = testing::TempDir();
+  writeTemp("boxed.sdf", sdfWorld(boxModel("crate", "2 0 0 0 0 0", "0 0 0.25 0 0 0")));
+  writeTemp("boxed.episodes.yaml", "- {start: [-3, 0, 0], goal: [4, 4]}\n- {start: [0, 0, 0], goal: [2.2, 0.1]}\n");
+  expectWorldError([&] { loadWorld(dir + "boxed.sdf", 0.3); },
+                   {"boxed.episodes.yaml", "episode 1", "goal", "crate::link::c"});
+}
+
+TEST(World, MalformedEpisodesNameTheField) {
+  const std::string dir = testing::TempDir();
+  writeTemp("e.sdf", sdfWorld(boxModel("crate", "2 0 0 0 0 0", "0 0 0.25 0 0 0")));
+  writeTemp("e.episodes.yaml", "- {start: [-3, 0], goal: [4, 4]}\n");
+  expectWorldError([&] { loadWorld(dir + "e.sdf", 0.3); }, {"e.episodes.yaml", "episode 0", "start"});
+  writeTemp("e.episodes.yaml", "- {start: [-3, 0, 0], goal: [four, 4]}\n");
+  expectWorldError([&] { loadWorld(dir + "e.sdf", 0.3); }, {"episode 0 goal x"});
+  writeTemp("e.episodes.yaml", "- {start: [-3, 0, 0], goal: [4, 4]\n");
+  expectWorldError([&] { loadWorld(dir + "e.sdf", 0.3); }, {"e.episodes.yaml", "YAML"});
+}
+
+TEST(World, RandomizerPluginIsParsedAndChecked) {
+  const std::string plugin =
+      "<plugin name='drl_nav_randomizer' filename='x'><model_prefix>rb</model_prefix><region>-5 -5 5 5</region>"
+      "</plugin>";
+  const World w = loadWorldFromString(
+      sdfWorld(plugin + boxModel("rb_1", "1 1 0 0 0 0", "0 0 0.25 0 0 0") + boxModel("wall", "4 0 0 0 0 0", "0 0 0.25 0 0 0")),
+      "mem");
+  EXPECT_TRUE(w.randomizer.enabled);
+  EXPECT_DOUBLE_EQ(w.randomizer.xmax, 5.0);
+  EXPECT_TRUE(w.obstacles[0].movable);
+  EXPECT_FALSE(w.obstacles[1].movable);
+  expectWorldError(
+      [&] {
+        loadWorldFromString(sdfWorld("<plugin name='drl_nav_randomizer' filename='x'><model_prefix>rb</model_prefix>"
+                                     "<region>5 5 -5</region></plugin>" +
+                                     boxModel("rb_1", "1 1 0 0 0 0", "0 0 0.25 0 0 0")),
+                            "mem");
+      },
+      {"mem", "region"});
+}
+
+namespace {
+constexpr double kRes = 0.05, kLo = -10.0;
+constexpr int kCells = 400;
+
+// Cells whose centre keeps `radius` from every obstacle.
+std::vector<char> freeRaster(const World& w, double radius) {
+  std::vector<char> free(kCells * kCells);
+  for (int r = 0; r < kCells; ++r)
+    for (int c = 0; c < kCells; ++c)
+      free[r * kCells + c] = w.clearance(kLo + kRes * (c + 0.5), kLo + kRes * (r + 0.5)) >= radius;
+  return free;
+}
+
+// Breadth-first search from start to goal over the free cells.
+bool reachable(const std::vector<char>& free, const Episode& e) {
+  const double res = kRes, lo = kLo;
+  const int n = kCells;
+  auto cell = [&](double x, double y) { return int((y - lo) / res) * n + int((x - lo) / res); };
+  const int start = cell(e.start_x, e.start_y), goal = cell(e.goal_x, e.goal_y);
+  std::vector<char> seen(n * n, 0);
+  std::deque<int> q{start};
+  seen[start] = 1;
+  while (!q.empty()) {
+    const int k = q.front();
+    q.pop_front();
+    if (k == goal) return true;
+    const int r = k / n, c = k % n;
+    const int next[4][2] = {{r + 1, c}, {r - 1, c}, {r, c + 1}, {r, c - 1}};
+    for (const auto& rc : next) {
+      if (rc[0] < 0 || rc[0] >= n || rc[1] < 0 || rc[1] >= n) continue;
+      const int j = rc[0] * n + rc[1];
+      if (free[j] && !seen[j]) seen[j] = 1, q.push_back(j);
+    }
+  }
+  return false;
+}
+}  // namespace
+
+TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
+  for (const char* name : {"sparse", "cluttered"}) {
+    const World w = loadWorld(resolveWorldPath(name, kWorlds), 0.3);
+    EXPECT_EQ(w.episodes.size(), 64u) << name;
+    EXPECT_TRUE(w.warnings.empty()) << name;
+    const auto b = w.bounds();
+    EXPECT_NEAR(b[0], -10.2, 1e-3);
+    EXPECT_NEAR(b[3], 10.2, 1e-3);
+    const auto free = freeRaster(w, 0.3);
+    for (std::size_t i = 0; i < w.episodes.size(); ++i) EXPECT_TRUE(reachable(free, w.episodes[i])) << name << " " << i;
+  }
+  const World sparse = loadWorld(kWorlds + "/sparse.sdf", 0.3);
+  const World cluttered = loadWorld(kWorlds + "/cluttered.sdf", 0.3);
+  EXPECT_GT(cluttered.obstacles.size(), 3 * sparse.obstacles.size());
+  const World train = loadWorld(kWorlds + "/train.sdf", 0.3);
+  EXPECT_TRUE(train.randomizer.enabled);
+  EXPECT_GE(std::count_if(train.obstacles.begin(), train.obstacles.end(), [](const Obstacle& o) { return o.movable; }), 8);
+}

@@ -1,0 +1,223 @@
+#!/usr/bin/env python3
+"""Writes the shipped worlds (train, sparse, cluttered) and their fixed episodes.
+
+The output is committed; run this only to change the worlds:
+    /usr/bin/python3 tools/make_worlds.py worlds/
+
+Every world is 20 x 20 m inside its walls. The 64 start/goal pairs of the
+evaluation worlds are drawn with a fixed seed and kept only when a path exists
+on the occupancy raster inflated by the robot radius, so all are reachable.
+"""
+import math
+import os
+import random
+import sys
+from collections import deque
+
+import numpy as np
+
+HALF = 10.0          # walls enclose [-10, 10]^2
+WALL_T = 0.2         # wall thickness
+WALL_H = 1.0
+ROBOT_RADIUS = 0.3   # same value as the simulator's robot/radius
+EPISODE_CLEARANCE = 0.55  # starts and goals keep this much space to any obstacle
+RES = 0.05
+
+
+class Shape:
+    def __init__(self, name, kind, x, y, yaw, size, link_z=None):
+        self.name, self.kind, self.x, self.y, self.yaw, self.size = name, kind, x, y, yaw, size
+        self.link_z = link_z
+
+    def distance(self, px, py):
+        """Signed planar distance from points to the footprint (arrays)."""
+        dx, dy = px - self.x, py - self.y
+        if self.kind == "cylinder":
+            return np.hypot(dx, dy) - self.size[0]
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        qx, qy = np.abs(lx) - self.size[0] / 2, np.abs(ly) - self.size[1] / 2
+        outside = np.hypot(np.maximum(qx, 0), np.maximum(qy, 0))
+        return np.where(outside > 0, outside, np.maximum(qx, qy))
+
+    def radius(self):
+        if self.kind == "cylinder":
+            return self.size[0]
+        return 0.5 * math.hypot(self.size[0], self.size[1])
+
+    def sdf(self):
+        h = self.size[2] if self.kind == "box" else self.size[1]
+        if self.kind == "box":
+            geom = "<box><size>%.3f %.3f %.3f</size></box>" % tuple(self.size)
+        else:
+            geom = "<cylinder><radius>%.3f</radius><length>%.3f</length></cylinder>" % tuple(self.size)
+        # Model pose on the ground, link lifted by half its height: the loader must compose both, as Gazebo does.
+        return f"""    <model name="{self.name}">
+      <static>true</static>
+      <pose>{self.x:.3f} {self.y:.3f} 0 0 0 {self.yaw:.4f}</pose>
+      <link name="link">
+        <pose>0 0 {h / 2:.3f} 0 0 0</pose>
+        <collision name="collision"><geometry>{geom}</geometry></collision>
+        <visual name="visual"><geometry>{geom}</geometry></visual>
+      </link>
+    </model>
+"""
+
+
+def walls():
+    L = 2 * HALF + WALL_T
+    o = HALF + WALL_T / 2
+    return [Shape("wall_north", "box", 0, o, 0, (L, WALL_T, WALL_H)),
+            Shape("wall_south", "box", 0, -o, 0, (L, WALL_T, WALL_H)),
+            Shape("wall_east", "box", o, 0, math.pi / 2, (L, WALL_T, WALL_H)),
+            Shape("wall_west", "box", -o, 0, math.pi / 2, (L, WALL_T, WALL_H))]
+
+
+def wall(name, x0, y0, x1, y1, h=WALL_H):
+    length = math.hypot(x1 - x0, y1 - y0)
+    return Shape(name, "box", (x0 + x1) / 2, (y0 + y1) / 2, math.atan2(y1 - y0, x1 - x0), (length, WALL_T, h))
+
+
+def clearance(shapes, x, y):
+    return min(float(s.distance(np.array(x), np.array(y))) for s in shapes)
+
+
+def scatter(rng, shapes, count, prefix, region, gap, size_range=(0.4, 1.0), cylinders=0.4):
+    """Adds `count` boxes and cylinders at least `gap` apart (footprint to footprint)."""
+    added, tries = 0, 0
+    while added < count and tries < 20000:
+        tries += 1
+        x, y = rng.uniform(region[0], region[2]), rng.uniform(region[1], region[3])
+        if rng.random() < cylinders:
+            r = rng.uniform(size_range[0], size_range[1]) / 2
+            s = Shape(f"{prefix}_{added}", "cylinder", x, y, 0.0, (r, rng.uniform(0.5, 1.2)))
+        else:
+            s = Shape(f"{prefix}_{added}", "box", x, y, rng.uniform(-math.pi, math.pi),
+                      (rng.uniform(*size_range), rng.uniform(*size_range), rng.uniform(0.5, 1.2)))
+        if clearance(shapes, x, y) - s.radius() < gap:
+            continue
+        shapes.append(s)
+        added += 1
+    return shapes
+
+
+def free_raster(shapes, inflate):
+    n = int(round(2 * HALF / RES))
+    c = -HALF + RES * (np.arange(n) + 0.5)
+    X, Y = np.meshgrid(c, c, indexing="xy")
+    d = np.full(X.shape, np.inf)
+    for s in shapes:
+        d = np.minimum(d, s.distance(X, Y))
+    return d >= inflate
+
+
+def cell(x, y):
+    return int((y + HALF) / RES), int((x + HALF) / RES)
+
+
+def reachable(free, a, b):
+    start, goal = cell(*a), cell(*b)
+    if not free[start] or not free[goal]:
+        return False
+    seen = np.zeros_like(free)
+    seen[start] = True
+    q = deque([start])
+    while q:
+        r, c = q.popleft()
+        if (r, c) == goal:
+            return True
+        for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            nr, nc = r + dr, c + dc
+            if 0 <= nr < free.shape[0] and 0 <= nc < free.shape[1] and free[nr, nc] and not seen[nr, nc]:
+                seen[nr, nc] = True
+                q.append((nr, nc))
+    return False
+
+
+def episodes(rng, shapes, count=64, min_dist=6.0):
+    free = free_raster(shapes, ROBOT_RADIUS)
+    out = []
+    while len(out) < count:
+        sx, sy = rng.uniform(-9.3, 9.3), rng.uniform(-9.3, 9.3)
+        gx, gy = rng.uniform(-9.3, 9.3), rng.uniform(-9.3, 9.3)
+        if math.hypot(gx - sx, gy - sy) < min_dist:
+            continue
+        if clearance(shapes, sx, sy) < EPISODE_CLEARANCE or clearance(shapes, gx, gy) < EPISODE_CLEARANCE:
+            continue
+        if not reachable(free, (sx, sy), (gx, gy)):
+            continue
+        out.append(((sx, sy, rng.uniform(-math.pi, math.pi)), (gx, gy)))
+    return out
+
+
+def write_world(path, name, shapes, comment, plugin=""):
+    with open(path, "w") as f:
+        f.write(f"""<?xml version="1.0"?>
+<!-- {comment}
+     Generated by tools/make_worlds.py; Gazebo loads it as it is. -->
+<sdf version="1.6">
+  <world name="{name}">
+    <include><uri>model://ground_plane</uri></include>
+    <include><uri>model://sun</uri></include>
+{plugin}""")
+        for s in shapes:
+            f.write(s.sdf())
+        f.write("  </world>\n</sdf>\n")
+
+
+def write_episodes(path, eps, comment):
+    with open(path, "w") as f:
+        f.write(f"# {comment}\n# start: [x, y, yaw] (m, m, rad); goal: [x, y] (m). Generated by tools/make_worlds.py.\n")
+        for (sx, sy, syaw), (gx, gy) in eps:
+            f.write(f"- {{start: [{sx:.3f}, {sy:.3f}, {syaw:.4f}], goal: [{gx:.3f}, {gy:.3f}]}}\n")
+
+
+def main(out_dir):
+    os.makedirs(out_dir, exist_ok=True)
+
+    # sparse: a handful of isolated obstacles.
+    rng = random.Random(11)
+    sparse = scatter(rng, walls(), 8, "obstacle", (-8, -8, 8, 8), gap=2.5, size_range=(0.6, 1.4))
+    write_world(os.path.join(out_dir, "sparse.sdf"), "sparse", sparse,
+                "Unseen sparse evaluation world (thesis §4.2): 20 x 20 m, walled, 8 isolated obstacles.")
+    write_episodes(os.path.join(out_dir, "sparse.episodes.yaml"), episodes(random.Random(21), sparse),
+                   "The 64 fixed evaluation episodes of sparse.sdf, all reachable.")
+
+    # cluttered: a partition with 1 m doors, a dead-end pocket, and many obstacles 1 m apart.
+    cl = walls()
+    cl += [wall("partition_a", -10, 2.5, -5.5, 2.5), wall("partition_b", -4.5, 2.5, 3.5, 2.5),
+           wall("partition_c", 4.5, 2.5, 10, 2.5)]
+    # Dead end: a U open to the south, 2 m wide and 3 m deep.
+    cl += [wall("dead_end_west", 3.0, -7.5, 3.0, -4.5), wall("dead_end_east", 5.0, -7.5, 5.0, -4.5),
+           wall("dead_end_back", 2.9, -4.5, 5.1, -4.5)]
+    # A narrow slot between two long blocks.
+    cl += [Shape("slot_west", "box", -6.0, -3.0, 0.0, (3.0, 0.6, 0.8)),
+           Shape("slot_east", "box", -2.1, -3.0, 0.0, (3.0, 0.6, 0.8))]
+    rng = random.Random(12)
+    cl = scatter(rng, cl, 30, "clutter", (-9, -9, 9, 9), gap=1.0, size_range=(0.4, 0.9))
+    write_world(os.path.join(out_dir, "cluttered.sdf"), "cluttered", cl,
+                "Unseen cluttered evaluation world (thesis §4.3): 20 x 20 m, walled, a partition with 1 m doors,\n"
+                "     a 0.9 m slot, a dead-end pocket and 30 obstacles 1 m apart.")
+    write_episodes(os.path.join(out_dir, "cluttered.episodes.yaml"), episodes(random.Random(22), cl),
+                   "The 64 fixed evaluation episodes of cluttered.sdf, all reachable.")
+
+    # train: a few fixed structures; boxes named random_box_* are re-placed on every reset.
+    tr = walls()
+    tr += [wall("block_a", -6, 4, -2, 4), wall("block_b", 2, -4, 6, -4), wall("block_c", 4, 2, 4, 6),
+           wall("block_d", -4, -6, -4, -2)]
+    rng = random.Random(13)
+    boxes = scatter(rng, list(tr), 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.5, 1.0), cylinders=0.0)
+    plugin = """    <!-- drl_nav re-places the random_box_* models on every reset; Gazebo ignores this plugin. -->
+    <plugin name="drl_nav_randomizer" filename="drl_nav_randomizer">
+      <model_prefix>random_box</model_prefix>
+      <region>-9.2 -9.2 9.2 9.2</region>
+      <clearance>0.6</clearance>
+    </plugin>
+"""
+    write_world(os.path.join(out_dir, "train.sdf"), "train", boxes,
+                "Training world (thesis Fig. 4.1a): 20 x 20 m, walled, four fixed walls and 12 boxes\n"
+                "     that the simulator re-places at random on every reset.", plugin)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "worlds"))
