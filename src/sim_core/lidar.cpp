@@ -14,38 +14,74 @@ double LidarConfig::sampleAzimuth(int sample) const {
   return -0.5 * horizontal_fov + horizontal_fov * sample / (samples - 1);
 }
 
-void RayCaster::prepare(const Vec3& origin, double max_range) {
-  candidates_.clear();
-  for (const auto& ob : obstacles_)
-    if ((ob.pose.p - origin).norm() - ob.boundingRadius() <= max_range) candidates_.push_back(&ob);
+std::vector<Vec3> RayCaster::ringDirections(double elevation, double az_min, double az_step, int count) {
+  std::vector<Vec3> dirs;
+  const double ce = std::cos(elevation), se = std::sin(elevation);
+  for (int i = 0; i < count; ++i) {
+    const double az = az_min + az_step * i;
+    dirs.emplace_back(ce * std::cos(az), ce * std::sin(az), se);
+  }
+  return dirs;
 }
 
-double RayCaster::cast(const Vec3& o, const Vec3& d, double max_range) const {
-  double best = max_range;
-  bool hit = false;
-  if (d.z < -1e-12) {
-    const double t = -o.z / d.z;
-    if (t >= 0 && t < best) best = t, hit = true;
+void RayCaster::castRing(const Transform& T, double elevation, double az_min, double az_step,
+                         const std::vector<Vec3>& dirs, double max_range, std::vector<double>& out) const {
+  const int count = static_cast<int>(dirs.size());
+  out.assign(count, kNoHit);
+  // Ground plane.
+  for (int i = 0; i < count; ++i) {
+    const Vec3 d = T.R * dirs[i];
+    if (d.z < -1e-12) {
+      const double t = -T.p.z / d.z;
+      if (t >= 0 && t <= max_range) out[i] = t;
+    }
   }
-  for (const Obstacle* ob : candidates_) {
-    // Bounding-sphere rejection first: most obstacles are far off the ray.
-    const Vec3 oc = ob->pose.p - o;
-    const double along = oc.dot(d);
-    const double r = ob->boundingRadius();
-    if (along + r < 0 || along - r > best) continue;
-    if (oc.dot(oc) - along * along > r * r) continue;
-    const double t = ob->intersect(o, d);
-    if (t < best) best = t, hit = true;
+  const Rot3 Rt = T.R.transposed();
+  for (const Obstacle& ob : obstacles_) {
+    const double radius = ob.boundingRadius();
+    const Vec3 c = Rt * (ob.pose.p - T.p);  // centre in the sensor frame
+    const double dist = c.norm();
+    if (dist - radius > max_range) continue;
+    const double dxy = std::hypot(c.x, c.y);
+    // Elevation cut: the ring's cone must pass through the bounding sphere.
+    if (dist > radius) {
+      const double half_el = std::asin(radius / dist);
+      if (std::abs(elevation - std::atan2(c.z, dxy)) > half_el) continue;
+    }
+    // Local frame of the obstacle: origin and a rotation from sensor directions.
+    const Rot3 obRt = ob.pose.R.transposed();
+    const Vec3 o_local = obRt * (T.p - ob.pose.p);
+    const Rot3 M = obRt * T.R;
+    const Vec3 half = ob.size * 0.5;
+    auto hitRange = [&](int lo, int hi) {
+      lo = std::max(lo, 0);
+      hi = std::min(hi, count - 1);
+      for (int i = lo; i <= hi; ++i) {
+        const Vec3 d = M * dirs[i];
+        const double t = ob.type == ShapeType::Box ? intersectBoxLocal(half, o_local, d)
+                                                   : intersectCylinderLocal(ob.size.x, half.z, o_local, d);
+        if (t < out[i] && t <= max_range) out[i] = t;
+      }
+    };
+    if (dxy <= radius) {
+      hitRange(0, count - 1);
+      continue;
+    }
+    const double half_az = std::asin(radius / dxy), az = std::atan2(c.y, c.x);
+    for (double shift : {-2 * M_PI, 0.0, 2 * M_PI}) {
+      const double a = az - half_az + shift - az_min, b = az + half_az + shift - az_min;
+      if (b < 0 || a > az_step * (count - 1)) continue;
+      hitRange(static_cast<int>(std::ceil(a / az_step)), static_cast<int>(std::floor(b / az_step)));
+    }
   }
-  return hit ? best : kNoHit;
 }
 
 Lidar::Lidar(const LidarConfig& config, const std::vector<Obstacle>& obstacles)
     : config_(config), caster_(obstacles) {
-  for (int s = 0; s < config_.samples; ++s) {
-    cos_az_.push_back(std::cos(config_.sampleAzimuth(s)));
-    sin_az_.push_back(std::sin(config_.sampleAzimuth(s)));
-  }
+  const double step = config_.horizontal_fov / (config_.samples - 1), az_min = -0.5 * config_.horizontal_fov;
+  planar_dirs_ = RayCaster::ringDirections(0.0, az_min, step, config_.samples);
+  for (int ring = 0; ring < config_.rings; ++ring)
+    ring_dirs_.push_back(RayCaster::ringDirections(config_.ringElevation(ring), az_min, step, config_.samples));
 }
 
 float Lidar::noisy(double range, NoiseStream& noise) const {
@@ -57,28 +93,24 @@ float Lidar::noisy(double range, NoiseStream& noise) const {
 }
 
 void Lidar::planarScan(const Transform& T, NoiseStream& noise, std::vector<float>& ranges) {
+  const double step = config_.horizontal_fov / (config_.samples - 1);
+  caster_.castRing(T, 0.0, -0.5 * config_.horizontal_fov, step, planar_dirs_, config_.max_range, ring_);
   ranges.resize(config_.samples);
-  caster_.prepare(T.p, config_.max_range);
-  for (int s = 0; s < config_.samples; ++s) {
-    const Vec3 dir = T.R * Vec3(cos_az_[s], sin_az_[s], 0.0);
-    ranges[s] = noisy(caster_.cast(T.p, dir, config_.max_range), noise);
-  }
+  for (int s = 0; s < config_.samples; ++s) ranges[s] = noisy(ring_[s], noise);
 }
 
 void Lidar::cloud(const Transform& T, NoiseStream& noise, std::vector<CloudPoint>& points) {
   points.clear();
-  caster_.prepare(T.p, config_.max_range);
+  const double step = config_.horizontal_fov / (config_.samples - 1);
   for (int ring = 0; ring < config_.rings; ++ring) {
     const double el = config_.ringElevation(ring);
-    const double ce = std::cos(el), se = std::sin(el);
+    caster_.castRing(T, el, -0.5 * config_.horizontal_fov, step, ring_dirs_[ring], config_.max_range, ring_);
     for (int s = 0; s < config_.samples; ++s) {
-      const Vec3 local(ce * cos_az_[s], ce * sin_az_[s], se);
-      const float r = noisy(caster_.cast(T.p, T.R * local, config_.max_range), noise);
+      const float r = noisy(ring_[s], noise);
       if (!std::isfinite(r)) continue;
-      const Vec3 p = local * r;
+      const Vec3 p = ring_dirs_[ring][s] * r;
       // Ground returns are dimmer than obstacle returns, as on a real Velodyne.
-      const Vec3 world = T.apply(p);
-      const float intensity = world.z < 0.01 ? 10.0f : 100.0f;
+      const float intensity = T.apply(p).z < 0.01 ? 10.0f : 100.0f;
       points.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), intensity,
                         static_cast<std::uint16_t>(ring)});
     }

@@ -272,11 +272,16 @@ void Simulator::checkFree(const char* what, double x, double y) const {
   }
 }
 
+std::array<double, 4> Simulator::drawRegion() const {
+  if (world_.randomizer.enabled)
+    return {world_.randomizer.xmin, world_.randomizer.ymin, world_.randomizer.xmax, world_.randomizer.ymax};
+  const auto b = world_.bounds();
+  if (!std::isfinite(b[0])) throw SimError(world_.file + " has no obstacles that bound a random draw: give a start and a goal");
+  return b;
+}
+
 Pose2D Simulator::drawStart() {
-  const auto b = world_.randomizer.enabled
-                     ? std::array<double, 4>{world_.randomizer.xmin, world_.randomizer.ymin, world_.randomizer.xmax,
-                                             world_.randomizer.ymax}
-                     : world_.bounds();
+  const auto b = drawRegion();
   std::uniform_real_distribution<double> ux(b[0], b[2]), uy(b[1], b[3]), uyaw(-M_PI, M_PI);
   for (int i = 0; i < config_.reset.max_tries; ++i) {
     Pose2D p{ux(placement_rng_), uy(placement_rng_), uyaw(placement_rng_)};
@@ -286,10 +291,7 @@ Pose2D Simulator::drawStart() {
 }
 
 std::array<double, 2> Simulator::drawGoal(const Pose2D& start) {
-  const auto b = world_.randomizer.enabled
-                     ? std::array<double, 4>{world_.randomizer.xmin, world_.randomizer.ymin, world_.randomizer.xmax,
-                                             world_.randomizer.ymax}
-                     : world_.bounds();
+  const auto b = drawRegion();
   std::uniform_real_distribution<double> ux(b[0], b[2]), uy(b[1], b[3]);
   const double lo = config_.reset.min_goal_distance;
   const double hi = config_.reset.max_goal_distance > 0 ? config_.reset.max_goal_distance : kNoHit;

@@ -42,19 +42,22 @@ struct CloudPoint {
   std::uint16_t ring;
 };
 
+// Exact casting of a fan of rays that share one origin, as a LiDAR ring does.
+// Obstacle-major: each obstacle is tested only against the rays whose azimuth
+// falls inside the angle its bounding sphere subtends, which keeps a 360-ray
+// scan among dozens of obstacles in the tens of microseconds.
 class RayCaster {
  public:
   explicit RayCaster(const std::vector<Obstacle>& obstacles) : obstacles_(obstacles) {}
-  // Restricts the following casts to obstacles that can be hit within
-  // `max_range` of `origin`; call once per scan.
-  void prepare(const Vec3& origin, double max_range);
-  // Distance to the first hit of the unit ray, ground plane z = 0 included,
-  // or kNoHit beyond max_range.
-  double cast(const Vec3& origin, const Vec3& dir, double max_range) const;
+  // Distances along the unit sensor-frame rays dirs[i] = (cos(el)cos(az), cos(el)sin(az), sin(el)),
+  // az = az_min + i * az_step, from the sensor pose T; ground plane z = 0 included;
+  // kNoHit past max_range.
+  void castRing(const Transform& T, double elevation, double az_min, double az_step, const std::vector<Vec3>& dirs,
+                double max_range, std::vector<double>& out) const;
+  static std::vector<Vec3> ringDirections(double elevation, double az_min, double az_step, int count);
 
  private:
   const std::vector<Obstacle>& obstacles_;
-  std::vector<const Obstacle*> candidates_;
 };
 
 class Lidar {
@@ -76,7 +79,9 @@ class Lidar {
 
   LidarConfig config_;
   RayCaster caster_;
-  std::vector<double> cos_az_, sin_az_;
+  std::vector<Vec3> planar_dirs_;
+  std::vector<std::vector<Vec3>> ring_dirs_;
+  std::vector<double> ring_;  // scratch: one ring's exact ranges
 };
 
 }  // namespace drl_nav

@@ -49,7 +49,7 @@ struct ResetConfig {
 
 struct SimConfig {
   double control_period = 0.1;  // s, one action per period (thesis)
-  double physics_step = 0.005;  // s, ODE integration step
+  double physics_step = 0.01;   // s, ODE integration step (100 Hz; 200 Hz moves the robot by < 1 cm per minute differently)
   std::uint64_t seed = 0;
   RobotConfig robot;
   OdomConfig odom;
@@ -114,6 +114,7 @@ class Simulator {
   void buildRobot(const Pose2D& start);
   void destroyRobot();
   void reseed(std::uint64_t seed);
+  std::array<double, 4> drawRegion() const;
   Pose2D drawStart();
   std::array<double, 2> drawGoal(const Pose2D& start);
   void placeMovables(const Pose2D& start, const std::array<double, 2>& goal);
