@@ -37,7 +37,7 @@ struct RobotConfig {
 
 struct OdomConfig {
   double wheel_noise = 0.02;      // stddev of each wheel's travel per control step, relative
-  double wheel_radius_bias = 0.0; // left/right radius mismatch, relative: systematic heading drift
+  double wheel_radius_bias = 0.002;  // left/right radius mismatch, relative: systematic heading drift
 };
 
 struct ResetConfig {

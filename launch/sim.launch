@@ -1,0 +1,27 @@
+<!-- The simulator alone, free-running, for rostopic, rosbag, rviz and teleop:
+       roslaunch drl_nav sim.launch world:=cluttered
+     Parameters: config/sim.yaml; any of them can be overridden with the args below. -->
+<launch>
+  <arg name="world" default="cluttered"/>            <!-- name in worlds/ or path to an SDF file -->
+  <arg name="real_time_factor" default="1.0"/>       <!-- 0: as fast as possible -->
+  <arg name="lockstep" default="false"/>
+  <arg name="seed" default="0"/>
+  <arg name="publish_cloud" default="true"/>
+  <arg name="rviz" default="false"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <param name="robot_description" textfile="$(find drl_nav)/urdf/p3dx.urdf"/>
+
+  <node pkg="drl_nav" type="sim_node" name="sim" output="screen" required="true">
+    <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="lidar/publish_cloud" value="$(arg publish_cloud)"/>
+  </node>
+
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find drl_nav)/rviz/sim.rviz"/>
+</launch>
