@@ -194,10 +194,10 @@ def main(out_dir):
     cl += [Shape("slot_west", "box", -6.0, -3.0, 0.0, (3.0, 0.6, 0.8)),
            Shape("slot_east", "box", -2.1, -3.0, 0.0, (3.0, 0.6, 0.8))]
     rng = random.Random(12)
-    cl = scatter(rng, cl, 30, "clutter", (-9, -9, 9, 9), gap=1.0, size_range=(0.4, 0.9))
+    cl = scatter(rng, cl, 40, "clutter", (-9, -9, 9, 9), gap=1.0, size_range=(0.4, 0.9))
     write_world(os.path.join(out_dir, "cluttered.sdf"), "cluttered", cl,
                 "Unseen cluttered evaluation world (thesis §4.3): 20 x 20 m, walled, a partition with 1 m doors,\n"
-                "     a 0.9 m slot, a dead-end pocket and 30 obstacles 1 m apart.")
+                "     a 0.9 m slot, a dead-end pocket and 40 obstacles 1 m apart.")
     write_episodes(os.path.join(out_dir, "cluttered.episodes.yaml"), episodes(random.Random(22), cl),
                    "The 64 fixed evaluation episodes of cluttered.sdf, all reachable.")
 

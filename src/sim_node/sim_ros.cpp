@@ -193,6 +193,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
   truth_pub_ = nh_.advertise<nav_msgs::Odometry>("ground_truth/odom", 10);
   joints_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  observation_pub_ = pnh_.advertise<StepObservation>("observation", 10);
   cmd_sub_ = nh_.subscribe("cmd_vel", 10, &SimNode::onCmdVel, this);
   step_srv_ = pnh_.advertiseService("step", &SimNode::onStep, this);
   reset_srv_ = pnh_.advertiseService("reset", &SimNode::onReset, this);
@@ -373,6 +374,11 @@ void SimNode::publish(const Observation& obs) {
     js.name = {"left_wheel_joint", "right_wheel_joint"};
     js.position = {obs.wheel_angle_left, obs.wheel_angle_right};
     joints_pub_.publish(js);
+  }
+  if (observation_pub_.getNumSubscribers() > 0) {
+    StepObservation msg;
+    fill(obs, msg);
+    observation_pub_.publish(msg);
   }
   const LidarConfig& lc = sim_->config().lidar;
   if (scan_pub_.getNumSubscribers() > 0) {

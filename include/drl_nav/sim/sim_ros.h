@@ -48,7 +48,7 @@ class SimNode {
   ros::NodeHandle nh_, pnh_;
   SimNodeOptions options_;
   std::unique_ptr<Simulator> sim_;
-  ros::Publisher clock_pub_, scan_pub_, cloud_pub_, odom_pub_, truth_pub_, joints_pub_;
+  ros::Publisher clock_pub_, scan_pub_, cloud_pub_, odom_pub_, truth_pub_, joints_pub_, observation_pub_;
   ros::Subscriber cmd_sub_;
   ros::ServiceServer step_srv_, reset_srv_;
   tf2_ros::TransformBroadcaster tf_;

@@ -1,0 +1,55 @@
+# drl_nav: `make demo` and `make test` work on a fresh Debian 12 machine:
+# each installs what is missing (apt), builds the catkin workspace, and runs.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+# The pyenv python3 on PATH cannot see ROS; Debian's can.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+export ROS_HOSTNAME := 127.0.0.1
+export OPENBLAS_NUM_THREADS := 1
+export PYTHONDONTWRITEBYTECODE := 1
+
+WS := catkin_ws
+SETUP := source $(WS)/devel/setup.bash
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+JOBS ?= 2
+
+APT_PACKAGES := \
+  cmake g++ make catkin python3-catkin-pkg ros-core-dev rosbash \
+  libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev liburdf-dev ros-robot-state-publisher \
+  python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-srvs \
+  python3-rospy python3-rostest python3-rosbag python3-roslaunch python3-rostopic python3-rosservice \
+  libode-dev libsdformat-dev libyaml-cpp-dev libgtest-dev \
+  python3-numpy python3-yaml python3-pytest python3-matplotlib
+
+.PHONY: all deps build test demo bench clean
+
+all: build
+
+deps:
+	@missing=$$(for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "make: installing from Debian:" $$missing; \
+	  $(SUDO) apt-get update -qq; \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+build: deps
+	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release -j$(JOBS)
+
+# gtest (core), rostest (wiring), pytest (tools). catkin_make run_tests exits 0
+# even when a test fails: catkin_test_results gives the verdict.
+test: build
+	rm -rf $(WS)/build/test_results
+	cd $(WS) && catkin_make run_tests -j$(JOBS)
+	cd $(WS) && catkin_test_results build/test_results
+	$(SETUP) && /usr/bin/python3 -m pytest -q tests/python
+
+demo: build
+	$(SETUP) && rosrun drl_nav demo_drive
+
+bench: build
+	$(SETUP) && rosrun drl_nav bench
+
+clean:
+	rm -rf $(WS)/build $(WS)/devel $(WS)/install

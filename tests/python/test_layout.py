@@ -1,0 +1,22 @@
+"""The catkin view of the package (catkin_ws/src/drl_nav) links every
+top-level entry that belongs to the package, and nothing else."""
+import os
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+PACKAGE_VIEW = os.path.join(ROOT, "catkin_ws", "src", "drl_nav")
+# Repository entries that are not part of the catkin package.
+NOT_PACKAGE = {".git", ".ci", ".gitignore", "catkin_ws", "Makefile", "README.md", "docs", ".pytest_cache"}
+
+
+def test_every_package_entry_is_linked():
+    top = {e for e in os.listdir(ROOT) if e not in NOT_PACKAGE}
+    linked = {e for e in os.listdir(PACKAGE_VIEW) if os.path.islink(os.path.join(PACKAGE_VIEW, e))}
+    assert top == linked, "link these into catkin_ws/src/drl_nav: %s; stale links: %s" % (
+        sorted(top - linked), sorted(linked - top))
+
+
+def test_links_resolve_to_the_top_level():
+    for e in os.listdir(PACKAGE_VIEW):
+        path = os.path.join(PACKAGE_VIEW, e)
+        if os.path.islink(path):
+            assert os.path.realpath(path) == os.path.join(os.path.realpath(ROOT), e)
