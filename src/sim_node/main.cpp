@@ -4,8 +4,10 @@
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "sim");
+  // Outlive the node: the last NodeHandle to go shuts ROS down, and with it the log.
+  ros::NodeHandle nh, pnh("~");
   try {
-    drl_nav::SimNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    drl_nav::SimNode node(nh, pnh);
     node.run();
   } catch (const std::exception& e) {
     ROS_FATAL("%s", e.what());

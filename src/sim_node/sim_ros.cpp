@@ -48,6 +48,21 @@ const char* typeName(int) { return "integer"; }
 const char* typeName(bool) { return "boolean"; }
 const char* typeName(const std::string&) { return "string"; }
 const char* typeName(const std::vector<double>&) { return "list of numbers"; }
+std::string describe(XmlRpc::XmlRpcValue& v) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeString: return "the string '" + static_cast<std::string>(v) + "'";
+    case XmlRpc::XmlRpcValue::TypeBoolean: return static_cast<bool>(v) ? "true" : "false";
+    case XmlRpc::XmlRpcValue::TypeInt: return "the integer " + std::to_string(static_cast<int>(v));
+    case XmlRpc::XmlRpcValue::TypeDouble: return "the number " + std::to_string(static_cast<double>(v));
+    case XmlRpc::XmlRpcValue::TypeArray: return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct: return "a dictionary";
+    default: return "a value of another type";
+  }
+}
+template <typename T>
+const char* article(const T& v) {
+  return typeName(v)[0] == 'i' ? "an" : "a";
+}
 
 class ParamReader {
  public:
@@ -59,7 +74,7 @@ class ParamReader {
     XmlRpc::XmlRpcValue v;
     if (!nh_.getParam(name, v)) return;
     if (!convert(v, value))
-      throw std::invalid_argument(nh_.resolveName(name) + ": expected a " + typeName(value) + ", got " + v.toXml());
+      throw std::invalid_argument(nh_.resolveName(name) + ": expected " + std::string(article(value)) + " " + typeName(value) + ", got " + describe(v));
   }
 
   void getDegrees(const std::string& name, double& radians) {

@@ -1,0 +1,37 @@
+"""The simulator node refuses bad parameters and worlds at start-up with a
+message naming the parameter or the file, and exits non-zero."""
+import os
+import subprocess
+
+import pytest
+
+from drl_nav import rosenv
+
+
+@pytest.fixture(scope="module")
+def master():
+    with rosenv.ros_master() as port:
+        yield port
+
+
+def run_sim(name, *args):
+    # `_param:=value` stays on the parameter server: a fresh node name per case keeps cases apart.
+    proc = subprocess.run(["rosrun", "drl_nav", "sim_node", "__name:=" + name] + list(args),
+                          env=rosenv.loopback_env(int(os.environ["ROS_MASTER_URI"].rsplit(":", 1)[1])),
+                          capture_output=True, text=True, timeout=60)
+    return proc.returncode, proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("args, fragments", [
+    (["_lidar/max_range:=-1"], ["lidar/max_range", "> 0"]),
+    (["_physics/step_size:=0.03"], ["physics/step_size", "whole number"]),
+    (["_lidar/rings:=oops"], ["lidar/rings", "expected an integer, got the string 'oops'"]),
+    (["_real_time_factor:=-2"], ["real_time_factor"]),
+    (["_world:=atlantis"], ["unknown world 'atlantis'", "cluttered", "sparse", "train"]),
+    (["_world:=/nonexistent/x.sdf"], ["/nonexistent/x.sdf", "does not exist"]),
+])
+def test_refused_at_start(master, args, fragments):
+    code, out = run_sim("sim_refusal_%d" % abs(hash(tuple(args))), *args)
+    assert code == 2, out
+    for f in fragments:
+        assert f in out, out
