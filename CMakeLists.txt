@@ -11,6 +11,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 find_package(catkin REQUIRED COMPONENTS
   roscpp roslib std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs message_generation)
 find_package(sdformat12 REQUIRED)
+find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED ode)
 pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
@@ -36,6 +37,22 @@ add_library(drl_nav_sim_core
   src/sim_core/simulator.cpp)
 target_link_libraries(drl_nav_sim_core sdformat12::sdformat12 ${ODE_LIBRARIES} ${YAMLCPP_LIBRARIES})
 target_compile_definitions(drl_nav_sim_core PRIVATE DRL_NAV_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# ROS-free mapper core: log-odds grid, scan matcher, gain counting, OctoMap, map files.
+add_library(drl_nav_mapper_core
+  src/mapper_core/grid.cpp
+  src/mapper_core/mapper.cpp
+  src/mapper_core/ndt.cpp
+  src/mapper_core/octo.cpp
+  src/mapper_core/map_io.cpp)
+target_include_directories(drl_nav_mapper_core PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(drl_nav_mapper_core ${OCTOMAP_LIBRARIES})
+
+# The mapper scored against the simulator's ground truth, without ROS.
+add_library(drl_nav_mapper_eval src/mapper_core/evaluation.cpp)
+target_link_libraries(drl_nav_mapper_eval drl_nav_mapper_core drl_nav_sim_core)
+add_executable(mapper_eval src/mapper_core/mapper_eval_main.cpp)
+target_link_libraries(mapper_eval drl_nav_mapper_eval)
 
 # ROS wrapper and its main.
 add_library(drl_nav_sim_ros src/sim_node/sim_ros.cpp)

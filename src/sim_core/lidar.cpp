@@ -25,11 +25,11 @@ std::vector<Vec3> RayCaster::ringDirections(double elevation, double az_min, dou
 }
 
 void RayCaster::castRing(const Transform& T, double elevation, double az_min, double az_step,
-                         const std::vector<Vec3>& dirs, double max_range, std::vector<double>& out) const {
+                         const std::vector<Vec3>& dirs, double max_range, bool ground,
+                         std::vector<double>& out) const {
   const int count = static_cast<int>(dirs.size());
   out.assign(count, kNoHit);
-  // Ground plane.
-  for (int i = 0; i < count; ++i) {
+  for (int i = 0; ground && i < count; ++i) {
     const Vec3 d = T.R * dirs[i];
     if (d.z < -1e-12) {
       const double t = -T.p.z / d.z;
@@ -94,7 +94,7 @@ float Lidar::noisy(double range, NoiseStream& noise) const {
 
 void Lidar::planarScan(const Transform& T, NoiseStream& noise, std::vector<float>& ranges) {
   const double step = config_.horizontal_fov / (config_.samples - 1);
-  caster_.castRing(T, 0.0, -0.5 * config_.horizontal_fov, step, planar_dirs_, config_.max_range, ring_);
+  caster_.castRing(T, 0.0, -0.5 * config_.horizontal_fov, step, planar_dirs_, config_.max_range, false, ring_);
   ranges.resize(config_.samples);
   for (int s = 0; s < config_.samples; ++s) ranges[s] = noisy(ring_[s], noise);
 }
@@ -104,7 +104,7 @@ void Lidar::cloud(const Transform& T, NoiseStream& noise, std::vector<CloudPoint
   const double step = config_.horizontal_fov / (config_.samples - 1);
   for (int ring = 0; ring < config_.rings; ++ring) {
     const double el = config_.ringElevation(ring);
-    caster_.castRing(T, el, -0.5 * config_.horizontal_fov, step, ring_dirs_[ring], config_.max_range, ring_);
+    caster_.castRing(T, el, -0.5 * config_.horizontal_fov, step, ring_dirs_[ring], config_.max_range, true, ring_);
     for (int s = 0; s < config_.samples; ++s) {
       const float r = noisy(ring_[s], noise);
       if (!std::isfinite(r)) continue;

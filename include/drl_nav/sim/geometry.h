@@ -48,6 +48,21 @@ struct Transform {
   static Transform planar(double x, double y, double yaw, double z = 0.0);
 };
 
+double wrapAngle(double a);
+
+// A planar pose, composed as SE(2).
+struct Pose2D {
+  double x = 0, y = 0, yaw = 0;
+  Pose2D operator*(const Pose2D& o) const {
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    return {x + c * o.x - s * o.y, y + s * o.x + c * o.y, wrapAngle(yaw + o.yaw)};
+  }
+  Pose2D inverse() const {
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    return {-c * x - s * y, s * x - c * y, wrapAngle(-yaw)};
+  }
+};
+
 enum class ShapeType { Box, Cylinder };
 
 // A static collision shape placed in the world. `size` is the full box
@@ -78,7 +93,5 @@ constexpr double kNoHit = std::numeric_limits<double>::infinity();
 // Exact ray casts for shapes given in their own frame.
 double intersectBoxLocal(const Vec3& half, const Vec3& o, const Vec3& d);
 double intersectCylinderLocal(double radius, double half_length, const Vec3& o, const Vec3& d);
-
-double wrapAngle(double a);
 
 }  // namespace drl_nav

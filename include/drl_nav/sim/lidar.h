@@ -51,9 +51,9 @@ class RayCaster {
   explicit RayCaster(const std::vector<Obstacle>& obstacles) : obstacles_(obstacles) {}
   // Distances along the unit sensor-frame rays dirs[i] = (cos(el)cos(az), cos(el)sin(az), sin(el)),
   // az = az_min + i * az_step, from the sensor pose T; ground plane z = 0 included;
-  // kNoHit past max_range.
+  // kNoHit past max_range. `ground` false ignores the ground plane.
   void castRing(const Transform& T, double elevation, double az_min, double az_step, const std::vector<Vec3>& dirs,
-                double max_range, std::vector<double>& out) const;
+                double max_range, bool ground, std::vector<double>& out) const;
   static std::vector<Vec3> ringDirections(double elevation, double az_min, double az_step, int count);
 
  private:
@@ -65,7 +65,9 @@ class Lidar {
   Lidar(const LidarConfig& config, const std::vector<Obstacle>& obstacles);
 
   // Horizontal scan in the sensor's plane: `samples` ranges, +inf for no return
-  // (REP 117). Noise is drawn from `noise`.
+  // (REP 117). Noise is drawn from `noise`. Ground returns are dropped, as a
+  // Velodyne-to-scan conversion drops them (the thesis keeps points above -0.2 m):
+  // a robot pitching as it brakes would otherwise see the floor as an obstacle.
   void planarScan(const Transform& world_T_sensor, NoiseStream& noise, std::vector<float>& ranges);
   // Full multi-ring cloud, returns only.
   void cloud(const Transform& world_T_sensor, NoiseStream& noise, std::vector<CloudPoint>& points);

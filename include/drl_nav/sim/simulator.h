@@ -60,10 +60,6 @@ struct SimConfig {
   std::vector<std::string> validate() const;
 };
 
-struct Pose2D {
-  double x = 0, y = 0, yaw = 0;
-};
-
 struct Observation {
   std::uint64_t step = 0;      // control steps since the last reset
   std::int64_t time_ns = 0;    // sim time, monotonic across resets

@@ -1,0 +1,54 @@
+#include "drl_nav/mapper/map_io.h"
+
+#include <cstdio>
+#include <fstream>
+
+namespace drl_nav {
+namespace {
+
+bool writeAtomically(const std::string& path, const std::string& bytes, std::string* error) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out || !out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())) || !out.flush()) {
+      if (error) *error = "cannot write '" + tmp + "'";
+      std::remove(tmp.c_str());
+      return false;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    if (error) *error = "cannot rename '" + tmp + "' to '" + path + "'";
+    std::remove(tmp.c_str());
+    return false;
+  }
+  return true;
+}
+
+std::string baseName(const std::string& p) {
+  const auto slash = p.find_last_of('/');
+  return slash == std::string::npos ? p : p.substr(slash + 1);
+}
+
+}  // namespace
+
+bool saveMapPgm(const Grid& grid, const std::string& prefix, std::string* error) {
+  // map_saver's values: occupied 0, free 254, unknown 205; the first image row is the top (max y).
+  std::string pgm = "P5\n# drl_nav map, " + std::to_string(grid.resolution()) + " m/pix\n" +
+                    std::to_string(grid.width()) + " " + std::to_string(grid.height()) + "\n255\n";
+  const std::size_t header = pgm.size();
+  pgm.resize(header + static_cast<std::size_t>(grid.width()) * grid.height());
+  std::size_t k = header;
+  for (int y = grid.height() - 1; y >= 0; --y)
+    for (int x = 0; x < grid.width(); ++x) {
+      const int v = grid.value(x, y);
+      pgm[k++] = static_cast<char>(v == 100 ? 0 : (v == 0 ? 254 : 205));
+    }
+  char yaml[512];
+  std::snprintf(yaml, sizeof(yaml),
+                "image: %s.pgm\nresolution: %.6f\norigin: [%.6f, %.6f, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
+                "free_thresh: 0.196\n",
+                baseName(prefix).c_str(), grid.resolution(), grid.originX(), grid.originY());
+  return writeAtomically(prefix + ".pgm", pgm, error) && writeAtomically(prefix + ".yaml", yaml, error);
+}
+
+}  // namespace drl_nav
