@@ -115,7 +115,7 @@ DriveReport scriptedDrive(const World& world, const SimConfig& sim_config, const
       continue;
     }
     const double err = wrapAngle(std::atan2(dy, dx) - obs->pose.yaw);
-    const double v = 0.6 * std::pow(std::max(0.0, std::cos(err)), 2);
+    const double v = 0.5 * std::pow(std::max(0.0, std::cos(err)), 2);
     obs = &sim.step(v, std::clamp(2.0 * err, -1.5, 1.5));
     report.collisions += obs->collision;
     report.path_m += std::hypot(obs->pose.x - last.x, obs->pose.y - last.y);
