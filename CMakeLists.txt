@@ -9,7 +9,8 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp roslib std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs message_generation)
+  roscpp roslib std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs message_filters
+  message_generation)
 find_package(sdformat12 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -18,24 +19,26 @@ pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 
 catkin_python_setup()
 
-add_message_files(DIRECTORY msg FILES StepObservation.msg)
-add_service_files(DIRECTORY srv FILES Step.srv Reset.srv)
+add_message_files(DIRECTORY msg FILES StepObservation.msg MapGain.msg)
+add_service_files(DIRECTORY srv FILES Step.srv Reset.srv ResetMapper.srv SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES drl_nav_sim_core
+  LIBRARIES drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs nav_msgs message_runtime)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${YAMLCPP_INCLUDE_DIRS})
 
-# ROS-free core: worlds, physics, ray casting.
+# ROS-free geometry shared by the simulator and the mapper.
+add_library(drl_nav_geometry src/sim_core/geometry.cpp)
+
+# ROS-free simulator core: worlds, physics, ray casting.
 add_library(drl_nav_sim_core
-  src/sim_core/geometry.cpp
   src/sim_core/world.cpp
   src/sim_core/lidar.cpp
   src/sim_core/simulator.cpp)
-target_link_libraries(drl_nav_sim_core sdformat12::sdformat12 ${ODE_LIBRARIES} ${YAMLCPP_LIBRARIES})
+target_link_libraries(drl_nav_sim_core drl_nav_geometry sdformat12::sdformat12 ${ODE_LIBRARIES} ${YAMLCPP_LIBRARIES})
 target_compile_definitions(drl_nav_sim_core PRIVATE DRL_NAV_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # ROS-free mapper core: log-odds grid, scan matcher, gain counting, OctoMap, map files.
@@ -46,7 +49,7 @@ add_library(drl_nav_mapper_core
   src/mapper_core/octo.cpp
   src/mapper_core/map_io.cpp)
 target_include_directories(drl_nav_mapper_core PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(drl_nav_mapper_core ${OCTOMAP_LIBRARIES})
+target_link_libraries(drl_nav_mapper_core drl_nav_geometry ${OCTOMAP_LIBRARIES})
 
 # The mapper scored against the simulator's ground truth, without ROS.
 add_library(drl_nav_mapper_eval src/mapper_core/evaluation.cpp)
@@ -54,12 +57,22 @@ target_link_libraries(drl_nav_mapper_eval drl_nav_mapper_core drl_nav_sim_core)
 add_executable(mapper_eval src/mapper_core/mapper_eval_main.cpp)
 target_link_libraries(mapper_eval drl_nav_mapper_eval)
 
+# Shared by the ROS wrappers: parameter reading with defaults and checks.
+add_library(drl_nav_ros_common src/ros_common/ros_params.cpp)
+target_link_libraries(drl_nav_ros_common ${catkin_LIBRARIES})
+
 # ROS wrapper and its main.
 add_library(drl_nav_sim_ros src/sim_node/sim_ros.cpp)
-target_link_libraries(drl_nav_sim_ros drl_nav_sim_core ${catkin_LIBRARIES})
+target_link_libraries(drl_nav_sim_ros drl_nav_sim_core drl_nav_ros_common ${catkin_LIBRARIES})
 add_dependencies(drl_nav_sim_ros ${PROJECT_NAME}_generate_messages_cpp)
 add_executable(sim_node src/sim_node/main.cpp)
 target_link_libraries(sim_node drl_nav_sim_ros)
+
+add_library(drl_nav_mapper_ros src/mapper_node/mapper_ros.cpp)
+target_link_libraries(drl_nav_mapper_ros drl_nav_mapper_core drl_nav_ros_common ${catkin_LIBRARIES})
+add_dependencies(drl_nav_mapper_ros ${PROJECT_NAME}_generate_messages_cpp)
+add_executable(mapper_node src/mapper_node/main.cpp)
+target_link_libraries(mapper_node drl_nav_mapper_ros)
 
 # Core benchmark, without ROS.
 add_executable(sim_core_bench src/sim_core/bench_main.cpp)
@@ -81,4 +94,5 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_mapper_core PRIVATE DRL_NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_rostest(tests/rostest/sim_lockstep.test)
   add_rostest(tests/rostest/sim_free.test)
+  add_rostest(tests/rostest/mapper_lockstep.test)
 endif()

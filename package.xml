@@ -23,6 +23,8 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>
+  <depend>message_filters</depend>
+  <depend>octomap</depend>
   <depend>libode-dev</depend>
   <depend>sdformat</depend>
   <depend>yaml-cpp</depend>

@@ -4,7 +4,7 @@ import json
 import subprocess
 
 KEYS = ["core_steps_per_s", "lockstep_steps_per_s", "lockstep_cloud_steps_per_s", "step_latency_ms_mean",
-        "step_latency_ms_p99"]
+        "step_latency_ms_p99", "mapper_update_ms", "octomap_insert_ms"]
 
 
 def test_bench_prints_one_json_line_with_the_contract_keys(tmp_path):

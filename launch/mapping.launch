@@ -1,0 +1,12 @@
+<!-- The grid SLAM mapper, beside a running simulator or a played bag:
+       roslaunch drl_nav mapping.launch
+     It subscribes /scan, /velodyne_points and tf odom -> base_link, and
+     publishes /map, /map_metadata, tf map -> odom, ~gain and the OctoMap's
+     projection. Parameters: config/mapper.yaml. -->
+<launch>
+  <arg name="octomap" default="true"/>
+  <node pkg="drl_nav" type="mapper_node" name="mapper" output="screen" required="true">
+    <rosparam command="load" file="$(find drl_nav)/config/mapper.yaml"/>
+    <param name="octomap/enabled" value="$(arg octomap)"/>
+  </node>
+</launch>
