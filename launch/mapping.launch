@@ -5,8 +5,10 @@
      projection. Parameters: config/mapper.yaml. -->
 <launch>
   <arg name="octomap" default="true"/>
+  <arg name="rviz" default="false"/>
   <node pkg="drl_nav" type="mapper_node" name="mapper" output="screen" required="true">
     <rosparam command="load" file="$(find drl_nav)/config/mapper.yaml"/>
     <param name="octomap/enabled" value="$(arg octomap)"/>
   </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz_mapping" args="-d $(find drl_nav)/rviz/mapping.rviz"/>
 </launch>
