@@ -107,6 +107,7 @@ MapperNode::MapperNode(ros::NodeHandle nh, ros::NodeHandle pnh, const MapperSett
   reset_srv_ = pnh_.advertiseService("reset", &MapperNode::onReset, this);
   save_map_srv_ = pnh_.advertiseService("save_map", &MapperNode::onSaveMap, this);
   save_octomap_srv_ = pnh_.advertiseService("save_octomap", &MapperNode::onSaveOctomap, this);
+  dynamic_map_srv_ = nh_.advertiseService("dynamic_map", &MapperNode::onGetMap, this);  // as gmapping offers
 
   // The filters hold each message until its tf is there: in lockstep the scan and the
   // tf of one step travel on different connections and may arrive in either order.
@@ -302,6 +303,12 @@ bool MapperNode::onReset(ResetMapper::Request&, ResetMapper::Response& res) {
   last_map_publish_ = ros::Time();
   res.success = true;
   res.message = "grid, matcher map and OctoMap cleared";
+  return true;
+}
+
+bool MapperNode::onGetMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& res) {
+  publishMap(map_msg_.header.stamp);  // brings map_msg_ up to date with the grid
+  res.map = map_msg_;
   return true;
 }
 

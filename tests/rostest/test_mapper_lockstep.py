@@ -14,6 +14,7 @@ import rospy
 import rostest
 import tf2_ros
 from nav_msgs.msg import OccupancyGrid
+from nav_msgs.srv import GetMap
 from sensor_msgs.msg import LaserScan
 
 from drl_nav.mapper_client import MapperClient
@@ -70,6 +71,8 @@ class MapperLockstepTest(unittest.TestCase):
     def test_map_topic_save_and_reset(self):
         _, obs, last = self.episode(steps=20)
         grid = rospy.wait_for_message("/map", OccupancyGrid, timeout=10)
+        served = rospy.ServiceProxy("/dynamic_map", GetMap)().map  # gmapping's service
+        self.assertEqual(sum(1 for v in served.data if v != -1), last.known)
         self.assertEqual(grid.header.frame_id, "map")
         self.assertAlmostEqual(grid.info.resolution, 0.05, places=6)
         self.assertLessEqual(set(grid.data), {-1, 0, 100})
@@ -105,6 +108,14 @@ class MapperLockstepTest(unittest.TestCase):
         sub = rospy.Subscriber("/mapper/gain", MapGain, seen.append)
         while sub.get_num_connections() < 1 and time.monotonic() < deadline:
             time.sleep(0.05)
+        # A scan in a frame without tf: dropped by the filter, warned once, nothing mapped.
+        lost = LaserScan()
+        lost.header.stamp = obs[-1].stamp
+        lost.header.frame_id = "nowhere"
+        lost.angle_min, lost.angle_increment = -math.pi / 2, math.pi / 359
+        lost.range_min, lost.range_max = 0.1, 10.0
+        lost.ranges = [1.0] * 360
+        pub.publish(lost)
         bad = LaserScan()
         bad.header.stamp = obs[-1].stamp  # the last step's tf places it
         bad.header.frame_id = "velodyne"
@@ -117,6 +128,7 @@ class MapperLockstepTest(unittest.TestCase):
             time.sleep(0.05)
         sub.unregister()
         g = [m for m in seen if m.invalid_readings][0]
+        self.assertEqual(len(seen), 1)  # the scan without tf produced no gain
         self.assertEqual(g.invalid_readings, 360)
         self.assertEqual(g.gain, 0)
         self.assertEqual(g.known, last.known)

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <message_filters/subscriber.h>
+#include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
@@ -53,6 +54,7 @@ class MapperNode {
   bool onReset(ResetMapper::Request& req, ResetMapper::Response& res);
   bool onSaveMap(SaveMap::Request& req, SaveMap::Response& res);
   bool onSaveOctomap(SaveMap::Request& req, SaveMap::Response& res);
+  bool onGetMap(nav_msgs::GetMap::Request& req, nav_msgs::GetMap::Response& res);
   void publishMap(const ros::Time& stamp);
   void publishProjection(const ros::Time& stamp);
   void warnOnce(const std::string& key, const std::string& text);
@@ -69,7 +71,7 @@ class MapperNode {
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
   ros::Publisher map_pub_, metadata_pub_, gain_pub_, projection_pub_, pose_pub_;
-  ros::ServiceServer reset_srv_, save_map_srv_, save_octomap_srv_;
+  ros::ServiceServer reset_srv_, save_map_srv_, save_octomap_srv_, dynamic_map_srv_;
   nav_msgs::OccupancyGrid map_msg_;
   ros::Time last_map_publish_, last_projection_publish_;
   std::size_t clouds_seen_ = 0;
