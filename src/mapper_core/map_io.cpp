@@ -4,13 +4,12 @@
 #include <fstream>
 
 namespace drl_nav {
-namespace {
 
-bool writeAtomically(const std::string& path, const std::string& bytes, std::string* error) {
+bool writeAtomically(const std::string& path, const std::function<bool(std::ostream&)>& write, std::string* error) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary);
-    if (!out || !out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())) || !out.flush()) {
+    if (!out || !write(out) || !out.flush()) {
       if (error) *error = "cannot write '" + tmp + "'";
       std::remove(tmp.c_str());
       return false;
@@ -23,6 +22,8 @@ bool writeAtomically(const std::string& path, const std::string& bytes, std::str
   }
   return true;
 }
+
+namespace {
 
 std::string baseName(const std::string& p) {
   const auto slash = p.find_last_of('/');
@@ -48,7 +49,11 @@ bool saveMapPgm(const Grid& grid, const std::string& prefix, std::string* error)
                 "image: %s.pgm\nresolution: %.6f\norigin: [%.6f, %.6f, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
                 "free_thresh: 0.196\n",
                 baseName(prefix).c_str(), grid.resolution(), grid.originX(), grid.originY());
-  return writeAtomically(prefix + ".pgm", pgm, error) && writeAtomically(prefix + ".yaml", yaml, error);
+  const std::string yaml_text = yaml;
+  auto bytes = [](const std::string& b) {
+    return [&b](std::ostream& out) { return static_cast<bool>(out.write(b.data(), static_cast<std::streamsize>(b.size()))); };
+  };
+  return writeAtomically(prefix + ".pgm", bytes(pgm), error) && writeAtomically(prefix + ".yaml", bytes(yaml_text), error);
 }
 
 }  // namespace drl_nav

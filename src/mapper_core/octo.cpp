@@ -3,7 +3,8 @@
 #include <octomap/OcTree.h>
 
 #include <cmath>
-#include <fstream>
+
+#include "drl_nav/mapper/map_io.h"
 
 namespace drl_nav {
 
@@ -26,26 +27,7 @@ void OctoMapper::insert(const std::vector<Vec3>& points, const Transform& T) {
 }
 
 bool OctoMapper::saveBinary(const std::string& path, std::string* error) const {
-  // Write beside the target and rename: a failed save never leaves half a file behind.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) {
-      if (error) *error = "cannot open '" + tmp + "' for writing";
-      return false;
-    }
-    if (!tree_->writeBinaryConst(out) || !out.flush()) {
-      if (error) *error = "writing '" + tmp + "' failed";
-      std::remove(tmp.c_str());
-      return false;
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    if (error) *error = "cannot rename '" + tmp + "' to '" + path + "'";
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
+  return writeAtomically(path, [this](std::ostream& out) { return tree_->writeBinaryConst(out); }, error);
 }
 
 OctoMapper::Projection OctoMapper::project() const {
