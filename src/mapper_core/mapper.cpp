@@ -12,6 +12,7 @@ std::vector<std::string> MapperConfig::validate() const {
   if (!(n.min_stddev > 0)) e.push_back("matcher/ndt_min_stddev must be > 0");
   if (n.iterations < 1 || n.iterations > 100) e.push_back("matcher/iterations must be in [1, 100]");
   if (!(matcher.max_correction > 0)) e.push_back("matcher/max_correction must be > 0");
+  if (!(max_odom_jump > 0)) e.push_back("max_odom_jump must be > 0 m");
   if (matcher.min_points < 3) e.push_back("matcher/min_points must be >= 3");
   return e;
 }
@@ -66,6 +67,10 @@ MapperUpdate Mapper::update(const PlanarScan& scan, const Pose2D& odom_base, con
     if (hit) px_.push_back(p.x), py_.push_back(p.y), ++out.returns;
   }
 
+  if (initialized_ && std::hypot(odom_base.x - last_odom_.x, odom_base.y - last_odom_.y) > config_.max_odom_jump) {
+    reset();
+    out.restarted = true;
+  }
   if (!initialized_) {
     // The first scan defines the map frame: it coincides with odom there.
     pose_ = odom_base;

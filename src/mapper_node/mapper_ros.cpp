@@ -66,6 +66,7 @@ MapperSettings readParameters(const ros::NodeHandle& pnh) {
   p.get("log_odds/occupied_above", c.grid.occupied_above);
   p.get("log_odds/free_below", c.grid.free_below);
   p.get("no_return_clears", c.no_return_clears);
+  p.get("max_odom_jump", c.max_odom_jump);
   p.get("matcher/enabled", c.matcher.enabled);
   p.get("matcher/ndt_resolution", c.matcher.ndt.resolution);
   p.get("matcher/ndt_min_points", c.matcher.ndt.min_points);
@@ -164,6 +165,11 @@ void MapperNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   scan.range_min = msg->range_min;
   scan.range_max = msg->range_max;
   const MapperUpdate u = mapper_.update(scan, odom_base, base_sensor);
+  if (u.restarted) {
+    octo_.clear();
+    ROS_WARN("odometry jumped by more than %.2f m between two scans (was the robot re-placed?): a new map begins",
+             mapper_.config().max_odom_jump);
+  }
   if (u.invalid_readings > 0)
     warnOnce("readings", std::to_string(u.invalid_readings) +
                              " NaN, -inf or out-of-range readings in one scan; they are not written into the map");

@@ -123,6 +123,19 @@ TEST(Mapper, BadReadingsAreCountedAndNeverWritten) {
   EXPECT_EQ(v.gain, v.known);
 }
 
+TEST(Mapper, AnOdometryJumpStartsANewMap) {
+  MapperConfig c;
+  c.grid = small();
+  Mapper m(c);
+  m.update(scanOf({1.5f}), Pose2D{}, Pose2D{});
+  const auto u = m.update(scanOf({1.5f}), Pose2D{0.05, 0, 0}, Pose2D{});
+  EXPECT_FALSE(u.restarted);
+  const auto v = m.update(scanOf({1.5f}), Pose2D{-5.0, 3.0, 1.0}, Pose2D{});  // re-placed
+  EXPECT_TRUE(v.restarted);
+  EXPECT_EQ(v.gain, v.known);  // everything is new again
+  EXPECT_DOUBLE_EQ(m.pose().x, -5.0);
+}
+
 TEST(Ndt, MatchRecoversADisplacedPose) {
   // An L of walls seen from the origin; the matcher starts 8 cm and 3 degrees off.
   NdtMap map(NdtConfig{});

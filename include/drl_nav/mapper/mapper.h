@@ -31,6 +31,7 @@ struct MapperConfig {
   GridConfig grid;
   MatcherConfig matcher;
   bool no_return_clears = true;  // +inf (REP 117: nothing within range) frees the beam up to range_max
+  double max_odom_jump = 1.0;    // m between two scans: more means the robot was re-placed; a new map starts
   std::vector<std::string> validate() const;
 };
 
@@ -39,6 +40,7 @@ struct MapperUpdate {
   std::int64_t gain = 0;       // change in known cells of the grid caused by this scan (thesis eq. 14)
   std::int64_t known = 0, occupied = 0, free = 0;
   bool matched = false;        // the matcher's correction was accepted
+  bool restarted = false;      // the odometry jumped (a simulator reset): this scan began a new map
   int invalid_readings = 0;    // NaN, -inf, below range_min or beyond range_max: dropped
   int returns = 0;             // readings that hit something
 };
