@@ -1,0 +1,49 @@
+"""A uniform replay buffer in numpy arrays, saved and restored with the run."""
+import os
+
+import numpy as np
+import torch
+
+
+class ReplayBuffer:
+    def __init__(self, obs_dim, act_dim, capacity):
+        self.capacity = int(capacity)
+        self.obs = np.zeros((self.capacity, obs_dim), np.float32)
+        self.act = np.zeros((self.capacity, act_dim), np.float32)
+        self.rew = np.zeros(self.capacity, np.float32)
+        self.next_obs = np.zeros((self.capacity, obs_dim), np.float32)
+        # 1 only for true terminal states (goal, collision); a time-limit truncation bootstraps.
+        self.terminal = np.zeros(self.capacity, np.float32)
+        self.size = 0
+        self.pos = 0
+
+    def add(self, obs, act, rew, next_obs, terminal):
+        i = self.pos
+        self.obs[i], self.act[i], self.rew[i], self.next_obs[i], self.terminal[i] = obs, act, rew, next_obs, terminal
+        self.pos = (self.pos + 1) % self.capacity
+        self.size = min(self.size + 1, self.capacity)
+
+    def sample(self, batch, rng):
+        idx = rng.integers(0, self.size, size=batch)
+        return {k: torch.from_numpy(getattr(self, k)[idx])
+                for k in ("obs", "act", "rew", "next_obs", "terminal")}
+
+    def __len__(self):
+        return self.size
+
+    def save(self, path):
+        tmp = path + ".tmp.npz"
+        n = self.size
+        np.savez(tmp, obs=self.obs[:n], act=self.act[:n], rew=self.rew[:n], next_obs=self.next_obs[:n],
+                 terminal=self.terminal[:n], pos=np.array(self.pos), capacity=np.array(self.capacity))
+        os.replace(tmp, path)
+
+    def load(self, path):
+        with np.load(path) as d:
+            if int(d["capacity"]) != self.capacity or d["obs"].shape[1] != self.obs.shape[1]:
+                raise ValueError("%s: a buffer of capacity %d and %d-dim observations, not %d and %d" % (
+                    path, int(d["capacity"]), d["obs"].shape[1], self.capacity, self.obs.shape[1]))
+            n = len(d["rew"])
+            for k in ("obs", "act", "rew", "next_obs", "terminal"):
+                getattr(self, k)[:n] = d[k]
+            self.size, self.pos = n, int(d["pos"])

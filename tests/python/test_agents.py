@@ -1,0 +1,120 @@
+"""The agents, without ROS, on the built-in PointGoal task: each learns it,
+the same seed gives the same result, checkpoints round-trip and refuse what
+does not fit, and the training loop keeps time limits out of the terminals."""
+import os
+
+import numpy as np
+import pytest
+import torch
+
+from drl_nav.agents import CheckpointError, load_agent
+from drl_nav.tasks import PointGoal
+from drl_nav.training import ConfigError, Trainer, evaluate, make_agent, resolve_config
+
+torch.set_num_threads(1)
+SMALL = {"start_steps": 500, "batch_size": 64, "hidden": [64, 64], "eval_every": 0, "checkpoint_every": 0,
+         "buffer_size": 20000, "lr": 1.0e-3}
+# A policy that turns to the goal and drives there scores about 31; an untrained one far less.
+THRESHOLD = 25.0
+
+
+def train(algorithm, run_dir, steps=4000, seed=0, **overrides):
+    cfg = resolve_config(dict(SMALL, steps=steps, seed=seed, **overrides))
+    env = PointGoal(seed)
+    agent = make_agent(algorithm, env.obs_dim, env.act_dim, cfg)
+    result = Trainer(env, agent, cfg, str(run_dir)).run(progress=False)
+    return agent, result
+
+
+@pytest.mark.parametrize("algorithm", ["sac", "td3", "ddpg"])
+def test_each_agent_learns_point_goal(algorithm, tmp_path):
+    env = PointGoal(0)
+    untrained = evaluate(env, make_agent(algorithm, env.obs_dim, env.act_dim, resolve_config(SMALL)))
+    assert untrained["eval/mean_return"] < THRESHOLD - 10
+    agent, result = train(algorithm, tmp_path / "run")
+    assert result["eval/mean_return"] >= THRESHOLD, result
+    assert result["eval/success_rate"] == 1.0
+    for name in ("config.yaml", "episodes.csv", "updates.csv", "evals.csv", "checkpoint.pt", "buffer.npz",
+                 "curves.png"):
+        assert os.path.getsize(tmp_path / "run" / name) > 0, name
+
+
+def test_same_seed_same_result(tmp_path):
+    a, _ = train("td3", tmp_path / "a", steps=900)
+    b, _ = train("td3", tmp_path / "b", steps=900)
+    c, _ = train("td3", tmp_path / "c", steps=900, seed=1)
+    pa, pb, pc = (torch.cat([p.flatten() for p in x.actor.parameters()]) for x in (a, b, c))
+    assert torch.equal(pa, pb)
+    assert not torch.equal(pa, pc)
+
+
+@pytest.mark.parametrize("algorithm", ["sac", "td3", "ddpg"])
+def test_checkpoint_round_trip(algorithm, tmp_path):
+    agent, _ = train(algorithm, tmp_path / "run", steps=700)
+    path = str(tmp_path / "run" / "checkpoint.pt")
+    # The file holds tensors only: torch's safe loader reads it.
+    raw = torch.load(path, weights_only=True)
+    assert all(isinstance(v, torch.Tensor) for v in raw.values())
+    back = load_agent(path)
+    obs = PointGoal(3).reset()
+    assert np.array_equal(back.act(obs, deterministic=True), agent.act(obs, deterministic=True))
+    assert back.updates == agent.updates
+    opt_state = back.optimizers["critic"].state_dict()
+    assert opt_state["param_groups"][0]["lr"] == pytest.approx(1e-3)
+    assert len(opt_state["state"]) > 0  # Adam's moments came back too
+
+
+def test_checkpoints_that_do_not_fit_are_refused(tmp_path):
+    train("sac", tmp_path / "run", steps=600)
+    path = str(tmp_path / "run" / "checkpoint.pt")
+    with pytest.raises(CheckpointError, match="a sac checkpoint, not td3"):
+        make_agent("td3", 5, 2, resolve_config(SMALL)).load(path)
+    with pytest.raises(CheckpointError, match="obs_dim is 5 in the checkpoint but 25 here"):
+        make_agent("sac", 25, 2, resolve_config(SMALL)).load(path)
+    broken = tmp_path / "broken.pt"
+    broken.write_bytes(open(path, "rb").read()[:1000])
+    with pytest.raises(CheckpointError, match="broken.pt"):
+        load_agent(str(broken))
+    with pytest.raises(CheckpointError, match="no such checkpoint"):
+        load_agent(str(tmp_path / "missing.pt"))
+
+
+def test_resume_continues_the_run(tmp_path):
+    train("td3", tmp_path / "run", steps=600)
+    cfg = resolve_config(dict(SMALL, steps=1200))
+    env = PointGoal(0)
+    agent = make_agent("td3", env.obs_dim, env.act_dim, cfg)
+    trainer = Trainer(env, agent, cfg, str(tmp_path / "run"), resume=True)
+    assert trainer.total_steps == 600 and len(trainer.buffer) == 600
+    trainer.run(progress=False)
+    rows = open(tmp_path / "run" / "episodes.csv").read().splitlines()
+    assert rows[0].startswith("episode,") and rows.count(rows[0]) == 1  # appended, one header
+    assert int(rows[-1].split(",")[1]) == 1200
+
+
+def test_time_limit_is_not_terminal(tmp_path):
+    cfg = resolve_config(dict(SMALL, steps=300, start_steps=10000))  # random actions: mostly timeouts
+    env = PointGoal(0)
+    trainer = Trainer(env, make_agent("td3", 5, 2, cfg), cfg, str(tmp_path / "run"))
+    trainer.run(progress=False)
+    outcomes = [l.split(",")[4] for l in open(tmp_path / "run" / "episodes.csv").read().splitlines()[1:]]
+    assert "timeout" in outcomes
+    steps = np.cumsum([int(l.split(",")[3]) for l in open(tmp_path / "run" / "episodes.csv").read().splitlines()[1:]])
+    for end, outcome in zip(steps, outcomes):
+        assert trainer.buffer.terminal[end - 1] == (1.0 if outcome == "goal" else 0.0)
+
+
+def test_bad_configuration_names_the_field(tmp_path):
+    with pytest.raises(ConfigError, match="'batch_size' must be a int"):
+        resolve_config({"batch_size": "big"})
+    with pytest.raises(ConfigError, match="unknown field 'learning_rate'"):
+        resolve_config({"learning_rate": 0.1})
+    with pytest.raises(ConfigError, match="'steps' must be >= 1"):
+        resolve_config({"steps": 0})
+    with pytest.raises(ConfigError, match="unknown algorithm 'ppo'"):
+        make_agent("ppo", 5, 2, resolve_config({}))
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / "episodes.csv").write_text("precious\n")
+    with pytest.raises(ConfigError, match="not empty"):
+        train("td3", tmp_path / "run", steps=10)
+    assert (tmp_path / "run" / "episodes.csv").read_text() == "precious\n"
