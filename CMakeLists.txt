@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp roslib std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs message_filters
+  roscpp roslib std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs
   message_generation)
 find_package(sdformat12 REQUIRED)
 find_package(octomap REQUIRED)

@@ -23,7 +23,6 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>
-  <depend>message_filters</depend>
   <depend>octomap</depend>
   <depend>libode-dev</depend>
   <depend>sdformat</depend>

@@ -13,6 +13,7 @@ grow_margin: 5.0          # m added past a reading that falls outside
 hit_guard: 0.05           # m before a return that its beam leaves alone (range noise is 0.01 m)
 no_return_clears: true    # +inf readings (REP 117: nothing within range) free the beam up to range_max
 map_publish_interval: 1.0 # s of scan time between /map publications
+tf_timeout: 1.0           # s (wall) a scan or cloud waits for its tf before it is dropped and counted
 max_odom_jump: 1.0        # m between two scans: the robot was re-placed (a simulator reset), a new map begins
 
 log_odds:                 # occupancy as log-odds, clamped so cells can change their mind

@@ -214,6 +214,10 @@ def main(out_dir):
       <clearance>0.6</clearance>
     </plugin>
 """
+    # Fixed evaluation episodes of the training world: reachable around the fixed walls; the
+    # simulator places the boxes clear of start and goal, seeded by the episode's index.
+    write_episodes(os.path.join(out_dir, "train.episodes.yaml"), episodes(random.Random(23), tr, count=32, min_dist=3.0),
+                   "32 fixed evaluation episodes of train.sdf (boxes placed by the simulator with seed = index).")
     write_world(os.path.join(out_dir, "train.sdf"), "train", boxes,
                 "Training world (thesis Fig. 4.1a): 20 x 20 m, walled, four fixed walls and 12 boxes\n"
                 "     that the simulator re-places at random on every reset.", plugin)

@@ -17,9 +17,11 @@ class SimClient:
         self._step = rospy.ServiceProxy(ns + "/step", Step, persistent=True)
         self._reset = rospy.ServiceProxy(ns + "/reset", Reset, persistent=True)
 
-    def reset(self, start=None, goal=None, seed=None):
-        """start: (x, y, yaw) or None to draw; goal: (x, y) or None; seed: reseeds every stream."""
+    def reset(self, start=None, goal=None, seed=None, max_goal_distance=0.0):
+        """start: (x, y, yaw) or None to draw; goal: (x, y) or None, drawn within max_goal_distance
+        when > 0; seed: reseeds every stream."""
         req = ResetRequest()
+        req.max_goal_distance = float(max_goal_distance)
         req.random_start = start is None
         if start is not None:
             req.start = Pose2D(*start)

@@ -35,14 +35,6 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-const char* reasonName(tf2_ros::filter_failure_reasons::FilterFailureReason r) {
-  switch (r) {
-    case tf2_ros::filter_failure_reasons::OutTheBack: return "its tf arrived too late (older than the tf cache)";
-    case tf2_ros::filter_failure_reasons::EmptyFrameID: return "it has no frame_id";
-    default: return "no tf for its stamp arrived in time";
-  }
-}
-
 }  // namespace
 
 MapperSettings readParameters(const ros::NodeHandle& pnh) {
@@ -55,6 +47,7 @@ MapperSettings readParameters(const ros::NodeHandle& pnh) {
   p.get("frames/odom", o.odom_frame);
   p.get("frames/base", o.base_frame);
   p.get("map_publish_interval", o.map_publish_interval);
+  p.get("tf_timeout", o.tf_timeout);
   p.get("resolution", c.grid.resolution);
   p.get("initial_size", c.grid.initial_size);
   p.get("grow_margin", c.grid.grow_margin);
@@ -84,6 +77,7 @@ MapperSettings readParameters(const ros::NodeHandle& pnh) {
   p.warnUnknown();
   std::vector<std::string> errors = c.validate();
   if (!(o.map_publish_interval >= 0)) errors.push_back("map_publish_interval must be >= 0 s");
+  if (!(o.tf_timeout > 0)) errors.push_back("tf_timeout must be > 0 s");
   if (!(octo.resolution >= 0.01 && octo.resolution <= 2)) errors.push_back("octomap/resolution must be in [0.01, 2] m");
   if (!(octo.max_range > 0)) errors.push_back("octomap/max_range must be > 0");
   if (o.octomap_insert_every < 1) errors.push_back("octomap/insert_every must be >= 1");
@@ -110,26 +104,24 @@ MapperNode::MapperNode(ros::NodeHandle nh, ros::NodeHandle pnh, const MapperSett
   save_octomap_srv_ = pnh_.advertiseService("save_octomap", &MapperNode::onSaveOctomap, this);
   dynamic_map_srv_ = nh_.advertiseService("dynamic_map", &MapperNode::onGetMap, this);  // as gmapping offers
 
-  // The filters hold each message until its tf is there: in lockstep the scan and the
+  // The gates hold each message until its tf is there: in lockstep the scan and the
   // tf of one step travel on different connections and may arrive in either order.
-  scan_sub_.subscribe(nh_, "scan", 100);
-  scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(scan_sub_, tf_buffer_,
-                                                                                  options_.odom_frame, 100, nh_);
-  scan_filter_->registerCallback(&MapperNode::onScan, this);
-  scan_filter_->registerFailureCallback(
-      [this](const sensor_msgs::LaserScan::ConstPtr&, tf2_ros::filter_failure_reasons::FilterFailureReason r) {
-        onDropped("scan", r);
-      });
+  scan_gate_ = std::make_unique<TfGate<sensor_msgs::LaserScan>>(
+      tf_buffer_, options_.odom_frame, options_.tf_timeout, [this](const auto& m) { onScan(m); },
+      [this](const auto&) { onDropped("scan"); });
+  scan_sub_ = nh_.subscribe<sensor_msgs::LaserScan>("scan", 100, [this](const auto& m) { scan_gate_->add(m); },
+                                                    ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   if (options_.octomap_enabled) {
-    cloud_sub_.subscribe(nh_, "velodyne_points", 10);
-    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
-        cloud_sub_, tf_buffer_, options_.odom_frame, 10, nh_);
-    cloud_filter_->registerCallback(&MapperNode::onCloud, this);
-    cloud_filter_->registerFailureCallback(
-        [this](const sensor_msgs::PointCloud2::ConstPtr&, tf2_ros::filter_failure_reasons::FilterFailureReason r) {
-          onDropped("velodyne_points", r);
-        });
+    cloud_gate_ = std::make_unique<TfGate<sensor_msgs::PointCloud2>>(
+        tf_buffer_, options_.odom_frame, options_.tf_timeout, [this](const auto& m) { onCloud(m); },
+        [this](const auto&) { onDropped("velodyne_points"); });
+    cloud_sub_ = nh_.subscribe<sensor_msgs::PointCloud2>("velodyne_points", 10,
+                                                         [this](const auto& m) { cloud_gate_->add(m); });
   }
+  gate_timer_ = nh_.createWallTimer(ros::WallDuration(0.002), [this](const ros::WallTimerEvent&) {
+    scan_gate_->drain();
+    if (cloud_gate_) cloud_gate_->drain();
+  });
   publishMap(ros::Time(0));
   ROS_INFO("mapper: %.3f m grid, frames %s -> %s -> %s%s", mapper_.config().grid.resolution,
            options_.map_frame.c_str(), options_.odom_frame.c_str(), options_.base_frame.c_str(),
@@ -140,8 +132,8 @@ void MapperNode::warnOnce(const std::string& key, const std::string& text) {
   if (counters_[key]++ == 0) ROS_WARN("%s (warned once; later ones are counted)", text.c_str());
 }
 
-void MapperNode::onDropped(const std::string& topic, tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
-  warnOnce("dropped_" + topic, "a " + topic + " message was dropped: " + reasonName(reason));
+void MapperNode::onDropped(const std::string& topic) {
+  warnOnce("dropped_" + topic, "a " + topic + " message was dropped: no tf for its frame and stamp within tf_timeout");
 }
 
 void MapperNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {

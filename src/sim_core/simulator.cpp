@@ -290,11 +290,12 @@ Pose2D Simulator::drawStart() {
   throw SimError("could not draw a free start pose in " + world_.file + " after reset/max_tries attempts");
 }
 
-std::array<double, 2> Simulator::drawGoal(const Pose2D& start) {
+std::array<double, 2> Simulator::drawGoal(const Pose2D& start, double max_distance) {
   const auto b = drawRegion();
   std::uniform_real_distribution<double> ux(b[0], b[2]), uy(b[1], b[3]);
   const double lo = config_.reset.min_goal_distance;
-  const double hi = config_.reset.max_goal_distance > 0 ? config_.reset.max_goal_distance : kNoHit;
+  const double hi = max_distance > 0 ? max_distance : kNoHit;
+  if (hi < lo) throw SimError("max_goal_distance is below reset/min_goal_distance");
   for (int i = 0; i < config_.reset.max_tries; ++i) {
     const double x = ux(placement_rng_), y = uy(placement_rng_);
     const double d = std::hypot(x - start.x, y - start.y);
@@ -369,7 +370,7 @@ const Observation& Simulator::reset(const ResetOptions& request) {
     goal = *request.goal;
     fixedFree("goal", goal[0], goal[1]);
   } else {
-    goal = drawGoal(start);
+    goal = drawGoal(start, request.max_goal_distance > 0 ? request.max_goal_distance : config_.reset.max_goal_distance);
   }
   placeMovables(start, goal);
   checkFree("start", start.x, start.y);

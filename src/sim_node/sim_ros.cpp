@@ -215,6 +215,7 @@ bool SimNode::onReset(Reset::Request& req, Reset::Response& res) {
   if (!req.random_start) r.start = Pose2D{req.start.x, req.start.y, req.start.theta};
   if (!req.random_goal) r.goal = std::array<double, 2>{req.goal_x, req.goal_y};
   if (req.reseed) r.seed = req.seed;
+  r.max_goal_distance = req.max_goal_distance;
   try {
     const Observation& obs = sim_->reset(r);
     cmd_time_ns_ = -1;

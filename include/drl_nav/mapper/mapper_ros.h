@@ -3,17 +3,17 @@
 // per-scan gain, the OctoMap of /velodyne_points and the save/reset services.
 #pragma once
 
-#include <message_filters/subscriber.h>
 #include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -31,6 +31,45 @@ struct MapperNodeOptions {
   bool octomap_enabled = true;
   int octomap_insert_every = 1;       // insert every n-th cloud
   double octomap_publish_interval = 2.0;
+  double tf_timeout = 1.0;            // s (wall) a message waits for its tf before it is dropped
+};
+
+// Holds messages, in arrival order, until tf can place them; a message whose tf
+// has not come within `timeout` (wall time: in lockstep sim time stands still) is
+// dropped. tf2_ros::MessageFilter does this too, but on this ROS release it now and
+// then never delivered a scan whose tf came at the same instant, which stalls lockstep.
+template <typename M>
+class TfGate {
+ public:
+  using Ptr = typename M::ConstPtr;
+  TfGate(tf2_ros::Buffer& tf, std::string target, double timeout, std::function<void(const Ptr&)> deliver,
+         std::function<void(const Ptr&)> drop)
+      : tf_(tf), target_(std::move(target)), timeout_(timeout), deliver_(std::move(deliver)), drop_(std::move(drop)) {}
+  void add(const Ptr& msg) {
+    pending_.emplace_back(msg, ros::WallTime::now());
+    drain();
+  }
+  void drain() {
+    while (!pending_.empty()) {
+      const Ptr msg = pending_.front().first;
+      if (tf_.canTransform(target_, msg->header.frame_id, msg->header.stamp)) {
+        pending_.pop_front();
+        deliver_(msg);
+      } else if ((ros::WallTime::now() - pending_.front().second).toSec() > timeout_ || msg->header.frame_id.empty()) {
+        pending_.pop_front();
+        drop_(msg);
+      } else {
+        return;  // later messages wait behind it: the map is built in stamp order
+      }
+    }
+  }
+
+ private:
+  tf2_ros::Buffer& tf_;
+  std::string target_;
+  double timeout_;
+  std::function<void(const Ptr&)> deliver_, drop_;
+  std::deque<std::pair<Ptr, ros::WallTime>> pending_;
 };
 
 struct MapperSettings {
@@ -50,7 +89,7 @@ class MapperNode {
  private:
   void onScan(const sensor_msgs::LaserScan::ConstPtr& scan);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& cloud);
-  void onDropped(const std::string& topic, tf2_ros::filter_failure_reasons::FilterFailureReason reason);
+  void onDropped(const std::string& topic);
   bool onReset(ResetMapper::Request& req, ResetMapper::Response& res);
   bool onSaveMap(SaveMap::Request& req, SaveMap::Response& res);
   bool onSaveOctomap(SaveMap::Request& req, SaveMap::Response& res);
@@ -66,10 +105,10 @@ class MapperNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
-  message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
-  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
-  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  std::unique_ptr<TfGate<sensor_msgs::LaserScan>> scan_gate_;
+  std::unique_ptr<TfGate<sensor_msgs::PointCloud2>> cloud_gate_;
+  ros::Subscriber scan_sub_, cloud_sub_;
+  ros::WallTimer gate_timer_;
   ros::Publisher map_pub_, metadata_pub_, gain_pub_, projection_pub_, pose_pub_;
   ros::ServiceServer reset_srv_, save_map_srv_, save_octomap_srv_, dynamic_map_srv_;
   nav_msgs::OccupancyGrid map_msg_;

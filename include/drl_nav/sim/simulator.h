@@ -84,6 +84,7 @@ struct ResetOptions {
   std::optional<Pose2D> start;  // drawn when empty
   std::optional<std::array<double, 2>> goal;
   std::optional<std::uint64_t> seed;  // reseeds every random stream
+  double max_goal_distance = 0;       // > 0 overrides reset/max_goal_distance for this draw
 };
 
 class Simulator {
@@ -112,7 +113,7 @@ class Simulator {
   void reseed(std::uint64_t seed);
   std::array<double, 4> drawRegion() const;
   Pose2D drawStart();
-  std::array<double, 2> drawGoal(const Pose2D& start);
+  std::array<double, 2> drawGoal(const Pose2D& start, double max_distance);
   void placeMovables(const Pose2D& start, const std::array<double, 2>& goal);
   void checkFree(const char* what, double x, double y) const;
   void observe();

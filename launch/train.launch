@@ -1,0 +1,37 @@
+<!-- Simulator, mapper and trainer, in lockstep:
+       roslaunch drl_nav train.launch algorithm:=sac reward:=dense seed:=0
+     Ctrl-C leaves a loadable checkpoint in the run directory; resume:=<run dir> continues it. -->
+<launch>
+  <arg name="algorithm" default="sac"/>        <!-- sac | td3 | ddpg -->
+  <arg name="reward" default="dense"/>         <!-- sparse | slam | dense -->
+  <arg name="seed" default="0"/>
+  <arg name="steps" default="0"/>              <!-- total env steps; 0: config/train.yaml's -->
+  <arg name="run_dir" default=""/>             <!-- default: ./runs/<algorithm>_<reward>_s<seed>_<time> -->
+  <arg name="resume" default=""/>              <!-- a run directory to continue -->
+  <arg name="world" default="train"/>
+  <arg name="config" default="$(find drl_nav)/config/train.yaml"/>
+  <arg name="rewards" default="$(find drl_nav)/config/rewards.yaml"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="drl_nav" type="sim_node" name="sim" required="true">
+    <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="lockstep" value="true"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="lidar/publish_cloud" value="false"/>  <!-- the state needs the planar scan only -->
+  </node>
+  <include file="$(find drl_nav)/launch/mapping.launch">
+    <arg name="octomap" value="false"/>
+  </include>
+  <node pkg="drl_nav" type="train" name="trainer" output="screen" required="true">
+    <param name="algorithm" value="$(arg algorithm)"/>
+    <param name="reward" value="$(arg reward)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="steps" value="$(arg steps)"/>
+    <param name="run_dir" value="$(arg run_dir)"/>
+    <param name="resume" value="$(arg resume)"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="config" value="$(arg config)"/>
+    <param name="rewards" value="$(arg rewards)"/>
+  </node>
+</launch>

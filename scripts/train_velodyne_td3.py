@@ -1,0 +1,9 @@
+#!/usr/bin/python3
+"""Trains TD3 on the simulated P3-DX (the thesis code's entry point):
+    roslaunch drl_nav train.launch algorithm:=td3 reward:=dense seed:=0"""
+import sys
+
+from drl_nav.train_node import main
+
+if __name__ == "__main__":
+    sys.exit(main("td3"))
