@@ -230,7 +230,8 @@ class Trainer:
                         break  # the evaluation used the environment: start a fresh training episode
                     if bar:
                         bar.show(self.total_steps, np.mean(self.recent) if self.recent else 0.0)
-                outcome = info.get("outcome", "") or ("timeout" if steps else "")
+                # An episode ended by an evaluation, or by the step budget, is "cut": neither goal nor timeout.
+                outcome = info.get("outcome", "") or "cut"
                 self.recent.append(outcome == "goal")
                 self.episodes_log.write(dict(
                     {"reward/" + t: round(v, 4) for t, v in terms.items()}, episode=self.episode,

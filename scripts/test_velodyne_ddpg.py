@@ -1,0 +1,10 @@
+#!/usr/bin/python3
+"""Evaluates a trained DDPG policy on a world's fixed episodes (the thesis code's entry point):
+    rosrun drl_nav test_velodyne_ddpg.py _policy:=<run dir or checkpoint> _world:=train
+beside a lockstep simulator and mapper (roslaunch drl_nav sim.launch lockstep:=true world:=train; mapping.launch)."""
+import sys
+
+from drl_nav.test_node import main
+
+if __name__ == "__main__":
+    sys.exit(main("ddpg"))

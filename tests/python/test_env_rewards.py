@@ -1,0 +1,131 @@
+"""NavEnv and the rewards with a stand-in simulator: the state of thesis §3.1,
+episode ends, the reward terms, and refused observations."""
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from drl_nav.env import OBS_DIM, NavEnv, ObservationError, heading_eq3
+from drl_nav.rewards import Reward, RewardError, load_config
+from drl_nav.train_node import package_path
+
+REWARDS = load_config(package_path("config", "rewards.yaml"))
+
+
+class FakeSim:
+    """Moves straight towards +x by v * 0.1 per step; the goal is at x = 2.05."""
+
+    def __init__(self, sectors=None, collide_at=None):
+        self.sectors, self.collide_at = sectors, collide_at
+
+    def _obs(self, v=0.0, w=0.0):
+        d = 2.05 - self.x
+        return SimpleNamespace(stamp=self.n, step=self.n, sectors=self.sectors or [5.0] * 21, goal_distance=abs(d),
+                               heading_error=0.0 if d > 0 else math.pi, collision=self.n == self.collide_at,
+                               command_linear=v, command_angular=w, min_range=5.0)
+
+    def reset(self, start=None, goal=None, seed=None, max_goal_distance=0.0):
+        self.x, self.n, self.last_reset = 0.0, 0, dict(start=start, goal=goal, seed=seed, limit=max_goal_distance)
+        return self._obs()
+
+    def step(self, v, w):
+        self.x += v * 0.1
+        self.n += 1
+        return self._obs(v, w)
+
+
+class FakeMapper:
+    def reset(self):
+        return 0.1
+
+    def gain(self, stamp):
+        return SimpleNamespace(gain=400)  # 1 m^2 at 5 cm
+
+
+def test_state_layout_and_heading_normalisation():
+    env = NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper())
+    s = env.reset(seed=1)
+    assert s.shape == (OBS_DIM,) and OBS_DIM == 25
+    assert np.allclose(s[:21], 0.5) and s[21] == pytest.approx(0.205) and s[22] == 0.0
+    assert heading_eq3(1.5 * math.pi) == pytest.approx(-0.5)
+    assert heading_eq3(-1.5 * math.pi) == pytest.approx(0.5)
+    s, *_ = env.step([1.0, 0.0])
+    assert list(s[23:]) == [1.0, 0.0]  # the previous action
+
+
+def test_goal_is_terminal_and_the_step_limit_truncates():
+    env = NavEnv(FakeSim(), Reward("sparse", REWARDS), max_steps=100)
+    env.reset()
+    done, n = False, 0
+    while not done:
+        _, r, terminated, truncated, info = env.step([1.0, 0.0])  # 1 m/s
+        done, n = terminated or truncated, n + 1
+    assert terminated and not truncated and info["outcome"] == "goal" and r == 100.0
+    assert n == 18  # 0.1 m per step: after 18 steps 0.25 m from the goal, inside its 0.3 m radius
+    env = NavEnv(FakeSim(), Reward("sparse", REWARDS), max_steps=5)
+    env.reset()
+    for _ in range(5):
+        _, _, terminated, truncated, info = env.step([-1.0, 0.0])  # standing still
+    assert truncated and not terminated and info["outcome"] == "timeout"
+
+
+def test_collision_ends_with_the_penalty():
+    env = NavEnv(FakeSim(collide_at=3), Reward("dense", REWARDS), FakeMapper())
+    env.reset()
+    for _ in range(3):
+        _, r, terminated, _, info = env.step([0.0, 0.0])
+    assert terminated and info["outcome"] == "collision" and r == -100.0
+
+
+def test_dense_terms():
+    env = NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper())
+    env.reset()
+    _, r, _, _, info = env.step([1.0, 0.0])  # v = 1, w = 0: 0.1 m closer of 2.05 m
+    t = info["terms"]
+    assert t["progress"] == pytest.approx(100.0 * 0.1 / 2.05)
+    assert t["smooth"] == pytest.approx(-0.05 * 1.0)
+    assert t["velocity"] == pytest.approx(0.1)
+    assert t["map"] == pytest.approx(0.2 * 1.0 / 1.95)
+    assert t["laser"] == 0.0 and r == pytest.approx(sum(t.values()))
+
+
+def test_slam_gain_term_and_sparse_velocity():
+    env = NavEnv(FakeSim(), Reward("slam", REWARDS), FakeMapper())
+    env.reset()
+    _, _, _, _, info = env.step([-1.0, 0.5])  # v = 0: the goal stays 2.05 m away
+    assert info["terms"]["gain"] == pytest.approx(1.0 * 1.0 / 2.05)
+    r, terms = Reward("sparse", REWARDS)("", 0.6, -0.4, 0, 0, 2, 2, 2, 5, 0)
+    assert r == pytest.approx(0.6 - 0.4) and set(terms) == {"terminal", "velocity"}
+
+
+def test_bad_input_is_refused_with_the_field():
+    env = NavEnv(FakeSim(sectors=[float("nan")] * 21), Reward("sparse", REWARDS))
+    with pytest.raises(ObservationError, match="non-finite sectors"):
+        env.reset()
+    env = NavEnv(FakeSim(sectors=[1.0] * 20), Reward("sparse", REWARDS))
+    with pytest.raises(ObservationError, match="20 sectors"):
+        env.reset()
+    env = NavEnv(FakeSim(), Reward("sparse", REWARDS))
+    env.reset()
+    with pytest.raises(ObservationError, match="non-finite action"):
+        env.step([float("nan"), 0.0])
+    with pytest.raises(ValueError, match="needs the mapper"):
+        NavEnv(FakeSim(), Reward("dense", REWARDS))
+    with pytest.raises(RewardError, match="unknown reward 'shaped'"):
+        Reward("shaped", REWARDS)
+    with pytest.raises(RewardError, match="'goal' must be a number"):
+        Reward("sparse", dict(REWARDS, sparse=dict(REWARDS["sparse"], goal="lots")))
+
+
+def test_curriculum_widens_the_goal_draw():
+    sim = FakeSim()
+    env = NavEnv(sim, Reward("sparse", REWARDS), curriculum_start=4.0, curriculum_steps=100)
+    env.reset()
+    assert sim.last_reset["limit"] == pytest.approx(4.0)
+    env.total_steps = 50
+    env.reset()
+    assert sim.last_reset["limit"] == pytest.approx(17.0)
+    env.total_steps = 100
+    env.reset()
+    assert sim.last_reset["limit"] == 0.0  # the whole world

@@ -1,0 +1,78 @@
+"""`roslaunch drl_nav train.launch` end to end on a short run: the run
+directory it writes, refusals that leave nothing behind, and resume."""
+import csv
+import os
+import subprocess
+
+import pytest
+import yaml
+
+from drl_nav import rosenv
+
+TINY = {"steps": 300, "start_steps": 150, "batch_size": 32, "hidden": [16, 16], "eval_every": 0,
+        "checkpoint_every": 100, "buffer_size": 5000, "log_every_updates": 20,
+        "env": {"max_steps": 40, "curriculum_start": 3.0, "curriculum_steps": 1000}}
+
+
+def launch(tmp_path, **args):
+    port = rosenv.free_port()
+    cmd = ["roslaunch", "-p", str(port), "drl_nav", "train.launch"] + ["%s:=%s" % kv for kv in args.items()]
+    log = tmp_path / ("launch_%d.log" % port)
+    with open(log, "w") as out:
+        subprocess.run(cmd, env=rosenv.loopback_env(port), stdout=out, stderr=subprocess.STDOUT, timeout=300)
+    return log.read_text()
+
+
+@pytest.fixture
+def tiny_config(tmp_path):
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(TINY))
+    return str(path)
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_short_run_writes_the_run_directory_and_resumes(tmp_path, tiny_config):
+    run = tmp_path / "run"
+    launch(tmp_path, algorithm="td3", reward="dense", seed=3, run_dir=run, config=tiny_config)
+    for name in ("config.yaml", "episodes.csv", "updates.csv", "evals.csv", "checkpoint.pt", "best.pt", "buffer.npz",
+                 "curves.png"):
+        assert (run / name).exists(), name
+    resolved = yaml.safe_load((run / "config.yaml").read_text())
+    assert (resolved["algorithm"], resolved["reward"], resolved["seed"]) == ("td3", "dense", 3)
+    assert resolved["rewards"]["dense"]["goal"] == 200.0
+    episodes = rows(run / "episodes.csv")
+    assert int(episodes[-1]["total_steps"]) == 300
+    assert {"reward/progress", "reward/smooth", "reward/velocity", "reward/laser", "reward/map"} <= set(episodes[0])
+    assert all(e["outcome"] in ("goal", "collision", "timeout", "cut") for e in episodes)
+    assert rows(run / "evals.csv")[-1]["eval/success_rate"] != ""
+
+    launch(tmp_path, algorithm="td3", reward="dense", resume=run, steps=450)
+    episodes = rows(run / "episodes.csv")
+    assert int(episodes[-1]["total_steps"]) == 450
+    assert len(rows(run / "evals.csv")) == 2
+
+
+def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
+    out = launch(tmp_path, algorithm="ppo", run_dir=tmp_path / "a", config=tiny_config)
+    assert "unknown 'ppo'" in out
+    out = launch(tmp_path, reward="shaped", run_dir=tmp_path / "b", config=tiny_config)
+    assert "unknown 'shaped'" in out
+    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(dict(TINY, batch_size="large")))
+    out = launch(tmp_path, run_dir=tmp_path / "c", config=bad)
+    assert "'batch_size' must be a int" in out
+    assert not (tmp_path / "c").exists()
+
+
+def test_an_existing_run_is_not_overwritten(tmp_path, tiny_config):
+    run = tmp_path / "taken"
+    run.mkdir()
+    (run / "episodes.csv").write_text("precious\n")
+    out = launch(tmp_path, run_dir=run, config=tiny_config)
+    assert "not empty" in out
+    assert (run / "episodes.csv").read_text() == "precious\n"
