@@ -1,11 +1,13 @@
-# Training hyperparameters (drl_nav.training.DEFAULTS holds the same defaults).
+# Training hyperparameters; drl_nav.training.DEFAULTS holds the same values.
 # train.launch's steps and seed arguments override these.
-steps: 100000
+steps: 110000             # SAC-dense passed 90 % on the fixed episodes at 60,000 steps (14 min here)
 start_steps: 2000         # uniform random actions before the policy acts
-batch_size: 256
+batch_size: 128
 updates_per_step: 1
 buffer_size: 300000
-hidden: [256, 256]        # both hidden layers, actor and critics (thesis code's networks are of this size)
+hidden: [128, 128]        # both hidden layers, actor and critics. The thesis code's 256 x 256 costs four times
+                          # as much per update on this CPU (11 GFLOP/s per core: bench's updates_per_s), too
+                          # slow for the 30-minute goal; 128 x 128 learns the task
 lr: 3.0e-4
 gamma: 0.99
 tau: 0.005
@@ -17,4 +19,4 @@ seed: 0
 env:                      # drl_nav.env.NavEnv
   max_steps: 300          # an episode's step limit: a truncation, not a terminal state
   curriculum_start: 4.0   # m: drawn goals start this close and reach the whole world ...
-  curriculum_steps: 50000 # ... after this many steps (0: no curriculum)
+  curriculum_steps: 60000 # ... after this many steps (0: no curriculum)

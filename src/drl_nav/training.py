@@ -22,16 +22,16 @@ import yaml
 from drl_nav.agents import ALGORITHMS, ReplayBuffer
 
 DEFAULTS = {
-    "steps": 100000,          # environment steps in total
+    "steps": 110000,          # environment steps in total
     "start_steps": 2000,      # uniform random actions first, to fill the buffer
-    "batch_size": 256,
+    "batch_size": 128,
     "updates_per_step": 1,
     "buffer_size": 300000,
-    "hidden": [256, 256],
+    "hidden": [128, 128],
     "lr": 3.0e-4,
     "gamma": 0.99,
     "tau": 0.005,
-    "eval_every": 5000,       # steps between deterministic evaluations (0: only at the end)
+    "eval_every": 10000,      # steps between deterministic evaluations (0: only at the end)
     "checkpoint_every": 5000,
     "log_every_updates": 100,
     "seed": 0,
@@ -141,6 +141,7 @@ class Trainer:
         self.buffer = ReplayBuffer(agent.obs_dim, agent.act_dim, cfg["buffer_size"])
         self.rng = np.random.default_rng(cfg["seed"] + 17)
         self.total_steps, self.episode, self.best_eval = 0, 0, -1.0
+        self.last_eval, self.last_eval_step = None, -1
         self.recent = deque(maxlen=50)
         self.ckpt = os.path.join(run_dir, "checkpoint.pt")
         self.buffer_path = os.path.join(run_dir, "buffer.npz")
@@ -176,6 +177,7 @@ class Trainer:
 
     def _evaluate(self, wall0):
         result = evaluate(self.env, self.agent)
+        self.last_eval, self.last_eval_step = result, self.total_steps
         row = dict(result, total_steps=self.total_steps, wall_s=round(time.time() - wall0, 1))
         self.evals_log.write(row)
         if result["eval/success_rate"] >= self.best_eval:
@@ -239,7 +241,8 @@ class Trainer:
                     collision=int(outcome == "collision"), timeout=int(outcome == "timeout"),
                     wall_s=round(time.time() - t_episode, 2), **{"return": round(ret, 4)}))
                 self.episode += 1
-            final = self._evaluate(wall0)
+            # The last periodic evaluation may have fallen on the final step already.
+            final = self.last_eval if self.last_eval_step == self.total_steps else self._evaluate(wall0)
             self.save()
             if bar:
                 bar.show(self.total_steps, np.mean(self.recent) if self.recent else 0.0, force=True)

@@ -76,3 +76,34 @@ def test_an_existing_run_is_not_overwritten(tmp_path, tiny_config):
     out = launch(tmp_path, run_dir=run, config=tiny_config)
     assert "not empty" in out
     assert (run / "episodes.csv").read_text() == "precious\n"
+
+
+def test_ctrl_c_leaves_a_loadable_checkpoint(tmp_path, tiny_config):
+    import signal
+    import time
+
+    from drl_nav.agents import load_agent
+    from drl_nav.agents.base import read_checkpoint
+
+    run = tmp_path / "run"
+    cfg = dict(TINY, steps=100000, checkpoint_every=0)  # only Ctrl-C writes a checkpoint
+    (tmp_path / "long.yaml").write_text(yaml.safe_dump(cfg))
+    port = rosenv.free_port()
+    proc = subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav", "train.launch", "algorithm:=sac",
+                             "reward:=sparse", "run_dir:=%s" % run, "config:=%s" % (tmp_path / "long.yaml")],
+                            env=rosenv.loopback_env(port), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and (not (run / "episodes.csv").exists() or
+                                          len((run / "episodes.csv").read_text().splitlines()) < 4):
+            time.sleep(0.5)
+        assert not (run / "checkpoint.pt").exists()
+        os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(timeout=60)
+    finally:
+        rosenv.stop(proc)
+    agent = load_agent(str(run / "checkpoint.pt"))
+    _, meta = read_checkpoint(str(run / "checkpoint.pt"))
+    assert agent.name == "sac" and meta["extra"]["total_steps"] > 0
+    assert (run / "buffer.npz").exists()

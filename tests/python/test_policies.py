@@ -1,0 +1,18 @@
+"""The shipped policies load with the safe loader and fit the environment."""
+import os
+
+import numpy as np
+
+from drl_nav.agents import load_agent
+from drl_nav.env import ACT_DIM, OBS_DIM
+
+POLICIES = os.path.join(os.path.dirname(__file__), "..", "..", "policies")
+
+
+def test_sac_dense_policy_loads_and_acts():
+    agent = load_agent(os.path.join(POLICIES, "sac_dense_s0", "best.pt"))
+    assert agent.name == "sac" and (agent.obs_dim, agent.act_dim) == (OBS_DIM, ACT_DIM)
+    obs = np.concatenate([np.full(21, 0.8), [0.5, 0.0], [0.0, 0.0]]).astype(np.float32)
+    a = agent.act(obs, deterministic=True)
+    assert a.shape == (2,) and np.all(np.abs(a) <= 1.0)
+    assert a[0] > 0.0  # open space, goal straight ahead: it drives faster than half speed
