@@ -19,7 +19,7 @@ pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 
 catkin_python_setup()
 
-add_message_files(DIRECTORY msg FILES StepObservation.msg MapGain.msg)
+add_message_files(DIRECTORY msg FILES StepObservation.msg MapGain.msg EpisodeEvent.msg)
 add_service_files(DIRECTORY srv FILES Step.srv Reset.srv ResetMapper.srv SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 

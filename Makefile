@@ -21,7 +21,7 @@ APT_PACKAGES := \
   libode-dev libsdformat-dev libyaml-cpp-dev libgtest-dev liboctomap-dev octomap-tools \
   python3-numpy python3-yaml python3-pytest python3-matplotlib
 
-.PHONY: all deps build test demo bench clean
+.PHONY: all deps build test demo demo-sim bench clean
 
 all: build
 
@@ -45,7 +45,12 @@ test: build
 	cd $(WS) && catkin_test_results build/test_results
 	$(SETUP) && /usr/bin/python3 -m pytest -q tests/python
 
+# The shipped SAC-dense policy on the sparse world's 64 episodes: bag, table, figures in out/demo.
 demo: build
+	$(SETUP) && rosrun drl_nav demo --out $(CURDIR)/out/demo
+
+# The simulator and the mapper alone, on a scripted drive.
+demo-sim: build
 	$(SETUP) && rosrun drl_nav demo_drive
 
 bench: build

@@ -6,9 +6,11 @@
 <launch>
   <arg name="octomap" default="true"/>
   <arg name="rviz" default="false"/>
+  <arg name="map_publish_interval" default="1.0"/>  <!-- s of sim time between /map messages -->
   <node pkg="drl_nav" type="mapper_node" name="mapper" output="screen" required="true">
     <rosparam command="load" file="$(find drl_nav)/config/mapper.yaml"/>
     <param name="octomap/enabled" value="$(arg octomap)"/>
+    <param name="map_publish_interval" value="$(arg map_publish_interval)"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz_mapping" args="-d $(find drl_nav)/rviz/mapping.rviz"/>
 </launch>

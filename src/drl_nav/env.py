@@ -60,6 +60,7 @@ class NavEnv:
         return self.curriculum_start + (30.0 - self.curriculum_start) * self.total_steps / self.curriculum_steps
 
     def _begin(self, obs):
+        self.last_obs = obs
         if self.mapper is not None:
             self.mapper.gain(obs.stamp)  # the first scan's gain is the initial map, not a reward
         self.steps, self.d_total, self.d_prev = 0, max(obs.goal_distance, 1e-6), obs.goal_distance
@@ -103,6 +104,7 @@ class NavEnv:
             raise ObservationError("the agent produced a non-finite action %s" % action)
         v, w = to_velocity(action)
         obs = self.sim.step(v, w)
+        self.last_obs = obs
         gain = self.mapper.gain(obs.stamp).gain if self.mapper is not None else 0
         self.steps += 1
         if not self._evaluating:

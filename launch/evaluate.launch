@@ -1,0 +1,32 @@
+<!-- The fixed episodes of a world with the deterministic policy, recorded to one bag:
+       roslaunch drl_nav evaluate.launch policy:=<run dir or checkpoint> world:=sparse
+     Score it with rosrun drl_nav evaluate_bag, giving the bag and an output folder. -->
+<launch>
+  <arg name="policy" default="$(find drl_nav)/policies/sac_dense_s0"/>
+  <arg name="world" default="sparse"/>                 <!-- a name in worlds/ or a path to an SDF file -->
+  <arg name="episodes" default="64"/>
+  <arg name="bag" default="$(env PWD)/evaluation_$(arg world).bag"/>
+  <arg name="reward" default="dense"/>                 <!-- the reward summed per episode -->
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="drl_nav" type="sim_node" name="sim" required="true">
+    <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="lockstep" value="true"/>
+    <param name="lidar/publish_cloud" value="false"/>
+  </node>
+  <!-- A /map every 5 s of sim time keeps the bag of 64 episodes small. -->
+  <include file="$(find drl_nav)/launch/mapping.launch">
+    <arg name="octomap" value="false"/>
+    <arg name="map_publish_interval" value="5.0"/>
+  </include>
+  <node pkg="rosbag" type="record" name="recorder"
+        args="-O $(arg bag) /evaluation/events /ground_truth/odom /odom /cmd_vel /scan /map /tf /tf_static /clock"/>
+  <node pkg="drl_nav" type="evaluate" name="evaluator" output="screen" required="true">
+    <param name="policy" value="$(arg policy)"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="episodes" value="$(arg episodes)"/>
+    <param name="reward" value="$(arg reward)"/>
+    <param name="recorder" value="/recorder"/>
+  </node>
+</launch>

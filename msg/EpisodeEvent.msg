@@ -1,0 +1,15 @@
+# Written by the evaluator at the start and at the end of each fixed episode,
+# so that a bag alone is enough to score an evaluation.
+time stamp                  # sim time of the event
+uint32 index                # the episode's index in the world's fixed episodes
+string event                # "start" or "end"
+string world
+string policy               # checkpoint path
+geometry_msgs/Pose2D start  # the episode's start pose (world frame)
+float64 goal_x
+float64 goal_y
+string outcome              # at "end": goal | collision | timeout
+uint32 steps                # at "end": control steps taken
+float64 reward              # at "end": cumulative reward
+string[] term_names         # at "end": the reward's terms ...
+float64[] term_values       # ... and their sums over the episode

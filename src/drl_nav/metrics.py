@@ -1,0 +1,41 @@
+"""Per-episode metrics of thesis §4.1–4.3 from ground-truth samples.
+
+Jerk: from the body velocities v_t and w_t sampled at the control period dt,
+j_t = (x_t - 2 x_{t-1} + x_{t-2}) / dt^2, reported as the mean of |j_t| over
+the episode (divided by dt^2: leaving it out is a known mistake elsewhere).
+"""
+import math
+
+import numpy as np
+
+
+def jerk(values, dt):
+    x = np.asarray(values, dtype=np.float64)
+    if len(x) < 3:
+        return 0.0
+    return float(np.mean(np.abs(x[2:] - 2 * x[1:-1] + x[:-2]) / dt ** 2))
+
+
+def path_length(xs, ys):
+    x, y = np.asarray(xs, np.float64), np.asarray(ys, np.float64)
+    return float(np.sum(np.hypot(np.diff(x), np.diff(y))))
+
+
+def episode_metrics(t, x, y, v, w, dt):
+    """t, x, y, v, w: the ground-truth samples of one episode, one per control period."""
+    return {"steps": max(len(t) - 1, 0), "path_length": path_length(x, y),
+            "time": float(t[-1] - t[0]) if len(t) else 0.0,
+            "linear_jerk": jerk(v, dt), "angular_jerk": jerk(w, dt)}
+
+
+def mean_ci95(values):
+    """Mean and the half-width of a 95 % confidence interval (Student t) across seeds."""
+    x = np.asarray(values, np.float64)
+    if len(x) == 0:
+        return math.nan, math.nan
+    if len(x) == 1:
+        return float(x[0]), math.nan
+    # t quantiles for 2..30 samples; beyond that the normal quantile.
+    t = {2: 12.706, 3: 4.303, 4: 3.182, 5: 2.776, 6: 2.571, 7: 2.447, 8: 2.365, 9: 2.306, 10: 2.262}
+    q = t.get(len(x), 1.96 if len(x) > 30 else 2.1)
+    return float(x.mean()), float(q * x.std(ddof=1) / math.sqrt(len(x)))

@@ -1,0 +1,97 @@
+"""evaluate_bag on bags written here: known trajectories, an episode cut
+mid-way, a truncated bag, a bag without events, no overwriting."""
+import json
+import math
+import os
+import subprocess
+
+import numpy as np
+import pytest
+import rosbag
+import rospy
+from nav_msgs.msg import Odometry
+
+from drl_nav.msg import EpisodeEvent
+
+DT = 0.1
+
+
+def event(index, kind, t, outcome="", steps=0, reward=0.0):
+    e = EpisodeEvent(index=index, event=kind, world="sparse", policy="policies/x/best.pt", outcome=outcome,
+                     steps=steps, reward=reward, term_names=["terminal"], term_values=[reward])
+    e.stamp = rospy.Time.from_sec(t)
+    return e
+
+
+def odom(t, x, y, v, w):
+    m = Odometry()
+    m.header.stamp = rospy.Time.from_sec(t)
+    m.pose.pose.position.x, m.pose.pose.position.y = x, y
+    m.pose.pose.orientation.w = 1.0
+    m.twist.twist.linear.x, m.twist.twist.angular.z = v, w
+    return m
+
+
+def write_bag(path, cut_third=False):
+    with rosbag.Bag(str(path), "w") as bag:
+        # Episode 0: 5 s straight at 0.8 m/s; a goal.
+        bag.write("/evaluation/events", event(0, "start", 1.0), rospy.Time.from_sec(1.0))
+        for k in range(51):
+            t = 1.0 + k * DT
+            bag.write("/ground_truth/odom", odom(t, 0.8 * k * DT, 0.0, 0.8, 0.0), rospy.Time.from_sec(t))
+        bag.write("/evaluation/events", event(0, "end", 6.0, "goal", 50, 250.0), rospy.Time.from_sec(6.0))
+        # Episode 1: a cubic speed ramp v = J t^2 / 2 with J = 2 until a collision.
+        bag.write("/evaluation/events", event(1, "start", 10.0), rospy.Time.from_sec(10.0))
+        for k in range(21):
+            t, s = 10.0 + k * DT, k * DT
+            bag.write("/ground_truth/odom", odom(t, s ** 3 / 3, 0.0, s ** 2, 0.0), rospy.Time.from_sec(t))
+        bag.write("/evaluation/events", event(1, "end", 12.0, "collision", 20, -100.0), rospy.Time.from_sec(12.0))
+        # Episode 2 starts and the recording stops.
+        bag.write("/evaluation/events", event(2, "start", 20.0), rospy.Time.from_sec(20.0))
+
+
+def run(*args):
+    p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag"] + [str(a) for a in args], capture_output=True,
+                       text=True, timeout=120)
+    return p.returncode, p.stdout, p.stderr
+
+
+def test_scores_known_trajectories(tmp_path):
+    write_bag(tmp_path / "eval.bag")
+    code, out, err = run(tmp_path / "eval.bag", "--out", tmp_path / "report")
+    assert code == 0, err
+    assert "episode 2 has a start but no end" in err
+    s = json.load(open(tmp_path / "report" / "summary.json"))["bags"][0]
+    e0, e1 = s["episodes"]
+    assert (e0["index"], e0["outcome"], e0["steps"]) == (0, "goal", 50)
+    assert e0["path_length"] == pytest.approx(4.0) and e0["time"] == pytest.approx(5.0)
+    assert e0["linear_jerk"] == pytest.approx(0.0, abs=1e-6) and e0["t_start"] == 1.0 and e0["t_end"] == 6.0
+    assert e1["outcome"] == "collision" and e1["linear_jerk"] == pytest.approx(2.0, rel=1e-6)
+    assert s["totals"]["goal"] == 1 and s["totals"]["episodes"] == 2 and s["totals"]["success_rate"] == 0.5
+    assert "| x | 1/2 | 50.00 |" in out  # table row, labelled by the policy's run directory
+    assert (tmp_path / "report" / "episodes.csv").read_text().count("\n") == 3
+
+
+def test_bad_bags_are_reported_and_the_rest_scored(tmp_path):
+    write_bag(tmp_path / "good.bag")
+    with rosbag.Bag(str(tmp_path / "noevents.bag"), "w") as bag:
+        bag.write("/ground_truth/odom", odom(1.0, 0, 0, 0, 0), rospy.Time.from_sec(1.0))
+    data = open(tmp_path / "good.bag", "rb").read()
+    (tmp_path / "truncated.bag").write_bytes(data[: len(data) // 2])
+    (tmp_path / "garbage.bag").write_bytes(b"not a bag at all")
+    code, out, err = run(tmp_path / "good.bag", tmp_path / "noevents.bag", tmp_path / "truncated.bag",
+                         tmp_path / "garbage.bag", "--out", tmp_path / "r")
+    assert code == 1  # some bags failed; the good one is scored
+    assert "noevents.bag: no episode events" in err
+    assert "garbage.bag" in err and "truncated.bag" in err
+    bags = [b["bag"] for b in json.load(open(tmp_path / "r" / "summary.json"))["bags"]]
+    assert str(tmp_path / "good.bag") in bags
+
+
+def test_an_existing_summary_is_not_overwritten(tmp_path):
+    write_bag(tmp_path / "eval.bag")
+    (tmp_path / "r").mkdir()
+    (tmp_path / "r" / "summary.json").write_text("{}")
+    code, _, err = run(tmp_path / "eval.bag", "--out", tmp_path / "r")
+    assert code == 2 and "exists" in err
+    assert (tmp_path / "r" / "summary.json").read_text() == "{}"

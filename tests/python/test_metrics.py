@@ -1,0 +1,48 @@
+"""The metrics against trajectories whose values are known by hand."""
+import math
+
+import numpy as np
+import pytest
+
+from drl_nav.metrics import episode_metrics, jerk, mean_ci95
+
+DT = 0.1
+
+
+def test_straight_line_at_constant_speed():
+    t = np.arange(51) * DT
+    v = np.full_like(t, 0.8)
+    m = episode_metrics(t, 0.8 * t, np.zeros_like(t), v, np.zeros_like(t), DT)
+    assert m["steps"] == 50 and m["time"] == pytest.approx(5.0)
+    assert m["path_length"] == pytest.approx(4.0)
+    assert m["linear_jerk"] == 0.0 and m["angular_jerk"] == 0.0
+
+
+def test_circle():
+    r, w = 2.0, 0.5  # a full circle takes 4 pi s
+    t = np.arange(0, 4 * math.pi + 1e-9, DT)
+    x, y = r * np.cos(w * t), r * np.sin(w * t)
+    m = episode_metrics(t, x, y, np.full_like(t, r * w), np.full_like(t, w), DT)
+    assert m["path_length"] == pytest.approx(r * w * t[-1], rel=1e-3)  # chords, nearly the arc
+    assert m["angular_jerk"] == 0.0
+
+
+def test_constant_acceleration_has_no_jerk_and_a_cubic_ramp_has_known_jerk():
+    t = np.arange(40) * DT
+    assert jerk(0.3 * t, DT) == pytest.approx(0.0, abs=1e-9)  # v = a t
+    J = 2.5
+    assert jerk(0.5 * J * t ** 2, DT) == pytest.approx(J)  # v = J t^2 / 2: dv^2/dt^2 = J
+    # Without the division by dt^2 the figure would be 100 times too small at dt = 0.1.
+    assert jerk(0.5 * J * t ** 2, DT) == pytest.approx(100 * np.mean(np.abs(np.diff(0.5 * J * t ** 2, 2))))
+
+
+def test_a_velocity_step_gives_the_expected_spikes():
+    v = np.array([0.0, 0.0, 1.0, 1.0, 1.0])
+    # second differences: 1, -1, 0 -> |j| = 100, 100, 0 per s^2 ... mean 66.7
+    assert jerk(v, DT) == pytest.approx(200.0 / 3)
+
+
+def test_confidence_interval():
+    m, h = mean_ci95([1.0, 2.0, 3.0])
+    assert m == 2.0 and h == pytest.approx(4.303 * 1.0 / math.sqrt(3))
+    assert math.isnan(mean_ci95([5.0])[1])
