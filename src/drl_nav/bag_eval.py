@@ -32,7 +32,6 @@ def read_bag(path):
             if topic == EVENTS_TOPIC:
                 events.append(msg)
             else:
-                q = msg.pose.pose.orientation
                 truth.append((msg.header.stamp.to_sec(), msg.pose.pose.position.x, msg.pose.pose.position.y,
                               msg.twist.twist.linear.x, msg.twist.twist.angular.z))
     except Exception as e:

@@ -8,12 +8,11 @@ by eq. 3, and the previous action. Actions in [-1, 1]^2 map to v in [0, 1] m/s
 and w in [-pi/2, pi/2] rad/s.
 """
 import math
-import os
 
 import numpy as np
 import yaml
 
-from drl_nav.actions import MAX_ANGULAR, MAX_LINEAR, to_velocity
+from drl_nav.actions import to_velocity
 
 SECTORS, LIDAR_RANGE, DISTANCE_SCALE = 21, 10.0, 10.0
 OBS_DIM, ACT_DIM = SECTORS + 4, 2

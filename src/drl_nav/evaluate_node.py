@@ -2,7 +2,6 @@
 fixed episodes through the lockstep simulator, with episode events and the
 applied commands published so that the recorded bag alone can be scored."""
 import os
-import sys
 import time
 
 import rospy

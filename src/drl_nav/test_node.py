@@ -1,9 +1,6 @@
 """Evaluates a trained policy on a world's fixed episodes through the lockstep
 simulator (the thesis code's test_velodyne_<algorithm>.py): deterministic
 actions, one line per episode and the totals."""
-import os
-import sys
-
 import rospy
 
 from drl_nav.train_node import package_path
@@ -18,9 +15,9 @@ def main(algorithm=None):
     from drl_nav.sim_client import SimClient
     from drl_nav.training import evaluate
 
-    policy = rospy.get_param("~policy", "")
-    if os.path.isdir(policy):
-        policy = os.path.join(policy, "best.pt" if os.path.exists(os.path.join(policy, "best.pt")) else "checkpoint.pt")
+    from drl_nav.evaluate_node import resolve_policy, world_files
+
+    policy = resolve_policy(rospy.get_param("~policy", ""))
     try:
         agent = load_agent(policy)
     except CheckpointError as e:
@@ -33,7 +30,7 @@ def main(algorithm=None):
     reward = Reward(rospy.get_param("~reward", "dense"), load_config(package_path("config", "rewards.yaml")))
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper") if reward.needs_gain else None,
                  max_steps=rospy.get_param("~max_steps", 300),
-                 eval_episodes_file=package_path("worlds", world + ".episodes.yaml"))
+                 eval_episodes_file=world_files(world)[1])
     result = evaluate(env, agent)
     for e in result["episodes"]:
         print("episode %2d  %-9s  %3d steps  return %8.2f" % (e["index"], e["outcome"], e["steps"], e["return"]))

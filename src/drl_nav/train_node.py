@@ -79,9 +79,10 @@ def main(algorithm=None):
     from drl_nav.mapper_client import MapperClient
     from drl_nav.sim_client import SimClient
 
+    from drl_nav.evaluate_node import world_files
+
     world = resolved["world"]
-    episodes = package_path("worlds", world + ".episodes.yaml") if "/" not in world else world.replace(
-        ".sdf", ".episodes.yaml")
+    episodes = world_files(world)[1]
     sim = SimClient("/sim")
     mapper = MapperClient("/mapper") if reward.needs_gain else None
     resolution = rospy.get_param("/mapper/resolution", 0.05)

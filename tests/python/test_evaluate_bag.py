@@ -1,11 +1,8 @@
 """evaluate_bag on bags written here: known trajectories, an episode cut
 mid-way, a truncated bag, a bag without events, no overwriting."""
 import json
-import math
-import os
 import subprocess
 
-import numpy as np
 import pytest
 import rosbag
 import rospy

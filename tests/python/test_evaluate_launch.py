@@ -30,8 +30,6 @@ def test_two_episodes_recorded_and_scored_from_the_bag(tmp_path):
 
 
 def test_a_policy_of_another_state_size_is_refused(tmp_path):
-    import torch
-
     from drl_nav.agents import TD3
 
     TD3(5, 2, hidden=(8, 8)).save(str(tmp_path / "small.pt"))
