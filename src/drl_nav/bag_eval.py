@@ -67,7 +67,7 @@ def score_bag(path, dt=0.1):
         m = episode_metrics(a[:, 0], a[:, 1], a[:, 2], a[:, 3], a[:, 4], dt)
         episodes.append(dict(m, index=int(index), t_start=t0, t_end=t1, outcome=end.outcome, steps=int(end.steps),
                              reward=float(end.reward), terms=dict(zip(end.term_names, end.term_values)),
-                             world=start.world, policy=start.policy))
+                             world=start.world, policy=start.policy, start_yaw=start.start.theta))
         trajectories.append((a[:, 1:3], end.outcome, (start.start.x, start.start.y), (start.goal_x, start.goal_y)))
     summary = {"bag": path, "episodes": episodes, "totals": totals(episodes), "warnings": warnings}
     return summary, trajectories
