@@ -14,7 +14,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS ?= 2
 
 APT_PACKAGES := \
-  cmake g++ make catkin python3-catkin-pkg ros-core-dev rosbash \
+  cmake g++ make pkg-config catkin python3-catkin-pkg ros-core-dev rosbash \
   libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev liburdf-dev ros-robot-state-publisher \
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-srvs \
   python3-rospy python3-rostest python3-rosbag python3-roslaunch python3-rostopic python3-rosservice \
