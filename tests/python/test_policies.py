@@ -9,8 +9,12 @@ from drl_nav.env import ACT_DIM, OBS_DIM
 POLICIES = os.path.join(os.path.dirname(__file__), "..", "..", "policies")
 
 
-def test_sac_dense_policy_loads_and_acts():
-    agent = load_agent(os.path.join(POLICIES, "sac_dense_s0", "best.pt"))
+import pytest
+
+
+@pytest.mark.parametrize("run", ["sac_dense_s0", "sac_dense_s1"])
+def test_sac_dense_policy_loads_and_acts(run):
+    agent = load_agent(os.path.join(POLICIES, run, "best.pt"))
     assert agent.name == "sac" and (agent.obs_dim, agent.act_dim) == (OBS_DIM, ACT_DIM)
     obs = np.concatenate([np.full(21, 0.8), [0.5, 0.0], [0.0, 0.0]]).astype(np.float32)
     a = agent.act(obs, deterministic=True)
