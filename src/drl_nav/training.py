@@ -9,7 +9,6 @@ continues from it. Training episode k is reset with seed (seed, k), so a
 resumed run draws the same episodes as an uninterrupted one.
 """
 import csv
-import json
 import math
 import os
 import sys
@@ -299,9 +298,3 @@ def write_curves(run_dir):
     plt.close(fig)
     os.replace(tmp, os.path.join(run_dir, "curves.png"))
 
-
-def dump_json(path, obj):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(obj, f, indent=1)
-    os.replace(tmp, path)

@@ -1,33 +1,10 @@
 #include "drl_nav/mapper/grid.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <sstream>
 
 namespace drl_nav {
-namespace {
-
-// Probability from log-odds through a table: the matcher reads thousands of cells per scan.
-class Sigmoid {
- public:
-  Sigmoid() {
-    for (int i = 0; i < kSize; ++i) table_[i] = 1.0 / (1.0 + std::exp(-(kMin + i / kScale)));
-  }
-  double operator()(float l) const {
-    const int i = static_cast<int>((l - kMin) * kScale + 0.5f);
-    return table_[std::clamp(i, 0, kSize - 1)];
-  }
-
- private:
-  static constexpr float kMin = -8.0f, kScale = 500.0f;
-  static constexpr int kSize = 8001;  // [-8, 8]
-  std::array<double, kSize> table_;
-};
-const Sigmoid kSigmoid;
-
-}  // namespace
-
 std::vector<std::string> GridConfig::validate() const {
   std::vector<std::string> e;
   if (!(resolution > 0.001 && resolution <= 1.0)) e.push_back("resolution must be in (0.001, 1] m");
@@ -148,18 +125,6 @@ void Grid::integrate(double x0, double y0, const std::vector<double>& end_x, con
       if (e2 <= dx) err += dx, y += stepy;
     }
   }
-}
-
-double Grid::probability(double x, double y, double* gx, double* gy) const {
-  const double fx = (x - origin_x_) / config_.resolution - 0.5;
-  const double fy = (y - origin_y_) / config_.resolution - 0.5;
-  const int ix = static_cast<int>(std::floor(fx)), iy = static_cast<int>(std::floor(fy));
-  const double a = fx - ix, b = fy - iy;
-  auto p = [&](int cx, int cy) { return inside(cx, cy) ? kSigmoid(logOdds(cx, cy)) : 0.5; };
-  const double p00 = p(ix, iy), p10 = p(ix + 1, iy), p01 = p(ix, iy + 1), p11 = p(ix + 1, iy + 1);
-  if (gx) *gx = ((1 - b) * (p10 - p00) + b * (p11 - p01)) / config_.resolution;
-  if (gy) *gy = ((1 - a) * (p01 - p00) + a * (p11 - p10)) / config_.resolution;
-  return (1 - a) * (1 - b) * p00 + a * (1 - b) * p10 + (1 - a) * b * p01 + a * b * p11;
 }
 
 }  // namespace drl_nav

@@ -260,10 +260,10 @@ void Simulator::buildRobot(const Pose2D& start) {
   wheel(-1.0, ode_->wheel_right, ode_->hinge_right);
 }
 
-void Simulator::checkFree(const char* what, double x, double y) const {
+void Simulator::checkFree(const char* what, double x, double y, bool include_movable) const {
   if (!std::isfinite(x) || !std::isfinite(y)) throw SimError(std::string(what) + " is not finite");
   std::string nearest;
-  const double d = world_.clearance(x, y, &nearest);
+  const double d = world_.clearance(x, y, &nearest, include_movable);
   if (d < config_.robot.radius) {
     std::ostringstream m;
     m << what << " (" << x << ", " << y << ") lies inside or within " << config_.robot.radius
@@ -347,16 +347,7 @@ void Simulator::placeMovables(const Pose2D& start, const std::array<double, 2>& 
 const Observation& Simulator::reset(const ResetOptions& request) {
   if (request.seed) reseed(*request.seed);
   // Movables are placed after start and goal, so they are judged against the fixed obstacles only here.
-  auto fixedFree = [&](const char* what, double x, double y) {
-    std::string nearest;
-    if (!std::isfinite(x) || !std::isfinite(y)) throw SimError(std::string(what) + " is not finite");
-    if (world_.clearance(x, y, &nearest, !world_.randomizer.enabled) < config_.robot.radius) {
-      std::ostringstream m;
-      m << what << " (" << x << ", " << y << ") lies inside or within " << config_.robot.radius
-        << " m of obstacle '" << nearest << "'";
-      throw SimError(m.str());
-    }
-  };
+  auto fixedFree = [&](const char* what, double x, double y) { checkFree(what, x, y, !world_.randomizer.enabled); };
   Pose2D start;
   if (request.start) {
     start = *request.start;

@@ -45,9 +45,6 @@ class Grid {
   float logOdds(int cx, int cy) const { return cells_[static_cast<std::size_t>(cy) * width_ + cx]; }
   // -1 unknown, 0 free, 100 occupied (nav_msgs/OccupancyGrid convention).
   std::int8_t value(int cx, int cy) const;
-  // Occupancy probability, bilinear between cell centres, and its gradient (per metre);
-  // outside the grid it reads 0.5 (unknown).
-  double probability(double x, double y, double* dx = nullptr, double* dy = nullptr) const;
 
   int width() const { return width_; }
   int height() const { return height_; }

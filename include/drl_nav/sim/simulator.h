@@ -115,7 +115,7 @@ class Simulator {
   Pose2D drawStart();
   std::array<double, 2> drawGoal(const Pose2D& start, double max_distance);
   void placeMovables(const Pose2D& start, const std::array<double, 2>& goal);
-  void checkFree(const char* what, double x, double y) const;
+  void checkFree(const char* what, double x, double y, bool include_movable = true) const;
   void observe();
   std::int64_t periodNs() const { return std::llround(config_.control_period * 1e9); }
 
