@@ -19,10 +19,10 @@ APT_PACKAGES := \
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-srvs \
   python3-rospy python3-rostest python3-rosbag python3-roslaunch python3-rostopic python3-rosservice \
   libode-dev libsdformat-dev libyaml-cpp-dev libgtest-dev liboctomap-dev octomap-tools \
-  python3-numpy python3-yaml python3-pytest python3-matplotlib python3-torch \
+  python3-numpy python3-scipy python3-yaml python3-pytest python3-matplotlib python3-torch \
   rviz xvfb xauth imagemagick libgl1-mesa-dri python3-visualization-msgs
 
-.PHONY: all deps build test demo demo-sim bench clean
+.PHONY: all deps build test demo demo-sim bench results retrain clean
 
 all: build
 
@@ -56,6 +56,19 @@ demo-sim: build
 
 bench: build
 	$(SETUP) && rosrun drl_nav bench
+
+# docs/results.md and its figures from the committed runs in policies/ (no training).
+results: build
+	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/policies --out $(CURDIR)/docs/results.md \
+	  --notes $(CURDIR)/docs/results_notes.md
+
+# The whole grid from scratch: 9 combinations x 3 seeds at config/train.yaml's budget
+# (about 30 min each here), resumable: run it again after an interruption. Each finished
+# run is evaluated and copied into policies/, then docs/results.md is rewritten.
+RUNS ?= $(CURDIR)/runs/experiments
+retrain: build
+	$(SETUP) && rosrun drl_nav experiments all --runs $(RUNS) --publish $(CURDIR)/policies \
+	  --out $(CURDIR)/docs/results.md --notes $(CURDIR)/docs/results_notes.md
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel $(WS)/install

@@ -17,6 +17,6 @@ log_every_updates: 100
 seed: 0
 
 env:                      # drl_nav.env.NavEnv
-  max_steps: 300          # an episode's step limit: a truncation, not a terminal state
+  max_steps: 500          # an episode's step limit (the thesis code's max_ep): a truncation, not a terminal state
   curriculum_start: 4.0   # m: drawn goals start this close and reach the whole world ...
   curriculum_steps: 60000 # ... after this many steps (0: no curriculum)

@@ -2,11 +2,14 @@
        roslaunch drl_nav evaluate.launch policy:=<run dir or checkpoint> world:=sparse
      Score it with rosrun drl_nav evaluate_bag, giving the bag and an output folder. -->
 <launch>
-  <arg name="policy" default="$(find drl_nav)/policies/sac_dense_s0"/>
+  <arg name="policy" default="$(find drl_nav)/policies/sac_dense_s0"/>  <!-- or astar_dwa: the classical baseline -->
   <arg name="world" default="sparse"/>                 <!-- a name in worlds/ or a path to an SDF file -->
   <arg name="episodes" default="64"/>
+  <arg name="first" default="0"/>                      <!-- index of the first episode run -->
+  <arg name="max_steps" default="500"/>                <!-- an episode's step limit (the thesis code's max_ep) -->
   <arg name="bag" default="$(env PWD)/evaluation_$(arg world).bag"/>
   <arg name="reward" default="dense"/>                 <!-- the reward summed per episode -->
+  <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml"/>  <!-- policy:=astar_dwa only -->
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">
@@ -26,7 +29,10 @@
     <param name="policy" value="$(arg policy)"/>
     <param name="world" value="$(arg world)"/>
     <param name="episodes" value="$(arg episodes)"/>
+    <param name="first" value="$(arg first)"/>
+    <param name="max_steps" value="$(arg max_steps)"/>
     <param name="reward" value="$(arg reward)"/>
+    <param name="baseline_config" value="$(arg baseline_config)"/>
     <param name="recorder" value="/recorder"/>
   </node>
 </launch>

@@ -21,6 +21,8 @@ def run_identity(bag_summary):
     eps = bag_summary["episodes"]
     world = eps[0]["world"] if eps else "?"
     policy = eps[0]["policy"] if eps else ""
+    if policy == "astar_dwa":  # the classical baseline is deterministic: one "seed"
+        return "A*+DWA", world, 0
     config = os.path.join(os.path.dirname(policy), "config.yaml")
     if policy and os.path.exists(config):
         c = yaml.safe_load(open(config))

@@ -60,8 +60,8 @@ class NavEnv:
 
     def _begin(self, obs):
         self.last_obs = obs
-        if self.mapper is not None:
-            self.mapper.gain(obs.stamp)  # the first scan's gain is the initial map, not a reward
+        # The first scan's gain is the initial map, not a reward; its pose places the map frame.
+        self.last_gain = self.mapper.gain(obs.stamp) if self.mapper is not None else None
         self.steps, self.d_total, self.d_prev = 0, max(obs.goal_distance, 1e-6), obs.goal_distance
         self.prev_action = np.zeros(ACT_DIM, np.float32)
         self.prev_v = self.prev_w = 0.0
@@ -104,7 +104,8 @@ class NavEnv:
         v, w = to_velocity(action)
         obs = self.sim.step(v, w)
         self.last_obs = obs
-        gain = self.mapper.gain(obs.stamp).gain if self.mapper is not None else 0
+        self.last_gain = self.mapper.gain(obs.stamp) if self.mapper is not None else None
+        gain = self.last_gain.gain if self.last_gain is not None else 0
         self.steps += 1
         if not self._evaluating:
             self.total_steps += 1

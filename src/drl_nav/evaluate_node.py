@@ -1,14 +1,72 @@
-"""The evaluator node of evaluate.launch: the deterministic policy on a world's
-fixed episodes through the lockstep simulator, with episode events and the
-applied commands published so that the recorded bag alone can be scored."""
+"""The evaluator node of evaluate.launch: the deterministic policy (or the
+classical baseline, policy:=astar_dwa) on a world's fixed episodes through the
+lockstep simulator, with episode events and the applied commands published so
+that the recorded bag alone can be scored."""
+import math
 import os
 import time
 
+import numpy as np
 import rospy
+import yaml
 from geometry_msgs.msg import Pose2D, Twist
 
 from drl_nav.msg import EpisodeEvent
 from drl_nav.train_node import package_path
+
+BASELINE = "astar_dwa"
+
+
+class PolicyDriver:
+    """A trained agent, acting deterministically on the state vector."""
+
+    def __init__(self, agent):
+        self.agent = agent
+
+    def begin(self, env):
+        pass
+
+    def action(self, env, state):
+        return self.agent.act(state, deterministic=True)
+
+
+class PlannerDriver:
+    """The classical baseline on the mapper's grid (dynamic_map) and pose estimate. The goal
+    enters the map frame once, at the start, from the same relative goal the policies see."""
+
+    def __init__(self, params, map_service="/dynamic_map"):
+        from nav_msgs.srv import GetMap
+
+        from drl_nav.planner import ClassicalPlanner
+
+        rospy.wait_for_service(map_service, 30)
+        self.get_map = rospy.ServiceProxy(map_service, GetMap, persistent=True)
+        self.planner = ClassicalPlanner(params)
+
+    def begin(self, env):
+        o, pose = env.last_obs, env.last_gain.pose
+        bearing = pose.theta + o.heading_error
+        self.planner.reset((pose.x + o.goal_distance * math.cos(bearing), pose.y + o.goal_distance * math.sin(bearing)))
+
+    def action(self, env, state):
+        from drl_nav.actions import from_velocity
+
+        m = self.get_map().map
+        grid = np.asarray(m.data, np.int8).reshape(m.info.height, m.info.width)
+        pose, o = env.last_gain.pose, env.last_obs
+        v, w = self.planner.command((pose.x, pose.y, pose.theta), o.command_linear, o.command_angular, grid,
+                                    m.info.resolution, (m.info.origin.position.x, m.info.origin.position.y))
+        return from_velocity(v, w)
+
+
+def load_planner_params(path):
+    from drl_nav.planner import PlannerParams
+
+    with open(path) as f:
+        values = yaml.safe_load(f) or {}
+    if not isinstance(values, dict):
+        raise ValueError("%s: expected a mapping of planner parameters" % path)
+    return PlannerParams.from_dict(values, path)
 
 
 def resolve_policy(policy):
@@ -34,38 +92,51 @@ def main():
     from drl_nav.rewards import Reward, load_config
     from drl_nav.sim_client import SimClient
 
-    policy = resolve_policy(rospy.get_param("~policy", package_path("policies", "sac_dense_s0")))
+    policy = rospy.get_param("~policy", package_path("policies", "sac_dense_s0"))
     world = rospy.get_param("~world", "sparse")
     try:
-        agent = load_agent(policy)
-        if (agent.obs_dim, agent.act_dim) != (OBS_DIM, ACT_DIM):
-            raise CheckpointError("%s: a policy for %d observations and %d actions; the robot has %d and %d" % (
-                policy, agent.obs_dim, agent.act_dim, OBS_DIM, ACT_DIM))
+        if policy == BASELINE:
+            planner_params = load_planner_params(rospy.get_param("~baseline_config",
+                                                                 package_path("config", "baseline.yaml")))
+        else:
+            policy = resolve_policy(policy)
+            agent = load_agent(policy)
+            if (agent.obs_dim, agent.act_dim) != (OBS_DIM, ACT_DIM):
+                raise CheckpointError("%s: a policy for %d observations and %d actions; the robot has %d and %d" % (
+                    policy, agent.obs_dim, agent.act_dim, OBS_DIM, ACT_DIM))
+            driver = PolicyDriver(agent)
         _, episodes_file = world_files(world)
         available = len(load_episodes(episodes_file))
     except (CheckpointError, OSError, ValueError) as e:
         rospy.logfatal("evaluator: %s", e)
         return 2
-    count = min(int(rospy.get_param("~episodes", 64)), available)
+    first = int(rospy.get_param("~first", 0))
+    if not 0 <= first < available:
+        rospy.logfatal("evaluator: first:=%d, but %s has episodes 0 to %d", first, episodes_file, available - 1)
+        return 2
+    count = min(int(rospy.get_param("~episodes", 64)), available - first)
     reward = Reward(rospy.get_param("~reward", "dense"), load_config(package_path("config", "rewards.yaml")))
     events = rospy.Publisher(EVENTS_TOPIC, EpisodeEvent, queue_size=1000)
     cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1000)
-    env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 300),
+    env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
                  eval_episodes_file=episodes_file)
+    if policy == BASELINE:
+        driver = PlannerDriver(planner_params)
     recorder = rospy.get_param("~recorder", "")
     if recorder:  # everything published before the recorder listens would be missing from the bag
         wait_connected(recorder, [EVENTS_TOPIC, "/ground_truth/odom", "/cmd_vel", "/scan"], time.monotonic() + 60)
     starts = load_episodes(episodes_file)
     outcomes = []
-    for i in range(count):
+    for i in range(first, first + count):
         obs = env.reset_eval(i)
+        driver.begin(env)
         o = env.last_obs
         (sx, sy, syaw), (gx, gy) = starts[i]
         events.publish(EpisodeEvent(stamp=o.stamp, index=i, event="start", world=world, policy=policy,
                                     start=Pose2D(sx, sy, syaw), goal_x=gx, goal_y=gy))
         done, total, steps, sums, info = False, 0.0, 0, {}, {}
         while not done:
-            obs, r, terminated, truncated, info = env.step(agent.act(obs, deterministic=True))
+            obs, r, terminated, truncated, info = env.step(driver.action(env, obs))
             o = env.last_obs
             t = Twist()
             t.linear.x, t.angular.z = o.command_linear, o.command_angular

@@ -29,7 +29,7 @@ def main(algorithm=None):
     world = rospy.get_param("~world", "train")
     reward = Reward(rospy.get_param("~reward", "dense"), load_config(package_path("config", "rewards.yaml")))
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper") if reward.needs_gain else None,
-                 max_steps=rospy.get_param("~max_steps", 300),
+                 max_steps=rospy.get_param("~max_steps", 500),
                  eval_episodes_file=world_files(world)[1])
     result = evaluate(env, agent)
     for e in result["episodes"]:

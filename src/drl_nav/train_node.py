@@ -13,7 +13,7 @@ from drl_nav.rewards import NAMES as REWARDS
 from drl_nav.rewards import Reward, RewardError, load_config
 from drl_nav.training import ConfigError, Trainer, make_agent, resolve_config
 
-ENV_DEFAULTS = {"max_steps": 300, "curriculum_start": 4.0, "curriculum_steps": 60000}
+ENV_DEFAULTS = {"max_steps": 500, "curriculum_start": 4.0, "curriculum_steps": 60000}
 
 
 def package_path(*parts):

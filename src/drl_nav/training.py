@@ -140,6 +140,8 @@ class Trainer:
         self.buffer = ReplayBuffer(agent.obs_dim, agent.act_dim, cfg["buffer_size"])
         self.rng = np.random.default_rng(cfg["seed"] + 17)
         self.total_steps, self.episode, self.best_eval = 0, 0, -1.0
+        # Training wall time summed over resumed sessions: evals.csv's wall_s is the run's, not the process's.
+        self.wall_before, self.wall_start = 0.0, time.time()
         self.last_eval, self.last_eval_step = None, -1
         self.recent = deque(maxlen=50)
         self.ckpt = os.path.join(run_dir, "checkpoint.pt")
@@ -148,6 +150,7 @@ class Trainer:
             extra = agent.load(self.ckpt)
             self.total_steps, self.episode = extra["total_steps"], extra["episode"]
             self.best_eval = extra.get("best_eval", -1.0)
+            self.wall_before = float(extra.get("wall_s", 0.0))
             self.recent.extend(extra.get("recent", []))
             self.rng.bit_generator.state = extra["trainer_rng"]
             if os.path.exists(self.buffer_path):
@@ -170,14 +173,18 @@ class Trainer:
 
     def save(self):
         extra = {"total_steps": self.total_steps, "episode": self.episode, "best_eval": self.best_eval,
-                 "recent": list(self.recent), "trainer_rng": self.rng.bit_generator.state}
+                 "recent": list(self.recent), "trainer_rng": self.rng.bit_generator.state,
+                 "wall_s": self.wall_s()}
         self.agent.save(self.ckpt, extra)
         self.buffer.save(self.buffer_path)
 
-    def _evaluate(self, wall0):
+    def wall_s(self):
+        return self.wall_before + time.time() - self.wall_start
+
+    def _evaluate(self):
         result = evaluate(self.env, self.agent)
         self.last_eval, self.last_eval_step = result, self.total_steps
-        row = dict(result, total_steps=self.total_steps, wall_s=round(time.time() - wall0, 1))
+        row = dict(result, total_steps=self.total_steps, wall_s=round(self.wall_s(), 1))
         self.evals_log.write(row)
         if result["eval/success_rate"] >= self.best_eval:
             self.best_eval = result["eval/success_rate"]
@@ -190,6 +197,8 @@ class Trainer:
         cfg, env, agent = self.cfg, self.env, self.agent
         bar = Progress(cfg["steps"], self.total_steps) if progress else None
         wall0, sums, n_sums = time.time(), {}, 0
+        self.wall_start = wall0
+        steps0 = self.total_steps
         t_updates, n_updates = time.time(), 0
         try:
             while self.total_steps < cfg["steps"]:
@@ -220,14 +229,14 @@ class Trainer:
                                 now = time.time()
                                 row = {"train/" + k: v / n_sums for k, v in sums.items()}
                                 row.update(update=agent.updates, total_steps=self.total_steps,
-                                           **{"time/sps": round(self.total_steps / max(now - wall0, 1e-9), 1),
+                                           **{"time/sps": round((self.total_steps - steps0) / max(now - wall0, 1e-9), 1),
                                               "time/updates_per_s": round(n_updates / max(now - t_updates, 1e-9), 1)})
                                 self.updates_log.write(row)
                                 sums, n_sums, t_updates, n_updates = {}, 0, now, 0
                     if cfg["checkpoint_every"] and self.total_steps % cfg["checkpoint_every"] == 0:
                         self.save()
                     if cfg["eval_every"] and self.total_steps % cfg["eval_every"] == 0:
-                        self._evaluate(wall0)
+                        self._evaluate()
                         break  # the evaluation used the environment: start a fresh training episode
                     if bar:
                         bar.show(self.total_steps, np.mean(self.recent) if self.recent else 0.0)
@@ -241,7 +250,7 @@ class Trainer:
                     wall_s=round(time.time() - t_episode, 2), **{"return": round(ret, 4)}))
                 self.episode += 1
             # The last periodic evaluation may have fallen on the final step already.
-            final = self.last_eval if self.last_eval_step == self.total_steps else self._evaluate(wall0)
+            final = self.last_eval if self.last_eval_step == self.total_steps else self._evaluate()
             self.save()
             if bar:
                 bar.show(self.total_steps, np.mean(self.recent) if self.recent else 0.0, force=True)

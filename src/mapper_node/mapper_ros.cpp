@@ -167,6 +167,7 @@ void MapperNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
                              " NaN, -inf or out-of-range readings in one scan; they are not written into the map");
 
   const ros::Time& stamp = msg->header.stamp;
+  last_scan_stamp_ = stamp;
   const Pose2D m2o = mapper_.mapToOdom();
   geometry_msgs::TransformStamped tf;
   tf.header.stamp = stamp;
@@ -258,7 +259,7 @@ void MapperNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     publishProjection(msg->header.stamp);
 }
 
-void MapperNode::publishMap(const ros::Time& stamp) {
+void MapperNode::fillMap(const ros::Time& stamp) {
   const Grid& g = mapper_.grid();
   map_msg_.header.stamp = stamp;
   map_msg_.header.frame_id = options_.map_frame;
@@ -272,6 +273,10 @@ void MapperNode::publishMap(const ros::Time& stamp) {
   map_msg_.data.resize(static_cast<std::size_t>(g.width()) * g.height());
   for (int y = 0; y < g.height(); ++y)
     for (int x = 0; x < g.width(); ++x) map_msg_.data[static_cast<std::size_t>(y) * g.width() + x] = g.value(x, y);
+}
+
+void MapperNode::publishMap(const ros::Time& stamp) {
+  fillMap(stamp);
   map_pub_.publish(map_msg_);
   metadata_pub_.publish(map_msg_.info);
   last_map_publish_ = stamp;
@@ -305,7 +310,9 @@ bool MapperNode::onReset(ResetMapper::Request&, ResetMapper::Response& res) {
 }
 
 bool MapperNode::onGetMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& res) {
-  publishMap(map_msg_.header.stamp);  // brings map_msg_ up to date with the grid
+  // Answers with the grid as of the last scan and publishes nothing: a planner that asks every
+  // step must not fill /map (and every bag recording it) with a copy per step.
+  fillMap(last_scan_stamp_);
   res.map = map_msg_;
   return true;
 }

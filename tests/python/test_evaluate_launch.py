@@ -29,6 +29,25 @@ def test_two_episodes_recorded_and_scored_from_the_bag(tmp_path):
     assert "sac_dense_s0" in p.stdout
 
 
+def test_the_classical_baseline_runs_in_the_same_harness(tmp_path):
+    bag = tmp_path / "baseline.bag"
+    launch(tmp_path, world="sparse", episodes=2, policy="astar_dwa", bag=bag)
+    p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", str(bag), "--out", str(tmp_path / "r")],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    s = json.load(open(tmp_path / "r" / "summary.json"))["bags"][0]
+    assert [(e["policy"], e["outcome"]) for e in s["episodes"]] == [("astar_dwa", "goal")] * 2
+    assert s["totals"]["mean_angular_jerk"] > 0
+
+
+def test_a_bad_baseline_config_is_refused_by_name(tmp_path):
+    bad = tmp_path / "baseline.yaml"
+    bad.write_text("horizon: -1\n")
+    out = launch(tmp_path, world="sparse", episodes=1, policy="astar_dwa", bag=tmp_path / "x.bag",
+                 baseline_config=bad)
+    assert "baseline.yaml: horizon must be positive" in out
+
+
 def test_a_policy_of_another_state_size_is_refused(tmp_path):
     from drl_nav.agents import TD3
 

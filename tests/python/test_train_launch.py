@@ -50,10 +50,14 @@ def test_short_run_writes_the_run_directory_and_resumes(tmp_path, tiny_config):
     assert all(e["outcome"] in ("goal", "collision", "timeout", "cut") for e in episodes)
     assert rows(run / "evals.csv")[-1]["eval/success_rate"] != ""
 
+    first_wall = float(rows(run / "evals.csv")[-1]["wall_s"])
     launch(tmp_path, algorithm="td3", reward="dense", resume=run, steps=450)
     episodes = rows(run / "episodes.csv")
     assert int(episodes[-1]["total_steps"]) == 450
-    assert len(rows(run / "evals.csv")) == 2
+    evals = rows(run / "evals.csv")
+    assert len(evals) == 2
+    # Wall time carries on from the first session's instead of starting again at zero.
+    assert float(evals[-1]["wall_s"]) > first_wall
 
 
 def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):

@@ -71,8 +71,16 @@ class MapperLockstepTest(unittest.TestCase):
     def test_map_topic_save_and_reset(self):
         _, obs, last = self.episode(steps=20)
         grid = rospy.wait_for_message("/map", OccupancyGrid, timeout=10)
+        published = []
+        watch = rospy.Subscriber("/map", OccupancyGrid, published.append)
+        time.sleep(0.5)  # the latched /map arrives first
+        before = len(published)
         served = rospy.ServiceProxy("/dynamic_map", GetMap)().map  # gmapping's service
         self.assertEqual(sum(1 for v in served.data if v != -1), last.known)
+        self.assertEqual(served.header.stamp, obs[-1].stamp)  # the grid as of the last scan
+        time.sleep(0.5)
+        self.assertEqual(len(published), before)  # answering publishes nothing
+        watch.unregister()
         self.assertEqual(grid.header.frame_id, "map")
         self.assertAlmostEqual(grid.info.resolution, 0.05, places=6)
         self.assertLessEqual(set(grid.data), {-1, 0, 100})

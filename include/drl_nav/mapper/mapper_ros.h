@@ -94,6 +94,7 @@ class MapperNode {
   bool onSaveMap(SaveMap::Request& req, SaveMap::Response& res);
   bool onSaveOctomap(SaveMap::Request& req, SaveMap::Response& res);
   bool onGetMap(nav_msgs::GetMap::Request& req, nav_msgs::GetMap::Response& res);
+  void fillMap(const ros::Time& stamp);  // map_msg_ from the grid as it is now
   void publishMap(const ros::Time& stamp);
   void publishProjection(const ros::Time& stamp);
   void warnOnce(const std::string& key, const std::string& text);
@@ -112,7 +113,7 @@ class MapperNode {
   ros::Publisher map_pub_, metadata_pub_, gain_pub_, projection_pub_, pose_pub_;
   ros::ServiceServer reset_srv_, save_map_srv_, save_octomap_srv_, dynamic_map_srv_;
   nav_msgs::OccupancyGrid map_msg_;
-  ros::Time last_map_publish_, last_projection_publish_;
+  ros::Time last_map_publish_, last_projection_publish_, last_scan_stamp_;
   std::size_t clouds_seen_ = 0;
   std::map<std::string, std::size_t> counters_;  // refused input, by kind; each kind is warned once
 };

@@ -1,0 +1,28 @@
+# The classical baseline of evaluate.launch policy:=astar_dwa (drl_nav.planner):
+# a Dijkstra potential on the mapper's grid inflated by the robot radius, and a
+# DWA local controller. Every value here is the built-in default; unknown names,
+# non-numbers and non-positive values are refused with the file and field named.
+
+max_linear: 1.0           # m/s, the learned policies' limit (thesis §3.1)
+max_angular: 1.5707963    # rad/s
+linear_accel: 2.5         # m/s^2: the dynamic window; the simulated motors reach ~4
+angular_accel: 6.0        # rad/s^2
+control_period: 0.1       # s, the simulator's
+
+footprint_radius: 0.32    # m: no sampled trajectory comes closer to an occupied cell. The 0.455 x 0.381 m
+                          # chassis reaches 0.26 m ahead and to the sides, 0.34 m at its rear corners
+lethal_radius: 0.36       # m: the global plan keeps this far from occupied cells; 1 m doors leave 0.5
+inflation_radius: 1.0     # m: past this distance a cell costs nothing extra (costmap_2d's inflation_radius)
+inflation_weight: 3.0     # extra cost per metre of path at lethal_radius, falling quadratically to zero
+plan_resolution: 0.1      # m per Dijkstra cell: two map cells pooled, ~50 ms per plan of a 20 m map
+replan_every: 10          # control steps (1 s) between global plans; also when the robot's cell is cut off
+
+horizon: 2.0              # s each sampled (v, w) is held (dwa_local_planner's sim_time is 1.7)
+linear_samples: 7
+angular_samples: 15
+goal_tolerance: 0.2       # m: a trajectory passing this close to the goal wins (success needs 0.3)
+lookahead: 0.6            # m: a trajectory is also judged by the potential this far ahead of its end
+path_weight: 1.0          # cost per m between a trajectory and the global plan (dwa's path_distance_bias)
+path_window: 3.0          # m of the plan ahead of the robot that count
+clearance_weight: 0.5     # cost per unit of inflation cost met along a trajectory
+speed_weight: 0.3         # cost per m/s below max_linear

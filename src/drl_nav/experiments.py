@@ -1,0 +1,440 @@
+"""The thesis's experiment grid (chapter 4): every algorithm x reward x seed
+trained with the same step budget, each policy evaluated on the 64 fixed
+episodes of the unseen worlds, and docs/results.md written from what that
+left on disk.
+
+A run lives in <runs>/<algorithm>_<reward>_s<seed>/: the trainer's run
+directory (resumed where a checkpoint exists, so a grid may span sessions),
+plus eval_<world>.json, evaluate_bag's summary of the run's bag. `publish`
+copies the small files a reader needs into policies/, which is what the
+report reads and what the repository keeps.
+"""
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import yaml
+
+from drl_nav import rosenv
+from drl_nav.compare import METRICS, fmt
+from drl_nav.metrics import mean_ci95
+
+ALGORITHMS = ("sac", "td3", "ddpg")
+REWARDS = ("sparse", "slam", "dense")
+WORLDS = ("sparse", "cluttered")
+BASELINE = "astar_dwa"
+PUBLISHED = ("best.pt", "config.yaml", "evals.csv", "episodes.csv", "curves.png")
+
+# Thesis Tables 4.2 and 4.3: successful episodes of 64, one run each. Table 4.2 prints DDPG-Sparse
+# as "53/6"; its 82.81 % is 53/64.
+THESIS = {
+    "sparse": {"SAC-Dense": 64, "SAC-Slam": 63, "SAC-Sparse": 63, "TD3-Slam": 63, "TD3-Sparse": 63,
+               "TD3-Dense": 58, "DDPG-Dense": 55, "DDPG-Slam": 22, "DDPG-Sparse": 53},
+    "cluttered": {"SAC-Dense": 56, "SAC-Slam": 48, "SAC-Sparse": 55, "TD3-Slam": 46, "TD3-Sparse": 40,
+                  "TD3-Dense": 30, "DDPG-Dense": 10, "DDPG-Slam": 29, "DDPG-Sparse": 50},
+}
+
+
+def run_name(algorithm, reward, seed):
+    return "%s_%s_s%d" % (algorithm, reward, seed)
+
+
+def label(algorithm, reward):
+    return "%s-%s" % (algorithm.upper(), reward.capitalize())
+
+
+def read_evals(run_dir):
+    path = os.path.join(run_dir, "evals.csv")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def trained_steps(run_dir):
+    rows = read_evals(run_dir)
+    return max((int(r["total_steps"]) for r in rows), default=0)
+
+
+def log(msg):
+    print("[experiments %s] %s" % (time.strftime("%H:%M:%S"), msg), flush=True)
+
+
+def _launch(args, logfile, timeout=None):
+    port = rosenv.free_port()
+    with open(logfile, "a") as out:
+        out.write("\n# %s roslaunch %s\n" % (time.strftime("%Y-%m-%d %H:%M:%S"), " ".join(args)))
+        out.flush()
+        return subprocess.run(["roslaunch", "-p", str(port), "drl_nav"] + args, env=rosenv.loopback_env(port),
+                              stdout=out, stderr=subprocess.STDOUT, timeout=timeout).returncode
+
+
+def train_command(run_dir, algorithm, reward, seed, steps, world):
+    args = ["train.launch", "algorithm:=" + algorithm, "reward:=" + reward, "seed:=%d" % seed,
+            "steps:=%d" % steps, "world:=" + world]
+    if os.path.exists(os.path.join(run_dir, "checkpoint.pt")):
+        return args + ["resume:=" + run_dir]
+    if os.path.isdir(run_dir) and os.listdir(run_dir):
+        # A directory the trainer refuses (no checkpoint yet): a run killed in its first minutes.
+        shutil.rmtree(run_dir)
+    return args + ["run_dir:=" + run_dir]
+
+
+def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1):
+    """Trains every missing or unfinished run; `jobs` at a time."""
+    # SAC-dense first, all its seeds: the goals are stated for it and make demo ships it.
+    todo = sorted(((a, r, s) for s in seeds for a in algorithms for r in rewards
+                   if trained_steps(os.path.join(runs, run_name(a, r, s))) < steps),
+                  key=lambda x: ((x[0], x[1]) != ("sac", "dense"), x[2]))
+    log("%d of %d runs to train (%d steps each) in %s" % (
+        len(todo), len(algorithms) * len(rewards) * len(seeds), steps, runs))
+    os.makedirs(runs, exist_ok=True)
+    running, failed = [], []
+    while todo or running:
+        while todo and len(running) < jobs:
+            a, r, s = todo.pop(0)
+            run_dir = os.path.abspath(os.path.join(runs, run_name(a, r, s)))
+            args = train_command(run_dir, a, r, s, steps, world)
+            log("train %s (%s)" % (run_name(a, r, s), "resume" if "resume:=" + run_dir in args else "new"))
+            port = rosenv.free_port()
+            logfile = open(run_dir + ".train.log", "a")
+            proc = subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav"] + args, env=rosenv.loopback_env(port),
+                                    stdout=logfile, stderr=subprocess.STDOUT)
+            running.append((proc, logfile, run_dir))
+        time.sleep(5)
+        for item in list(running):
+            proc, logfile, run_dir = item
+            if proc.poll() is None:
+                continue
+            running.remove(item)
+            logfile.close()
+            done = trained_steps(run_dir)
+            log("%s: exit %d, %d/%d steps" % (os.path.basename(run_dir), proc.returncode, done, steps))
+            if done < steps:
+                failed.append(os.path.basename(run_dir))
+    return failed
+
+
+def evaluate(run_dir, world, episodes=64, keep_bag=None):
+    """Evaluates one run (or the baseline, run_dir=<dir>/astar_dwa) on a world; writes eval_<world>.json."""
+    policy = BASELINE if os.path.basename(run_dir.rstrip("/")) == BASELINE else run_dir
+    os.makedirs(run_dir, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix="drl_nav_eval_")
+    try:
+        bag = keep_bag or os.path.join(tmp, "evaluation_%s.bag" % world)
+        _launch(["evaluate.launch", "policy:=" + policy, "world:=" + world, "episodes:=%d" % episodes, "bag:=" + bag],
+                os.path.join(tmp, "launch.log"))
+        report = os.path.join(tmp, "report")
+        p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", bag, "--out", report], capture_output=True, text=True)
+        if p.returncode != 0 or not os.path.exists(os.path.join(report, "summary.json")):
+            with open(os.path.join(tmp, "launch.log")) as f:
+                tail = f.read()[-2000:]
+            raise RuntimeError("evaluation of %s on %s failed:\n%s\n%s" % (run_dir, world, p.stderr[-2000:], tail))
+        with open(os.path.join(report, "summary.json")) as f:
+            summary = json.load(f)
+        # Paths on this machine mean nothing in a clone: keep the run's name.
+        for bag_summary in summary["bags"]:
+            bag_summary["bag"] = os.path.basename(bag_summary["bag"])
+            for e in bag_summary["episodes"]:
+                e["policy"] = os.path.basename(run_dir.rstrip("/")) if policy != BASELINE else BASELINE
+        atomic_json(os.path.join(run_dir, "eval_%s.json" % world), summary)
+        return summary["bags"][0]["totals"]
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def atomic_json(path, data):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(data, f, indent=1, default=float)
+    os.replace(tmp, path)
+
+
+def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1):
+    names = sorted(n for n in os.listdir(runs) if os.path.isdir(os.path.join(runs, n))) if os.path.isdir(runs) else []
+    if baseline and BASELINE not in names:
+        names.append(BASELINE)
+    for name in names:
+        run_dir = os.path.join(runs, name)
+        if name != BASELINE and (trained_steps(run_dir) < min_steps or not os.path.exists(os.path.join(run_dir, "best.pt"))):
+            continue
+        for world in worlds:
+            if os.path.exists(os.path.join(run_dir, "eval_%s.json" % world)) and not force:
+                continue
+            log("evaluate %s on %s" % (name, world))
+            t = evaluate(run_dir, world)
+            log("%s on %s: %d/%d goals" % (name, world, t["goal"], t["episodes"]))
+
+
+def publish(runs, dest, min_steps):
+    """Copies finished, evaluated runs' small files into dest (the repository's policies/)."""
+    for name in sorted(os.listdir(runs)):
+        src = os.path.join(runs, name)
+        if not os.path.isdir(src) or (name != BASELINE and trained_steps(src) < min_steps):
+            continue
+        out = os.path.join(dest, name)
+        os.makedirs(out, exist_ok=True)
+        for f in PUBLISHED + tuple("eval_%s.json" % w for w in WORLDS):
+            if os.path.exists(os.path.join(src, f)):
+                shutil.copy2(os.path.join(src, f), os.path.join(out, f))
+        log("published %s -> %s" % (name, out))
+
+
+# ---------------------------------------------------------------- the report
+
+def collect(policies):
+    """Per (label, world): {seed: totals}; per run: its training facts."""
+    cells, runs = {}, []
+    for name in sorted(os.listdir(policies)):
+        d = os.path.join(policies, name)
+        if not os.path.isdir(d):
+            continue
+        if name == BASELINE:
+            lab, seed, cfg = "A*+DWA", 0, None
+        elif os.path.exists(os.path.join(d, "config.yaml")):
+            with open(os.path.join(d, "config.yaml")) as f:
+                cfg = yaml.safe_load(f)
+            lab, seed = label(cfg["algorithm"], cfg["reward"]), int(cfg.get("seed", 0))
+        else:
+            continue
+        facts = {"name": name, "label": lab, "seed": seed}
+        for world in WORLDS:
+            path = os.path.join(d, "eval_%s.json" % world)
+            if os.path.exists(path):
+                with open(path) as f:
+                    totals = json.load(f)["bags"][0]["totals"]
+                cells.setdefault((lab, world), {})[seed] = totals
+                facts[world] = totals
+        if cfg is not None:
+            evals = read_evals(d)
+            facts["steps"] = cfg["steps"]
+            facts["wall_min"] = float(evals[-1]["wall_s"]) / 60 if evals else math.nan
+            ok = [r for r in evals if float(r["eval/success_rate"]) >= 0.9]
+            facts["to90_min"] = float(ok[0]["wall_s"]) / 60 if ok else math.nan
+            facts["to90_steps"] = int(ok[0]["total_steps"]) if ok else None
+            facts["best_train"] = max((float(r["eval/success_rate"]) for r in evals), default=math.nan)
+            facts["hidden"] = cfg.get("hidden")
+            facts["world"] = cfg.get("world")
+        runs.append(facts)
+    return cells, runs
+
+
+def rows_for(cells, world, keys=None):
+    order = [label(a, r) for a in ALGORITHMS for r in reversed(REWARDS)] + ["A*+DWA"]
+    rows = []
+    for lab in order:
+        runs = cells.get((lab, world))
+        if not runs:
+            continue
+        row = {"label": lab, "seeds": len(runs), "goal": mean_ci95([t["goal"] for t in runs.values()])}
+        for key, _, scale in METRICS:
+            row[key] = mean_ci95([scale * t[key] for t in runs.values()])
+        row["per_seed"] = [runs[s]["goal"] for s in sorted(runs)]
+        rows.append(row)
+    return rows
+
+
+def world_table(rows, world):
+    head = ("| Algorithm | Seeds | Successful episodes (of 64) | Success rate (%) | Thesis | Steps | Path length (m) "
+            "| Time (s) | Linear jerk (m/s³) | Angular jerk (rad/s³) | Cumulative reward |")
+    lines = [head, "|" + "---|" * 11]
+    for r in rows:
+        thesis = THESIS[world].get(r["label"])
+        lines.append("| %s | %d | %s (%s) | %s | %s | %s |" % (
+            r["label"], r["seeds"], fmt(*r["goal"]), ", ".join(str(g) for g in r["per_seed"]),
+            fmt(*r["success_rate"]), "%d/64" % thesis if thesis is not None else "—",
+            " | ".join(fmt(*r[k]) for k, _, _ in METRICS[1:])))
+    return "\n".join(lines)
+
+
+def runs_table(runs):
+    lines = ["| Run | Steps | Training wall time (min) | First ≥ 90 % on the training world | Best there | "
+             "Sparse | Cluttered |", "|---|---|---|---|---|---|---|"]
+    for f in runs:
+        if "steps" not in f:
+            continue
+        to90 = "%.1f min (%dk steps)" % (f["to90_min"], f["to90_steps"] // 1000) if f["to90_steps"] else "never"
+        lines.append("| %s | %d | %.1f | %s | %.0f %% | %s | %s |" % (
+            f["name"], f["steps"], f["wall_min"], to90, 100 * f["best_train"],
+            "%d/64" % f["sparse"]["goal"] if "sparse" in f else "—",
+            "%d/64" % f["cluttered"]["goal"] if "cluttered" in f else "—"))
+    return "\n".join(lines)
+
+
+def figures(cells, out_dir):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    for key, title, scale in METRICS:
+        fig, ax = plt.subplots(figsize=(9, 3.8))
+        width = 0.4
+        labels = [r["label"] for r in rows_for(cells, WORLDS[0])]
+        for w in rows_for(cells, WORLDS[1]):
+            if w["label"] not in labels:
+                labels.append(w["label"])
+        x = np.arange(len(labels))
+        for i, world in enumerate(WORLDS):
+            by = {r["label"]: r for r in rows_for(cells, world)}
+            means = [by[lab][key][0] if lab in by else np.nan for lab in labels]
+            errs = [0.0 if lab not in by or math.isnan(by[lab][key][1]) else by[lab][key][1] for lab in labels]
+            ax.bar(x + (i - 0.5) * width, means, width, yerr=errs, capsize=3, label=world)
+            for lab_i, lab in enumerate(labels):  # each seed as a dot over its bar
+                if lab in by:
+                    seeds = cells[(lab, world)]
+                    ax.plot([x[lab_i] + (i - 0.5) * width] * len(seeds), [scale * t[key] for t in seeds.values()],
+                            "k.", ms=3)
+        ax.set_xticks(x)
+        ax.set_xticklabels(labels, fontsize=7, rotation=20)
+        ax.set(title=title + ": mean over seeds, 95 % CI, dots per seed")
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        name = "results_%s.png" % key
+        fig.savefig(os.path.join(out_dir, name), dpi=80)
+        plt.close(fig)
+        written.append(name)
+    return written
+
+
+def report(policies, out_md, notes=None):
+    cells, runs = collect(policies)
+    fig_dir = os.path.join(os.path.dirname(out_md), "results")
+    names = figures(cells, fig_dir) if cells else []
+    rel = os.path.relpath(fig_dir, os.path.dirname(out_md))
+    parts = ["# Results: nine algorithm × reward combinations and a classical baseline",
+             "",
+             "Generated by `make results` (`rosrun drl_nav experiments report`) from the committed run directories "
+             "in `%s/`; nothing here is typed by hand except the notes at the end. Each cell is the mean over seeds "
+             "± the half-width of a 95 %% confidence interval (Student t; none with one seed); the per-seed "
+             "successes follow in brackets. Steps, path length, time, jerk and reward are means over all 64 episodes "
+             "of a run (failed ones included), then over seeds. The thesis column is its single run "
+             "(Tables 4.2 and 4.3)." % os.path.basename(os.path.normpath(policies)), ""]
+    for world, table in (("sparse", "4.2"), ("cluttered", "4.3")):
+        rows = rows_for(cells, world)
+        parts += ["## %s world (thesis Table %s)" % (world.capitalize(), table), ""]
+        parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
+    parts += ["## Runs", "", runs_table(runs), "",
+              "Wall time is the trainer's, summed over resumed sessions, on the 2-core development machine "
+              "(evaluations of the training world included).", ""]
+    if names:
+        parts += ["## Figures", ""] + ["![%s](%s/%s)" % (n, rel, n) for n in names] + [""]
+    parts += findings(cells)
+    if notes and os.path.exists(notes):
+        with open(notes) as f:
+            parts += ["", f.read().rstrip()]
+    text = "\n".join(parts) + "\n"
+    tmp = out_md + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, out_md)
+    return text
+
+
+def findings(cells):
+    """Statements checked against the numbers, so that they stay true when the runs change."""
+    out = ["## What the numbers say", ""]
+    for world, goal in (("sparse", 64), ("cluttered", 56)):
+        runs = cells.get(("SAC-Dense", world))
+        if runs:
+            m, h = mean_ci95([t["goal"] for t in runs.values()])
+            out.append("- SAC-Dense, %s: %.1f/64 in the mean over %d seeds (thesis %d/64): the goal %s." % (
+                world, m, len(runs), goal, "is met" if m >= goal else "is **not** met"))
+    for world in WORLDS:
+        rows = [r for r in rows_for(cells, world) if r["label"] != "A*+DWA"]
+        if not rows:
+            continue
+        best = max(rows, key=lambda r: r["success_rate"][0])
+        smooth_lin = min(rows, key=lambda r: r["mean_linear_jerk"][0])
+        smooth_ang = min(rows, key=lambda r: r["mean_angular_jerk"][0])
+        out.append("- %s: highest success %s (%.1f %%); lowest linear jerk %s (%.2f m/s³), lowest angular jerk %s "
+                   "(%.1f rad/s³) among the learned policies: the thesis's claim that SAC-Dense is the smoothest "
+                   "%s." % (world.capitalize(), best["label"], best["success_rate"][0], smooth_lin["label"],
+                            smooth_lin["mean_linear_jerk"][0], smooth_ang["label"],
+                            smooth_ang["mean_angular_jerk"][0],
+                            "holds here" if smooth_lin["label"] == smooth_ang["label"] == "SAC-Dense" else
+                            "does not hold here"))
+        base = [r for r in rows_for(cells, world) if r["label"] == "A*+DWA"]
+        if base:
+            b = base[0]
+            out.append("- %s, classical A*+DWA: %.0f/64, linear jerk %.2f m/s³, angular jerk %.1f rad/s³." % (
+                world.capitalize(), b["goal"][0], b["mean_linear_jerk"][0], b["mean_angular_jerk"][0]))
+    return out
+
+
+def main(argv=None):
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="experiments", description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    def grid(p):
+        p.add_argument("--runs", default=os.path.join(os.getcwd(), "runs", "experiments"))
+        p.add_argument("--algorithms", nargs="+", default=list(ALGORITHMS), choices=ALGORITHMS)
+        p.add_argument("--rewards", nargs="+", default=list(REWARDS), choices=REWARDS)
+        p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
+        p.add_argument("--steps", type=int, default=0, help="env steps per run; 0: config/train.yaml's")
+        p.add_argument("--jobs", type=int, default=1, help="trainings at once (two cores: 1 or 2)")
+        p.add_argument("--world", default="train")
+
+    for name, text in (("train", "train missing or unfinished runs (resuming checkpoints)"),
+                       ("all", "train, evaluate, publish to --publish and write the report")):
+        p = sub.add_parser(name, help=text)
+        grid(p)
+        if name == "all":
+            p.add_argument("--publish", default="")
+            p.add_argument("--out", default="")
+            p.add_argument("--notes", default="")
+    p = sub.add_parser("evaluate", help="evaluate trained runs and the baseline on both worlds")
+    p.add_argument("--runs", default=os.path.join(os.getcwd(), "runs", "experiments"))
+    p.add_argument("--force", action="store_true")
+    p.add_argument("--no-baseline", action="store_true")
+    p = sub.add_parser("publish", help="copy finished runs' small files into the policies folder")
+    p.add_argument("--runs", default=os.path.join(os.getcwd(), "runs", "experiments"))
+    p.add_argument("--to", required=True)
+    p.add_argument("--steps", type=int, default=0)
+    p = sub.add_parser("report", help="write results.md from a policies folder")
+    p.add_argument("--policies", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--notes", default="")
+    args = ap.parse_args(argv)
+
+    def budget(steps):
+        if steps:
+            return steps
+        from drl_nav.train_node import package_path
+
+        with open(package_path("config", "train.yaml")) as f:
+            return int(yaml.safe_load(f)["steps"])
+
+    if args.command in ("train", "all"):
+        steps = budget(args.steps)
+        failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, args.world, args.jobs)
+        if failed:
+            log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))
+            return 1
+        if args.command == "all":
+            evaluate_all(args.runs, min_steps=steps)
+            if args.publish:
+                publish(args.runs, args.publish, steps)
+            report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"), args.notes or None)
+    elif args.command == "evaluate":
+        evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force)
+    elif args.command == "publish":
+        publish(args.runs, args.to, budget(args.steps))
+    elif args.command == "report":
+        print(report(args.policies, args.out, args.notes or None))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,331 @@
+"""The classical baseline: a global Dijkstra potential (navfn-style) on the
+mapper's occupancy grid inflated by the robot radius, followed by a DWA local
+controller with the same velocity limits as the learned policies.
+
+No ROS here: the grid comes in as a numpy array with its resolution and
+origin, so the planner is tested on hand-made maps. evaluate_node wires it to
+the mapper's dynamic_map service and its pose estimate.
+"""
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+from scipy import ndimage
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+OCCUPIED = 50  # nav_msgs/OccupancyGrid: 100 occupied, 0 free, -1 unknown
+
+
+@dataclass
+class PlannerParams:
+    max_linear: float = 1.0          # m/s, the policies' range (thesis §3.1)
+    max_angular: float = math.pi / 2  # rad/s
+    linear_accel: float = 2.5        # m/s^2 of the dynamic window
+    angular_accel: float = 6.0       # rad/s^2
+    control_period: float = 0.1      # s
+    footprint_radius: float = 0.32   # m: a trajectory that comes closer to an occupied cell is refused
+    lethal_radius: float = 0.36      # m: the global plan does not pass closer
+    inflation_radius: float = 1.0    # m: cost decays to zero at this distance
+    inflation_weight: float = 3.0    # extra cost per metre at lethal_radius
+    plan_resolution: float = 0.1     # m per cell of the Dijkstra grid (the map's cells pooled)
+    replan_every: int = 10           # control steps between global plans
+    horizon: float = 2.0             # s a sampled velocity is held
+    linear_samples: int = 7
+    angular_samples: int = 15
+    goal_tolerance: float = 0.2      # m: a trajectory passing this close to the goal is taken at once
+    lookahead: float = 0.6           # m ahead of a trajectory's end where its heading is judged
+    path_weight: float = 1.0         # cost per m between a trajectory and the global plan
+    path_window: float = 3.0         # m of the plan ahead of the robot that count
+    clearance_weight: float = 0.5    # cost per unit of inflation cost along the trajectory
+    speed_weight: float = 0.3        # cost per m/s below max_linear
+
+    @classmethod
+    def from_dict(cls, values, source="planner parameters"):
+        known = {f.name: f for f in fields(cls)}
+        out = cls()
+        for key, value in (values or {}).items():
+            if key not in known:
+                raise ValueError("%s: unknown parameter '%s' (known: %s)" % (source, key, ", ".join(sorted(known))))
+            cast = int if known[key].type in (int, "int") else float
+            try:
+                value = cast(value)
+            except (TypeError, ValueError):
+                raise ValueError("%s: %s must be a number, not %r" % (source, key, value)) from None
+            if not (value > 0 and math.isfinite(value)):
+                raise ValueError("%s: %s must be positive, not %r" % (source, key, value))
+            setattr(out, key, value)
+        if out.footprint_radius > out.lethal_radius or out.lethal_radius >= out.inflation_radius:
+            raise ValueError("%s: need footprint_radius <= lethal_radius < inflation_radius" % source)
+        return out
+
+
+class CostMap:
+    """An occupancy grid with each cell's distance to the nearest occupied cell.
+    Cells outside the grid are unknown and count as free, as move_base's
+    allow_unknown does: the map grows as the robot drives."""
+
+    def __init__(self, occupancy, resolution, origin, params):
+        occ = np.asarray(occupancy)
+        if occ.ndim != 2:
+            raise ValueError("occupancy must be a 2-D array (rows along y), not shape %s" % (occ.shape,))
+        self.resolution, self.origin, self.params = float(resolution), (float(origin[0]), float(origin[1])), params
+        self.occupied = occ >= OCCUPIED
+        if self.occupied.any():
+            self.distance = ndimage.distance_transform_edt(~self.occupied) * self.resolution
+        else:
+            self.distance = np.full(occ.shape, np.inf)
+
+    @classmethod
+    def around(cls, occupancy, resolution, origin, params, centre, half_width):
+        """The part of the grid within half_width of centre: enough for the local controller,
+        whose trajectories and clearances reach no farther, at a fraction of the cost."""
+        occ = np.asarray(occupancy)
+        c0 = max(0, int((centre[0] - half_width - origin[0]) / resolution))
+        r0 = max(0, int((centre[1] - half_width - origin[1]) / resolution))
+        c1 = min(occ.shape[1], int(math.ceil((centre[0] + half_width - origin[0]) / resolution)))
+        r1 = min(occ.shape[0], int(math.ceil((centre[1] + half_width - origin[1]) / resolution)))
+        window = occ[r0:max(r0, r1), c0:max(c0, c1)]
+        return cls(window, resolution, (origin[0] + c0 * resolution, origin[1] + r0 * resolution), params)
+
+    def cells(self, x, y):
+        col = np.floor((np.asarray(x) - self.origin[0]) / self.resolution).astype(int)
+        row = np.floor((np.asarray(y) - self.origin[1]) / self.resolution).astype(int)
+        return row, col
+
+    def clearance(self, x, y):
+        """Distance (m) from the points to the nearest occupied cell; inf off the grid."""
+        row, col = self.cells(x, y)
+        inside = (row >= 0) & (row < self.distance.shape[0]) & (col >= 0) & (col < self.distance.shape[1])
+        out = np.full(np.shape(row), np.inf)
+        out[inside] = self.distance[row[inside], col[inside]]
+        return out
+
+    def inflation_cost(self, clearance):
+        p = self.params
+        c = np.clip((p.inflation_radius - clearance) / (p.inflation_radius - p.lethal_radius), 0.0, None)
+        return np.minimum(c, 1.0) ** 2
+
+
+class Potential:
+    """Cost-to-goal (m, inflated) of each cell of a coarse grid that covers the
+    map, the robot and the goal; Dijkstra from the goal over 8-connected cells."""
+
+    def __init__(self, costmap, goal, robot, margin=3.0):
+        p = costmap.params
+        res = p.plan_resolution
+        h, w = costmap.distance.shape
+        x0, y0 = costmap.origin
+        x1, y1 = x0 + w * costmap.resolution, y0 + h * costmap.resolution
+        self.x0 = math.floor((min(x0, goal[0] - margin, robot[0] - margin)) / res) * res
+        self.y0 = math.floor((min(y0, goal[1] - margin, robot[1] - margin)) / res) * res
+        cols = int(math.ceil((max(x1, goal[0] + margin, robot[0] + margin) - self.x0) / res))
+        rows = int(math.ceil((max(y1, goal[1] + margin, robot[1] + margin) - self.y0) / res))
+        self.res, self.shape = res, (rows, cols)
+        cx = self.x0 + res * (np.arange(cols) + 0.5)
+        cy = self.y0 + res * (np.arange(rows) + 0.5)
+        X, Y = np.meshgrid(cx, cy)
+        # A coarse cell's clearance: the least of the map cells under it, its centre sampled
+        # with a half-cell allowance so pooling never hides a wall.
+        clearance = costmap.clearance(X, Y) - 0.5 * res
+        cost = costmap.inflation_cost(clearance) * p.inflation_weight
+        # The robot may stand closer to a wall than the plan would pass (it squeezed by, or the
+        # map grew next to it), and the goal may too: cells near either, outside obstacles, stay
+        # open so that the potential around them is finite and leads out.
+        near = (np.hypot(X - robot[0], Y - robot[1]) <= p.lethal_radius + 0.2) | \
+               (np.hypot(X - goal[0], Y - goal[1]) <= p.goal_tolerance)
+        near &= clearance > 0.5 * p.footprint_radius
+        g = self._cell(goal)
+        self.goal = (float(goal[0]), float(goal[1]))
+        # A door the noisy map shows narrower than lethal_radius allows is still worth trying at
+        # the footprint's radius before falling back to the straight line.
+        for radius in (p.lethal_radius, p.footprint_radius):
+            free = (clearance >= radius) | near
+            free[g] = True
+            self.values = self._dijkstra(free, cost, g)
+            self.radius = radius
+            self.reachable_from_robot = math.isfinite(self.at(np.array([robot[0]]), np.array([robot[1]]))[0])
+            if self.reachable_from_robot:
+                break
+
+    def _cell(self, xy):
+        r = int((xy[1] - self.y0) / self.res)
+        c = int((xy[0] - self.x0) / self.res)
+        return min(max(r, 0), self.shape[0] - 1), min(max(c, 0), self.shape[1] - 1)
+
+    def _dijkstra(self, free, cost, goal_cell):
+        rows, cols = self.shape
+        index = np.arange(rows * cols).reshape(rows, cols)
+        src, dst, weight = [], [], []
+        for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):  # each undirected neighbour pair once
+            a = (slice(0, rows - dr), slice(max(0, -dc), cols - max(0, dc)))
+            b = (slice(dr, rows), slice(max(0, dc), cols + min(0, dc)))
+            both = free[a] & free[b]
+            length = self.res * math.hypot(dr, dc)
+            src.append(index[a][both])
+            dst.append(index[b][both])
+            weight.append(length * (1.0 + 0.5 * (cost[a][both] + cost[b][both])))
+        src, dst, weight = np.concatenate(src), np.concatenate(dst), np.concatenate(weight)
+        graph = coo_matrix((weight, (src, dst)), shape=(rows * cols, rows * cols)).tocsr()
+        dist = dijkstra(graph, directed=False, indices=index[goal_cell])
+        return dist.reshape(rows, cols)
+
+    def path(self, start, max_cells=2000):
+        """Cell centres from start down the potential to the goal (steepest descent over the 8
+        neighbours): the global plan, empty where start is cut off."""
+        r, c = self._cell(start)
+        if not math.isfinite(self.values[r, c]):
+            return np.zeros((0, 2))
+        rows, cols = self.shape
+        cells = [(r, c)]
+        goal = self._cell(self.goal)
+        for _ in range(max_cells):
+            if (r, c) == goal:
+                break
+            r0, r1, c0, c1 = max(r - 1, 0), min(r + 2, rows), max(c - 1, 0), min(c + 2, cols)
+            window = self.values[r0:r1, c0:c1]
+            k = int(np.argmin(window))
+            nr, nc = r0 + k // window.shape[1], c0 + k % window.shape[1]
+            if window.flat[k] >= self.values[r, c]:
+                break
+            r, c = nr, nc
+            cells.append((r, c))
+        cells = np.array(cells, float)
+        return np.stack([self.x0 + self.res * (cells[:, 1] + 0.5), self.y0 + self.res * (cells[:, 0] + 0.5)], axis=1)
+
+    def at(self, x, y):
+        """Cost-to-goal at the points; inf where blocked or unreachable."""
+        row = np.floor((np.asarray(y) - self.y0) / self.res).astype(int)
+        col = np.floor((np.asarray(x) - self.x0) / self.res).astype(int)
+        inside = (row >= 0) & (row < self.shape[0]) & (col >= 0) & (col < self.shape[1])
+        out = np.full(np.shape(row), np.inf)
+        out[inside] = self.values[row[inside], col[inside]]
+        return out
+
+
+class DWA:
+    """Samples the velocities reachable within one control period, holds each
+    for the horizon, drops those that pass too close to an obstacle, and takes
+    the one whose end lies lowest on the potential, facing downhill."""
+
+    def __init__(self, params):
+        self.p = params
+
+    def window(self, v0, w0):
+        p, dt = self.p, self.p.control_period
+        vs = np.linspace(max(0.0, v0 - p.linear_accel * dt), min(p.max_linear, v0 + p.linear_accel * dt),
+                         p.linear_samples)
+        ws = np.linspace(max(-p.max_angular, w0 - p.angular_accel * dt), min(p.max_angular, w0 + p.angular_accel * dt),
+                         p.angular_samples)
+        V, W = np.meshgrid(vs, ws)
+        return V.ravel(), W.ravel()
+
+    def rollout(self, pose, v, w):
+        """Poses (n, k, 3) of each sampled (v, w) held for the horizon, in closed form."""
+        p = self.p
+        t = p.control_period * np.arange(1, int(round(p.horizon / p.control_period)) + 1)
+        x0, y0, th0 = pose
+        th = th0 + np.outer(w, t)
+        straight = np.abs(w) < 1e-6
+        ws = np.where(straight, 1.0, w)[:, None]
+        vv = v[:, None]
+        x = np.where(straight[:, None], x0 + vv * t * math.cos(th0), x0 + vv / ws * (np.sin(th) - math.sin(th0)))
+        y = np.where(straight[:, None], y0 + vv * t * math.sin(th0), y0 - vv / ws * (np.cos(th) - math.cos(th0)))
+        return np.stack([x, y, th], axis=-1)
+
+    def choose(self, pose, v0, w0, costmap, potential):
+        """(v, w) to command, and whether any sampled trajectory was admissible."""
+        p = self.p
+        v, w = self.window(v0, w0)
+        traj = self.rollout(pose, v, w)
+        clearance = costmap.clearance(traj[..., 0], traj[..., 1])
+        here = float(costmap.clearance(np.array([pose[0]]), np.array([pose[1]]))[0])
+        # Already closer than the footprint (the map grew a wall next to the robot): moves that
+        # do not bring it closer still are allowed, so it can back out of the situation.
+        limit = min(p.footprint_radius, here - 1e-3)
+        # Admissible (Fox et al.'s DWA): the robot can brake before the first point that comes too
+        # close. An arc that would meet the wall only late in the horizon still counts, up to there,
+        # so the robot can turn into a door that a whole 2 s arc would overrun.
+        blocked = clearance < limit
+        steps = blocked.shape[1]
+        first_blocked = np.where(blocked.any(axis=1), blocked.argmax(axis=1), steps)
+        free_run = v * p.control_period * first_blocked
+        ok = (first_blocked == steps) | ((first_blocked > 0) & (free_run >= v ** 2 / (2 * p.linear_accel) + 0.1))
+        valid = np.arange(steps)[None, :] < first_blocked[:, None]
+        if not ok.any():
+            return 0.0, self._turn_downhill(pose, potential), False
+        # Each trajectory is judged at its lowest point, so one that passes the goal within the
+        # horizon is not taken for one that overshoots it.
+        if potential.reachable_from_robot:
+            along = potential.at(traj[..., 0], traj[..., 1])
+        else:  # no path in the map as it stands: head for the goal as the crow flies
+            along = np.hypot(traj[..., 0] - potential.goal[0], traj[..., 1] - potential.goal[1])
+        along = np.where(np.isfinite(along) & valid, along, np.inf)
+        # The last of the lowest points: where a turn in place ties everywhere, its final heading counts.
+        near_lowest = along <= along.min(axis=1, keepdims=True) + 1e-3
+        lowest = along.shape[1] - 1 - np.argmax(near_lowest[:, ::-1], axis=1)
+        end = traj[np.arange(len(v)), lowest]
+        at_end = along[np.arange(len(v)), lowest]
+        ahead_x = end[:, 0] + p.lookahead * np.cos(end[:, 2])
+        ahead_y = end[:, 1] + p.lookahead * np.sin(end[:, 2])
+        if potential.reachable_from_robot:
+            at_ahead = potential.at(ahead_x, ahead_y)
+        else:
+            at_ahead = np.hypot(ahead_x - potential.goal[0], ahead_y - potential.goal[1])
+        at_ahead = np.where(np.isfinite(at_ahead), at_ahead, at_end + 2 * p.lookahead)
+        crowding = np.where(valid, costmap.inflation_cost(clearance), 0.0).max(axis=1)
+        cost = at_end + at_ahead + p.clearance_weight * crowding \
+            + p.speed_weight * (p.max_linear - v)
+        # dwa_local_planner's path distance: stay near the next metres of the global plan, which
+        # runs down the middle of doors and gaps; the potential alone lets arcs cut in at a jamb.
+        path = potential.path(pose)[: int(p.path_window / potential.res)] if potential.reachable_from_robot else ()
+        if len(path):
+            off_path = np.hypot(end[:, None, 0] - path[None, :, 0], end[:, None, 1] - path[None, :, 1]).min(axis=1)
+            cost = cost + p.path_weight * off_path
+        # A trajectory that reaches the goal beats every other; the sooner, the better.
+        to_goal = np.hypot(traj[..., 0] - potential.goal[0], traj[..., 1] - potential.goal[1])
+        reaches = np.where(valid, to_goal, np.inf).min(axis=1) <= p.goal_tolerance
+        cost = np.where(reaches, -100.0 + np.argmax(to_goal <= p.goal_tolerance, axis=1), cost)
+        cost = np.where(ok & np.isfinite(at_end), cost, np.inf)
+        if not np.isfinite(cost).any():
+            return 0.0, self._turn_downhill(pose, potential), False
+        best = int(np.argmin(cost))
+        return float(v[best]), float(w[best]), True
+
+    def _turn_downhill(self, pose, potential):
+        """Rotation in place toward the lowest potential around the robot."""
+        angles = np.linspace(-math.pi, math.pi, 36, endpoint=False)
+        x = pose[0] + 0.5 * np.cos(pose[2] + angles)
+        y = pose[1] + 0.5 * np.sin(pose[2] + angles)
+        values = potential.at(x, y) if potential.reachable_from_robot else \
+            np.hypot(x - potential.goal[0], y - potential.goal[1])
+        if not np.isfinite(values).any():
+            return self.p.max_angular
+        turn = angles[int(np.nanargmin(np.where(np.isfinite(values), values, np.nan)))]
+        return float(math.copysign(self.p.max_angular, turn)) if abs(turn) > 1e-6 else 0.0
+
+
+class ClassicalPlanner:
+    """A goal in the map frame, a map and a pose per step in, (v, w) out."""
+
+    def __init__(self, params=None):
+        self.params = params or PlannerParams()
+        self.dwa = DWA(self.params)
+        self.reset(None)
+
+    def reset(self, goal):
+        self.goal, self.potential, self.since_plan = goal, None, 0
+        self.plans = self.stuck_steps = 0
+
+    def command(self, pose, v0, w0, occupancy, resolution, origin):
+        if self.potential is None or self.since_plan >= self.params.replan_every or \
+                not math.isfinite(self.potential.at(np.array([pose[0]]), np.array([pose[1]]))[0]):
+            self.potential = Potential(CostMap(occupancy, resolution, origin, self.params), self.goal, pose)
+            self.since_plan, self.plans = 0, self.plans + 1
+        self.since_plan += 1
+        p = self.params
+        reach = p.max_linear * p.horizon + p.inflation_radius + 0.5
+        local = CostMap.around(occupancy, resolution, origin, p, pose, reach)
+        v, w, admissible = self.dwa.choose(pose, v0, w0, local, self.potential)
+        self.stuck_steps += not admissible
+        return v, w

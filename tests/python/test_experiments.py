@@ -1,0 +1,107 @@
+"""The experiment grid's bookkeeping without training: which runs are done,
+resume or fresh start, publish copies the small files, and the report's tables,
+confidence intervals, thesis column, findings and figures from run folders."""
+import csv
+import json
+import os
+
+import pytest
+import yaml
+
+from drl_nav import experiments as ex
+
+
+def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=110000, wall=(600.0, 1500.0),
+             success=(0.5, 0.95)):
+    d = root / ex.run_name(algorithm, reward, seed)
+    d.mkdir(parents=True)
+    (d / "config.yaml").write_text(yaml.safe_dump({"algorithm": algorithm, "reward": reward, "seed": seed,
+                                                   "steps": steps, "hidden": [128, 128], "world": "train"}))
+    with open(d / "evals.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["total_steps", "wall_s", "eval/success_rate"])
+        w.writerow([steps // 2, wall[0], success[0]])
+        w.writerow([steps, wall[1], success[1]])
+    (d / "best.pt").write_bytes(b"x")
+    (d / "buffer.npz").write_bytes(b"big")
+    for world, goal in zip(ex.WORLDS, goals):
+        totals = {"episodes": 64, "goal": goal, "collision": 64 - goal, "timeout": 0, "success_rate": goal / 64,
+                  "mean_steps": 150.0, "mean_path_length": 12.0, "mean_time": 15.0, "mean_linear_jerk": jerk[0],
+                  "mean_angular_jerk": jerk[1], "mean_reward": 250.0}
+        (d / ("eval_%s.json" % world)).write_text(json.dumps({"bags": [{"bag": "b", "episodes": [],
+                                                                        "totals": totals}]}))
+    return d
+
+
+def test_finished_runs_are_skipped_and_unfinished_ones_resume(tmp_path):
+    done = make_run(tmp_path, "sac", "dense", 0, (64, 50))
+    assert ex.trained_steps(done) == 110000
+    half = make_run(tmp_path, "td3", "dense", 0, (60, 40), steps=50000)
+    (half / "checkpoint.pt").write_bytes(b"x")
+    args = ex.train_command(str(half), "td3", "dense", 0, 110000, "train")
+    assert "resume:=" + str(half) in args and "steps:=110000" in args
+    # Killed before its first checkpoint: the trainer would refuse the non-empty folder.
+    early = tmp_path / "ddpg_dense_s0"
+    early.mkdir()
+    (early / "episodes.csv").write_text("episode\n")
+    args = ex.train_command(str(early), "ddpg", "dense", 0, 110000, "train")
+    assert "run_dir:=" + str(early) in args and not early.exists()
+
+
+def test_publish_copies_the_small_files_of_finished_runs_only(tmp_path):
+    runs, dest = tmp_path / "runs", tmp_path / "policies"
+    make_run(runs, "sac", "dense", 0, (64, 50))
+    make_run(runs, "td3", "slam", 0, (60, 40), steps=20000)
+    ex.publish(str(runs), str(dest), 110000)
+    assert sorted(os.listdir(dest)) == ["sac_dense_s0"]
+    got = set(os.listdir(dest / "sac_dense_s0"))
+    assert {"best.pt", "config.yaml", "evals.csv", "eval_sparse.json", "eval_cluttered.json"} <= got
+    assert "buffer.npz" not in got
+
+
+def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path):
+    pol = tmp_path / "policies"
+    for seed, goals in enumerate([(64, 58), (64, 56), (63, 57)]):
+        make_run(pol, "sac", "dense", seed, goals, jerk=(2.0, 60.0))
+    make_run(pol, "td3", "sparse", 0, (50, 20), jerk=(5.0, 150.0), success=(0.2, 0.6))
+    base = pol / ex.BASELINE
+    base.mkdir()
+    for world, goal in zip(ex.WORLDS, (64, 62)):
+        totals = {"episodes": 64, "goal": goal, "success_rate": goal / 64, "mean_steps": 120.0,
+                  "mean_path_length": 11.0, "mean_time": 12.0, "mean_linear_jerk": 1.0, "mean_angular_jerk": 9.0,
+                  "mean_reward": 300.0}
+        (base / ("eval_%s.json" % world)).write_text(json.dumps({"bags": [{"totals": totals}]}))
+    notes = tmp_path / "notes.md"
+    notes.write_text("## Notes\nhand-written\n")
+    out = tmp_path / "docs" / "results.md"
+    text = ex.report(str(pol), str(out), str(notes))
+    assert out.read_text() == text
+    sparse = text.split("## Sparse world")[1].split("## Cluttered world")[0]
+    cluttered = text.split("## Cluttered world")[1].split("## Runs")[0]
+    # 64, 64, 63: mean 63.67, t(2) = 4.303, sd 0.577 -> half-width 1.43
+    assert "| SAC-Dense | 3 | 63.67 ± 1.43 (64, 64, 63) |" in sparse and "| 64/64 |" in sparse
+    assert "| TD3-Sparse | 1 | 50.00 (50) |" in sparse and "| 63/64 |" in sparse
+    assert "| A*+DWA | 1 | 62.00 (62) |" in cluttered
+    assert sparse.index("SAC-Dense") < sparse.index("TD3-Sparse") < sparse.index("A*+DWA")
+    assert "| sac_dense_s1 | 110000 | 25.0 | 25.0 min (110k steps) | 95 % | 64/64 | 56/64 |" in text
+    assert "| td3_sparse_s0 | 110000 | 25.0 | never | 60 % |" in text
+    assert "SAC-Dense, sparse: 63.7/64 in the mean over 3 seeds (thesis 64/64): the goal is **not** met" in text
+    assert "SAC-Dense, cluttered: 57.0/64 in the mean over 3 seeds (thesis 56/64): the goal is met" in text
+    assert "the thesis's claim that SAC-Dense is the smoothest holds here" in text
+    assert text.rstrip().endswith("hand-written")
+    for key, _, _ in ex.METRICS:
+        assert (tmp_path / "docs" / "results" / ("results_%s.png" % key)).stat().st_size > 1000
+        assert "(results/results_%s.png)" % key in text
+
+
+def test_report_without_runs_says_so(tmp_path):
+    (tmp_path / "policies").mkdir()
+    text = ex.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
+    assert text.count("No evaluations yet.") == 2
+
+
+@pytest.mark.parametrize("name", ["train", "evaluate", "publish", "report", "all"])
+def test_every_subcommand_has_help(name, capsys):
+    with pytest.raises(SystemExit) as e:
+        ex.main([name, "--help"])
+    assert e.value.code == 0 and "usage" in capsys.readouterr().out

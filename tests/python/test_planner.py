@@ -1,0 +1,133 @@
+"""The classical baseline on hand-made grids, without ROS: the potential goes
+through doors and keeps off walls, DWA drives a unicycle through a door to the
+goal without coming closer than its footprint, and bad parameters are named."""
+import math
+
+import numpy as np
+import pytest
+
+from drl_nav.actions import from_velocity, to_velocity
+from drl_nav.planner import ClassicalPlanner, CostMap, PlannerParams, Potential
+
+RES = 0.05
+
+
+def room(door=(6.5, 7.5), extra=()):
+    """10 x 10 m walled room, origin at its corner; a wall along y = 5 with one door in x."""
+    occ = np.zeros((200, 200), np.int8)
+
+    def box(x0, y0, x1, y1):
+        occ[int(round(y0 / RES)):int(round(y1 / RES)), int(round(x0 / RES)):int(round(x1 / RES))] = 100
+
+    for b in [(0, 0, 10, 0.1), (0, 9.9, 10, 10), (0, 0, 0.1, 10), (9.9, 0, 10, 10),
+              (0, 4.9, door[0], 5.1), (door[1], 4.9, 10, 5.1), *extra]:
+        box(*b)
+    return occ
+
+
+def drive(planner, occ, start, goal, steps=300, origin=(0.0, 0.0)):
+    """Integrates the commanded unicycle at 100 Hz; returns final pose, steps, least clearance."""
+    pose = np.array(start, float)
+    planner.reset(goal)
+    truth = CostMap(occ, RES, origin, planner.params)
+    v = w = 0.0
+    least = math.inf
+    for k in range(1, steps + 1):
+        v, w = planner.command(tuple(pose), v, w, occ, RES, origin)
+        assert 0.0 <= v <= planner.params.max_linear + 1e-9 and abs(w) <= planner.params.max_angular + 1e-9
+        for _ in range(10):
+            pose += [0.01 * v * math.cos(pose[2]), 0.01 * v * math.sin(pose[2]), 0.01 * w]
+        least = min(least, float(truth.clearance(pose[:1], pose[1:2])[0]))
+        if math.hypot(pose[0] - goal[0], pose[1] - goal[1]) < 0.3:
+            return pose, k, least
+    return pose, steps, least
+
+
+def test_potential_goes_through_the_door_and_keeps_off_walls():
+    params = PlannerParams()
+    cm = CostMap(room(), RES, (0.0, 0.0), params)
+    pot = Potential(cm, goal=(2.0, 8.0), robot=(2.0, 2.0))
+    start = float(pot.at(np.array([2.0]), np.array([2.0]))[0])
+    via_door = math.hypot(7.0 - 2.0, 5.0 - 2.0) + math.hypot(7.0 - 2.0, 8.0 - 2.0)
+    assert via_door <= start <= 1.4 * via_door  # never the 6 m straight through the wall
+    assert math.isinf(pot.at(np.array([4.0]), np.array([5.0 + params.lethal_radius - 0.1]))[0])
+    assert math.isinf(pot.at(np.array([0.2]), np.array([2.0]))[0])  # within lethal_radius of the west wall
+    assert pot.at(np.array([2.0]), np.array([8.0]))[0] < 0.2
+
+
+def test_a_closed_wall_leaves_the_robot_unreachable_and_it_heads_for_the_goal_directly():
+    cm = CostMap(room(door=(6.5, 6.5)), RES, (0.0, 0.0), PlannerParams())
+    pot = Potential(cm, goal=(2.0, 8.0), robot=(2.0, 2.0))
+    assert not pot.reachable_from_robot
+    planner = ClassicalPlanner()
+    planner.reset((2.0, 8.0))
+    v, w = planner.command((2.0, 2.0, math.pi / 2), 0.0, 0.0, room(door=(6.5, 6.5)), RES, (0.0, 0.0))
+    assert v > 0 and abs(w) < 0.7  # facing the goal, it drives toward it until the wall stops it
+
+
+def test_dwa_drives_through_the_door_to_the_goal():
+    planner = ClassicalPlanner()
+    occ = room(extra=[(3.0, 2.5, 3.6, 3.1)])
+    pose, steps, least = drive(planner, occ, (2.0, 2.0, 0.0), (2.0, 8.0))
+    assert math.hypot(pose[0] - 2.0, pose[1] - 8.0) < 0.3, pose
+    assert steps < 250
+    assert least >= planner.params.footprint_radius - 0.03
+    assert planner.stuck_steps == 0
+
+
+def test_a_goal_outside_the_mapped_area_is_planned_to_through_unknown_space():
+    # Only the south half is mapped; the goal lies 4 m north of the grid's edge.
+    occ = room()[:100]
+    planner = ClassicalPlanner()
+    pose, steps, least = drive(planner, occ, (5.0, 2.0, 0.0), (5.0, 8.5))
+    assert math.hypot(pose[0] - 5.0, pose[1] - 8.5) < 0.3 and least > 0.3
+
+
+def test_the_goal_is_reached_rather_than_overshot():
+    planner = ClassicalPlanner()
+    pose, steps, _ = drive(planner, room(), (3.0, 2.0, 0.0), (3.6, 2.0), steps=50)
+    assert math.hypot(pose[0] - 3.6, pose[1] - 2.0) < 0.3 and steps < 20
+
+
+def test_a_goal_behind_the_stopped_robot_is_turned_to_and_reached():
+    # Stopped 0.6 m from the goal, which lies behind it: every sample of a turn in place ties on
+    # position, and only the final heading tells them apart.
+    planner = ClassicalPlanner()
+    pose, steps, _ = drive(planner, room(), (3.0, 2.0, 0.0), (2.4, 2.0), steps=60)
+    assert math.hypot(pose[0] - 2.4, pose[1] - 2.0) < 0.3 and steps < 40
+
+
+def test_a_robot_already_too_close_to_a_wall_backs_out_instead_of_freezing():
+    planner = ClassicalPlanner()
+    pose, steps, _ = drive(planner, room(), (2.0, 4.62, math.pi / 2), (2.0, 2.0), steps=100)
+    assert math.hypot(pose[0] - 2.0, pose[1] - 2.0) < 0.3
+
+
+def test_parameters_are_validated_by_name():
+    assert PlannerParams.from_dict({"horizon": 2}).horizon == 2.0
+    with pytest.raises(ValueError, match="base.yaml: unknown parameter 'horizn'"):
+        PlannerParams.from_dict({"horizn": 2}, "base.yaml")
+    with pytest.raises(ValueError, match="linear_accel must be positive"):
+        PlannerParams.from_dict({"linear_accel": -1})
+    with pytest.raises(ValueError, match="max_linear must be a number"):
+        PlannerParams.from_dict({"max_linear": "fast"})
+    with pytest.raises(ValueError, match="footprint_radius <= lethal_radius"):
+        PlannerParams.from_dict({"footprint_radius": 0.5})
+
+
+def test_the_shipped_config_holds_the_defaults():
+    import os
+
+    import yaml
+
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "config", "baseline.yaml")
+    from dataclasses import asdict
+
+    shipped = asdict(PlannerParams.from_dict(yaml.safe_load(open(path)), path))
+    assert shipped == pytest.approx(asdict(PlannerParams()), rel=1e-7)
+
+
+def test_from_velocity_inverts_to_velocity():
+    for v, w in [(0.0, 0.0), (1.0, math.pi / 2), (0.37, -0.8)]:
+        back = to_velocity(from_velocity(v, w))
+        assert back == pytest.approx((v, w), abs=1e-6)
