@@ -9,13 +9,15 @@ linear_accel: 2.5         # m/s^2: the dynamic window; the simulated motors reac
 angular_accel: 6.0        # rad/s^2
 control_period: 0.1       # s, the simulator's
 
-footprint_radius: 0.32    # m: no sampled trajectory comes closer to an occupied cell. The 0.455 x 0.381 m
-                          # chassis reaches 0.26 m ahead and to the sides, 0.34 m at its rear corners
+chassis_length: 0.455     # m: the footprint, two circles of 0.237 m covering the simulator's P3-DX chassis,
+chassis_width: 0.381      # one on each half of its length; no sampled trajectory brings either closer to
+chassis_behind: 0.05      # an occupied cell. m the chassis centre lies behind base_link
 lethal_radius: 0.36       # m: the global plan keeps this far from occupied cells; 1 m doors leave 0.5
 inflation_radius: 1.0     # m: past this distance a cell costs nothing extra (costmap_2d's inflation_radius)
 inflation_weight: 3.0     # extra cost per metre of path at lethal_radius, falling quadratically to zero
 plan_resolution: 0.1      # m per Dijkstra cell: two map cells pooled, ~50 ms per plan of a 20 m map
 replan_every: 10          # control steps (1 s) between global plans; also when the robot's cell is cut off
+stall_steps: 10           # control steps standing still (DWA's local minimum) before turning in place onto the plan
 
 horizon: 2.0              # s each sampled (v, w) is held (dwa_local_planner's sim_time is 1.7)
 linear_samples: 7

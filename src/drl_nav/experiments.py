@@ -156,11 +156,13 @@ def atomic_json(path, data):
     os.replace(tmp, path)
 
 
-def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1):
+def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None):
     names = sorted(n for n in os.listdir(runs) if os.path.isdir(os.path.join(runs, n))) if os.path.isdir(runs) else []
     if baseline and BASELINE not in names:
         names.append(BASELINE)
     for name in names:
+        if only and name not in only:
+            continue
         run_dir = os.path.join(runs, name)
         if name != BASELINE and (trained_steps(run_dir) < min_steps or not os.path.exists(os.path.join(run_dir, "best.pt"))):
             continue
@@ -394,8 +396,10 @@ def main(argv=None):
             p.add_argument("--publish", default="")
             p.add_argument("--out", default="")
             p.add_argument("--notes", default="")
-    p = sub.add_parser("evaluate", help="evaluate trained runs and the baseline on both worlds")
+    p = sub.add_parser("evaluate", help="evaluate finished runs and the baseline on both worlds")
     p.add_argument("--runs", default=os.path.join(os.getcwd(), "runs", "experiments"))
+    p.add_argument("--steps", type=int, default=0, help="a run is finished at this many steps; 0: config's")
+    p.add_argument("--only", nargs="+", default=None, help="run names (astar_dwa: the baseline)")
     p.add_argument("--force", action="store_true")
     p.add_argument("--no-baseline", action="store_true")
     p = sub.add_parser("publish", help="copy finished runs' small files into the policies folder")
@@ -428,7 +432,8 @@ def main(argv=None):
                 publish(args.runs, args.publish, steps)
             report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"), args.notes or None)
     elif args.command == "evaluate":
-        evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force)
+        evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
+                     only=args.only)
     elif args.command == "publish":
         publish(args.runs, args.to, budget(args.steps))
     elif args.command == "report":

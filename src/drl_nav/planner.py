@@ -24,12 +24,15 @@ class PlannerParams:
     linear_accel: float = 2.5        # m/s^2 of the dynamic window
     angular_accel: float = 6.0       # rad/s^2
     control_period: float = 0.1      # s
-    footprint_radius: float = 0.32   # m: a trajectory that comes closer to an occupied cell is refused
+    chassis_length: float = 0.455    # m, the P3-DX chassis the simulator drives ...
+    chassis_width: float = 0.381
+    chassis_behind: float = 0.05     # m its centre lies behind base_link (the axle)
     lethal_radius: float = 0.36      # m: the global plan does not pass closer
     inflation_radius: float = 1.0    # m: cost decays to zero at this distance
     inflation_weight: float = 3.0    # extra cost per metre at lethal_radius
     plan_resolution: float = 0.1     # m per cell of the Dijkstra grid (the map's cells pooled)
     replan_every: int = 10           # control steps between global plans
+    stall_steps: int = 10            # control steps standing still before turning onto the plan
     horizon: float = 2.0             # s a sampled velocity is held
     linear_samples: int = 7
     angular_samples: int = 15
@@ -56,8 +59,26 @@ class PlannerParams:
                 raise ValueError("%s: %s must be positive, not %r" % (source, key, value))
             setattr(out, key, value)
         if out.footprint_radius > out.lethal_radius or out.lethal_radius >= out.inflation_radius:
-            raise ValueError("%s: need footprint_radius <= lethal_radius < inflation_radius" % source)
+            raise ValueError("%s: need the footprint's circles (%.3f m) <= lethal_radius < inflation_radius"
+                             % (source, out.footprint_radius))
         return out
+
+    @property
+    def footprint_radius(self):
+        """Radius of the two circles that cover the chassis, one on each half of its length."""
+        return math.hypot(self.chassis_length / 4, self.chassis_width / 2) + 0.01
+
+    @property
+    def footprint_offsets(self):
+        """The circles' centres ahead of base_link (m)."""
+        return (-self.chassis_behind + self.chassis_length / 4, -self.chassis_behind - self.chassis_length / 4)
+
+
+def body_clearance(costmap, params, x, y, yaw):
+    """Clearance of the chassis at the poses: the least of its two circles' centre clearances."""
+    x, y, yaw = np.asarray(x), np.asarray(y), np.asarray(yaw)
+    return np.minimum.reduce([costmap.clearance(x + d * np.cos(yaw), y + d * np.sin(yaw))
+                              for d in params.footprint_offsets])
 
 
 class CostMap:
@@ -137,9 +158,9 @@ class Potential:
         near &= clearance > 0.5 * p.footprint_radius
         g = self._cell(goal)
         self.goal = (float(goal[0]), float(goal[1]))
-        # A door the noisy map shows narrower than lethal_radius allows is still worth trying at
-        # the footprint's radius before falling back to the straight line.
-        for radius in (p.lethal_radius, p.footprint_radius):
+        # A door the noisy map shows narrower than lethal_radius allows is still worth trying with
+        # what the chassis needs before falling back to the straight line.
+        for radius in (p.lethal_radius, p.footprint_radius + 0.02):
             free = (clearance >= radius) | near
             free[g] = True
             self.values = self._dijkstra(free, cost, g)
@@ -239,18 +260,20 @@ class DWA:
         v, w = self.window(v0, w0)
         traj = self.rollout(pose, v, w)
         clearance = costmap.clearance(traj[..., 0], traj[..., 1])
-        here = float(costmap.clearance(np.array([pose[0]]), np.array([pose[1]]))[0])
+        body = body_clearance(costmap, p, traj[..., 0], traj[..., 1], traj[..., 2])
+        here = float(body_clearance(costmap, p, *[np.array([c]) for c in pose])[0])
         # Already closer than the footprint (the map grew a wall next to the robot): moves that
         # do not bring it closer still are allowed, so it can back out of the situation.
         limit = min(p.footprint_radius, here - 1e-3)
         # Admissible (Fox et al.'s DWA): the robot can brake before the first point that comes too
         # close. An arc that would meet the wall only late in the horizon still counts, up to there,
         # so the robot can turn into a door that a whole 2 s arc would overrun.
-        blocked = clearance < limit
+        blocked = body < limit
         steps = blocked.shape[1]
         first_blocked = np.where(blocked.any(axis=1), blocked.argmax(axis=1), steps)
         free_run = v * p.control_period * first_blocked
-        ok = (first_blocked == steps) | ((first_blocked > 0) & (free_run >= v ** 2 / (2 * p.linear_accel) + 0.1))
+        stopping = v ** 2 / (2 * p.linear_accel) + v * p.control_period  # braking, plus a period to react
+        ok = (first_blocked == steps) | ((first_blocked > 0) & (free_run >= stopping))
         valid = np.arange(steps)[None, :] < first_blocked[:, None]
         if not ok.any():
             return 0.0, self._turn_downhill(pose, potential), False
@@ -315,7 +338,8 @@ class ClassicalPlanner:
 
     def reset(self, goal):
         self.goal, self.potential, self.since_plan = goal, None, 0
-        self.plans = self.stuck_steps = 0
+        self.plans = self.stuck_steps = self.recoveries = 0
+        self.idle, self.recovering = 0, False
 
     def command(self, pose, v0, w0, occupancy, resolution, origin):
         if self.potential is None or self.since_plan >= self.params.replan_every or \
@@ -326,6 +350,29 @@ class ClassicalPlanner:
         p = self.params
         reach = p.max_linear * p.horizon + p.inflation_radius + 0.5
         local = CostMap.around(occupancy, resolution, origin, p, pose, reach)
+        if self.recovering:
+            w = self._face_the_plan(pose)
+            if w is not None:
+                return 0.0, w
+            self.recovering = False
         v, w, admissible = self.dwa.choose(pose, v0, w0, local, self.potential)
         self.stuck_steps += not admissible
+        # DWA's local minimum: facing the lowest potential with an obstacle in the way, standing
+        # still scores best for ever. After a second of that, turn in place onto the plan.
+        self.idle = self.idle + 1 if v < 0.05 and abs(w) < 0.1 else 0
+        if self.idle >= p.stall_steps:
+            self.idle, self.recovering, self.recoveries = 0, True, self.recoveries + 1
         return v, w
+
+    def _face_the_plan(self, pose):
+        """The turn rate onto the global plan 1 m ahead, or None once facing it (or without a plan)."""
+        path = self.potential.path(pose)
+        if len(path) < 2:
+            return None
+        along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
+        target = path[min(int(np.searchsorted(along, 1.0)), len(path) - 1)]
+        error = math.atan2(target[1] - pose[1], target[0] - pose[0]) - pose[2]
+        error = math.atan2(math.sin(error), math.cos(error))
+        if abs(error) < 0.2:
+            return None
+        return float(np.clip(2.0 * error, -self.params.max_angular, self.params.max_angular))

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from drl_nav.actions import from_velocity, to_velocity
-from drl_nav.planner import ClassicalPlanner, CostMap, PlannerParams, Potential
+from drl_nav.planner import ClassicalPlanner, CostMap, PlannerParams, Potential, body_clearance
 
 RES = 0.05
 
@@ -26,7 +26,7 @@ def room(door=(6.5, 7.5), extra=()):
 
 
 def drive(planner, occ, start, goal, steps=300, origin=(0.0, 0.0)):
-    """Integrates the commanded unicycle at 100 Hz; returns final pose, steps, least clearance."""
+    """Integrates the commanded unicycle at 100 Hz; returns final pose, steps, least chassis clearance."""
     pose = np.array(start, float)
     planner.reset(goal)
     truth = CostMap(occ, RES, origin, planner.params)
@@ -37,7 +37,7 @@ def drive(planner, occ, start, goal, steps=300, origin=(0.0, 0.0)):
         assert 0.0 <= v <= planner.params.max_linear + 1e-9 and abs(w) <= planner.params.max_angular + 1e-9
         for _ in range(10):
             pose += [0.01 * v * math.cos(pose[2]), 0.01 * v * math.sin(pose[2]), 0.01 * w]
-        least = min(least, float(truth.clearance(pose[:1], pose[1:2])[0]))
+        least = min(least, float(body_clearance(truth, planner.params, pose[:1], pose[1:2], pose[2:])[0]))
         if math.hypot(pose[0] - goal[0], pose[1] - goal[1]) < 0.3:
             return pose, k, least
     return pose, steps, least
@@ -80,7 +80,7 @@ def test_a_goal_outside_the_mapped_area_is_planned_to_through_unknown_space():
     occ = room()[:100]
     planner = ClassicalPlanner()
     pose, steps, least = drive(planner, occ, (5.0, 2.0, 0.0), (5.0, 8.5))
-    assert math.hypot(pose[0] - 5.0, pose[1] - 8.5) < 0.3 and least > 0.3
+    assert math.hypot(pose[0] - 5.0, pose[1] - 8.5) < 0.3 and least > planner.params.footprint_radius - 0.03
 
 
 def test_the_goal_is_reached_rather_than_overshot():
@@ -103,6 +103,26 @@ def test_a_robot_already_too_close_to_a_wall_backs_out_instead_of_freezing():
     assert math.hypot(pose[0] - 2.0, pose[1] - 2.0) < 0.3
 
 
+def test_out_of_a_pocket_whose_back_wall_faces_the_goal():
+    occ = room(door=(8.5, 9.5), extra=[(3.0, 2.0, 3.1, 4.0), (4.9, 2.0, 5.0, 4.0), (3.0, 4.0, 5.0, 4.1)])
+    planner = ClassicalPlanner()
+    pose, steps, least = drive(planner, occ, (4.0, 3.3, math.pi / 2), (4.0, 7.0), steps=400)
+    assert math.hypot(pose[0] - 4.0, pose[1] - 7.0) < 0.3 and least > planner.params.footprint_radius - 0.03
+
+
+def test_standing_still_for_stall_steps_turns_the_robot_onto_the_plan(monkeypatch):
+    planner = ClassicalPlanner()
+    planner.reset((2.0, 8.0))
+    occ, pose = room(), (7.0, 3.0, 0.0)  # the plan leaves north-west, through the door at x = 7
+    monkeypatch.setattr(planner.dwa, "choose", lambda *a: (0.0, 0.0, True))  # DWA's local minimum
+    turns = [planner.command(pose, 0.0, 0.0, occ, RES, (0.0, 0.0)) for _ in range(planner.params.stall_steps + 1)]
+    assert all(t == (0.0, 0.0) for t in turns[:-1]) and planner.recoveries == 1
+    v, w = planner.command(pose, 0.0, 0.0, occ, RES, (0.0, 0.0))
+    assert v == 0.0 and w > 0.5  # turning left, toward the door to the north
+    pose = (7.0, 3.0, math.pi / 2)
+    assert planner.command(pose, 0.0, 0.0, occ, RES, (0.0, 0.0)) == (0.0, 0.0)  # facing it: DWA again
+
+
 def test_parameters_are_validated_by_name():
     assert PlannerParams.from_dict({"horizon": 2}).horizon == 2.0
     with pytest.raises(ValueError, match="base.yaml: unknown parameter 'horizn'"):
@@ -111,8 +131,8 @@ def test_parameters_are_validated_by_name():
         PlannerParams.from_dict({"linear_accel": -1})
     with pytest.raises(ValueError, match="max_linear must be a number"):
         PlannerParams.from_dict({"max_linear": "fast"})
-    with pytest.raises(ValueError, match="footprint_radius <= lethal_radius"):
-        PlannerParams.from_dict({"footprint_radius": 0.5})
+    with pytest.raises(ValueError, match="footprint's circles"):
+        PlannerParams.from_dict({"chassis_width": 0.8})
 
 
 def test_the_shipped_config_holds_the_defaults():
