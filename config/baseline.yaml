@@ -9,9 +9,10 @@ linear_accel: 2.5         # m/s^2: the dynamic window; the simulated motors reac
 angular_accel: 6.0        # rad/s^2
 control_period: 0.1       # s, the simulator's
 
-chassis_length: 0.455     # m: the footprint, two circles of 0.237 m covering the simulator's P3-DX chassis,
-chassis_width: 0.381      # one on each half of its length; no sampled trajectory brings either closer to
-chassis_behind: 0.05      # an occupied cell. m the chassis centre lies behind base_link
+chassis_length: 0.455     # m: the footprint, two circles covering the simulator's P3-DX chassis, one on
+chassis_width: 0.381      # each half of its length (0.22 m + footprint_margin); no sampled trajectory
+chassis_behind: 0.05      # brings either closer to an occupied cell. m the chassis centre lies behind base_link
+footprint_margin: 0.04    # m: map cells are 5 cm and the SLAM pose is ~1 cm off
 lethal_radius: 0.36       # m: the global plan keeps this far from occupied cells; 1 m doors leave 0.5
 inflation_radius: 1.0     # m: past this distance a cell costs nothing extra (costmap_2d's inflation_radius)
 inflation_weight: 3.0     # extra cost per metre of path at lethal_radius, falling quadratically to zero

@@ -17,7 +17,7 @@ algorithm: sac
 reward: dense
 world: train
 env:
-  max_steps: 300
+  max_steps: 500
   curriculum_start: 4.0
   curriculum_steps: 60000
 rewards:

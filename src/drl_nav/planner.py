@@ -27,6 +27,7 @@ class PlannerParams:
     chassis_length: float = 0.455    # m, the P3-DX chassis the simulator drives ...
     chassis_width: float = 0.381
     chassis_behind: float = 0.05     # m its centre lies behind base_link (the axle)
+    footprint_margin: float = 0.04   # m added to the circles: map cells are 5 cm, the SLAM pose is ~1 cm off
     lethal_radius: float = 0.36      # m: the global plan does not pass closer
     inflation_radius: float = 1.0    # m: cost decays to zero at this distance
     inflation_weight: float = 3.0    # extra cost per metre at lethal_radius
@@ -66,7 +67,7 @@ class PlannerParams:
     @property
     def footprint_radius(self):
         """Radius of the two circles that cover the chassis, one on each half of its length."""
-        return math.hypot(self.chassis_length / 4, self.chassis_width / 2) + 0.01
+        return math.hypot(self.chassis_length / 4, self.chassis_width / 2) + self.footprint_margin
 
     @property
     def footprint_offsets(self):

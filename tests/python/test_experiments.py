@@ -105,3 +105,12 @@ def test_every_subcommand_has_help(name, capsys):
     with pytest.raises(SystemExit) as e:
         ex.main([name, "--help"])
     assert e.value.code == 0 and "usage" in capsys.readouterr().out
+
+
+def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
+    """docs/results.md is make results' output for policies/ as committed: nothing typed by hand."""
+    root = os.path.join(os.path.dirname(__file__), "..", "..")
+    out = tmp_path / "docs" / "results.md"
+    text = ex.report(os.path.join(root, "policies"), str(out), os.path.join(root, "docs", "results_notes.md"))
+    with open(os.path.join(root, "docs", "results.md")) as f:
+        assert f.read() == text, "run make results and commit docs/results.md"
