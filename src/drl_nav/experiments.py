@@ -353,18 +353,20 @@ def findings(cells):
                 world, m, len(runs), goal, "is met" if m >= goal else "is **not** met"))
     for world in WORLDS:
         rows = [r for r in rows_for(cells, world) if r["label"] != "A*+DWA"]
-        if not rows:
-            continue
-        best = max(rows, key=lambda r: r["success_rate"][0])
-        smooth_lin = min(rows, key=lambda r: r["mean_linear_jerk"][0])
-        smooth_ang = min(rows, key=lambda r: r["mean_angular_jerk"][0])
-        out.append("- %s: highest success %s (%.1f %%); lowest linear jerk %s (%.2f m/s³), lowest angular jerk %s "
-                   "(%.1f rad/s³) among the learned policies: the thesis's claim that SAC-Dense is the smoothest "
-                   "%s." % (world.capitalize(), best["label"], best["success_rate"][0], smooth_lin["label"],
-                            smooth_lin["mean_linear_jerk"][0], smooth_ang["label"],
-                            smooth_ang["mean_angular_jerk"][0],
-                            "holds here" if smooth_lin["label"] == smooth_ang["label"] == "SAC-Dense" else
-                            "does not hold here"))
+        if len(rows) < 2:
+            out.append("- %s: %s learned combination evaluated so far; the comparison of success and jerk "
+                       "across combinations waits for more." % (world.capitalize(), "one" if rows else "no"))
+        else:
+            best = max(rows, key=lambda r: r["success_rate"][0])
+            smooth_lin = min(rows, key=lambda r: r["mean_linear_jerk"][0])
+            smooth_ang = min(rows, key=lambda r: r["mean_angular_jerk"][0])
+            out.append("- %s: highest success %s (%.1f %%); lowest linear jerk %s (%.2f m/s³), lowest angular jerk "
+                       "%s (%.1f rad/s³) among the learned policies: the thesis's claim that SAC-Dense is the "
+                       "smoothest %s." % (world.capitalize(), best["label"], best["success_rate"][0],
+                                          smooth_lin["label"], smooth_lin["mean_linear_jerk"][0], smooth_ang["label"],
+                                          smooth_ang["mean_angular_jerk"][0],
+                                          "holds here" if smooth_lin["label"] == smooth_ang["label"] == "SAC-Dense"
+                                          else "does not hold here"))
         base = [r for r in rows_for(cells, world) if r["label"] == "A*+DWA"]
         if base:
             b = base[0]

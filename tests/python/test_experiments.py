@@ -94,6 +94,12 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
         assert "(results/results_%s.png)" % key in text
 
 
+def test_one_combination_makes_no_claim_about_the_smoothest(tmp_path):
+    make_run(tmp_path / "policies", "sac", "dense", 0, (64, 58))
+    text = ex.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
+    assert "Sparse: one learned combination evaluated so far" in text and "smoothest" not in text
+
+
 def test_report_without_runs_says_so(tmp_path):
     (tmp_path / "policies").mkdir()
     text = ex.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
