@@ -95,15 +95,20 @@ def label(summary):
     return os.path.splitext(os.path.basename(summary["bag"]))[0]
 
 
+def write_json(path, data):
+    """Atomically: a reader never sees half a summary."""
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(data, f, indent=1, default=float)
+    os.replace(tmp, path)
+
+
 def write_reports(summaries, out_dir, force=False):
     os.makedirs(out_dir, exist_ok=True)
     target = os.path.join(out_dir, "summary.json")
     if os.path.exists(target) and not force:
         raise BagError("%s exists: choose another --out or pass --force" % target)
-    tmp = target + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump({"bags": summaries}, f, indent=1, default=float)
-    os.replace(tmp, target)
+    write_json(target, {"bags": summaries})
     with open(os.path.join(out_dir, "episodes.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["bag", "index", "outcome", "t_start", "t_end"] + list(METRICS))

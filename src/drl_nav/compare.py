@@ -38,13 +38,15 @@ def compare(summary_files):
             for bag in json.load(f)["bags"]:
                 label, world, seed = run_identity(bag)
                 groups[(label, world)][seed] = bag["totals"]
-    rows = []
-    for (label, world), runs in sorted(groups.items()):
-        row = {"label": label, "world": world, "seeds": len(runs)}
-        for key, _, scale in METRICS:
-            row[key] = mean_ci95([scale * t[key] for t in runs.values()])
-        rows.append(row)
-    return rows
+    return [dict(seed_statistics(runs), label=label, world=world) for (label, world), runs in sorted(groups.items())]
+
+
+def seed_statistics(runs):
+    """{seed: totals} -> seeds and (mean, 95 % CI half-width) of each metric across them."""
+    row = {"seeds": len(runs)}
+    for key, _, scale in METRICS:
+        row[key] = mean_ci95([scale * t[key] for t in runs.values()])
+    return row
 
 
 def fmt(mean, half):

@@ -22,7 +22,8 @@ import time
 import yaml
 
 from drl_nav import rosenv
-from drl_nav.compare import METRICS, fmt
+from drl_nav.bag_eval import write_json
+from drl_nav.compare import METRICS, fmt, seed_statistics
 from drl_nav.metrics import mean_ci95
 
 ALGORITHMS = ("sac", "td3", "ddpg")
@@ -66,13 +67,11 @@ def log(msg):
     print("[experiments %s] %s" % (time.strftime("%H:%M:%S"), msg), flush=True)
 
 
-def _launch(args, logfile, timeout=None):
+def start_launch(args, out):
+    """roslaunch drl_nav <args> on a master of its own (loopback, a free port), output to `out`."""
     port = rosenv.free_port()
-    with open(logfile, "a") as out:
-        out.write("\n# %s roslaunch %s\n" % (time.strftime("%Y-%m-%d %H:%M:%S"), " ".join(args)))
-        out.flush()
-        return subprocess.run(["roslaunch", "-p", str(port), "drl_nav"] + args, env=rosenv.loopback_env(port),
-                              stdout=out, stderr=subprocess.STDOUT, timeout=timeout).returncode
+    return subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav"] + args, env=rosenv.loopback_env(port),
+                            stdout=out, stderr=subprocess.STDOUT)
 
 
 def train_command(run_dir, algorithm, reward, seed, steps, world):
@@ -102,10 +101,8 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1):
             run_dir = os.path.abspath(os.path.join(runs, run_name(a, r, s)))
             args = train_command(run_dir, a, r, s, steps, world)
             log("train %s (%s)" % (run_name(a, r, s), "resume" if "resume:=" + run_dir in args else "new"))
-            port = rosenv.free_port()
             logfile = open(run_dir + ".train.log", "a")
-            proc = subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav"] + args, env=rosenv.loopback_env(port),
-                                    stdout=logfile, stderr=subprocess.STDOUT)
+            proc = start_launch(args, logfile)
             running.append((proc, logfile, run_dir))
         time.sleep(5)
         for item in list(running):
@@ -121,15 +118,17 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1):
     return failed
 
 
-def evaluate(run_dir, world, episodes=64, keep_bag=None):
+def evaluate(run_dir, world, episodes=64):
     """Evaluates one run (or the baseline, run_dir=<dir>/astar_dwa) on a world; writes eval_<world>.json."""
-    policy = BASELINE if os.path.basename(run_dir.rstrip("/")) == BASELINE else run_dir
+    name = os.path.basename(run_dir.rstrip("/"))
+    policy = BASELINE if name == BASELINE else run_dir
     os.makedirs(run_dir, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix="drl_nav_eval_")
     try:
-        bag = keep_bag or os.path.join(tmp, "evaluation_%s.bag" % world)
-        _launch(["evaluate.launch", "policy:=" + policy, "world:=" + world, "episodes:=%d" % episodes, "bag:=" + bag],
-                os.path.join(tmp, "launch.log"))
+        bag = os.path.join(tmp, "evaluation_%s.bag" % world)
+        with open(os.path.join(tmp, "launch.log"), "w") as out:
+            start_launch(["evaluate.launch", "policy:=" + policy, "world:=" + world, "episodes:=%d" % episodes,
+                          "bag:=" + bag], out).wait()
         report = os.path.join(tmp, "report")
         p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", bag, "--out", report], capture_output=True, text=True)
         if p.returncode != 0 or not os.path.exists(os.path.join(report, "summary.json")):
@@ -142,18 +141,11 @@ def evaluate(run_dir, world, episodes=64, keep_bag=None):
         for bag_summary in summary["bags"]:
             bag_summary["bag"] = os.path.basename(bag_summary["bag"])
             for e in bag_summary["episodes"]:
-                e["policy"] = os.path.basename(run_dir.rstrip("/")) if policy != BASELINE else BASELINE
-        atomic_json(os.path.join(run_dir, "eval_%s.json" % world), summary)
+                e["policy"] = name
+        write_json(os.path.join(run_dir, "eval_%s.json" % world), summary)
         return summary["bags"][0]["totals"]
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-
-
-def atomic_json(path, data):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(data, f, indent=1, default=float)
-    os.replace(tmp, path)
 
 
 def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None):
@@ -234,9 +226,7 @@ def rows_for(cells, world, keys=None):
         runs = cells.get((lab, world))
         if not runs:
             continue
-        row = {"label": lab, "seeds": len(runs), "goal": mean_ci95([t["goal"] for t in runs.values()])}
-        for key, _, scale in METRICS:
-            row[key] = mean_ci95([scale * t[key] for t in runs.values()])
+        row = dict(seed_statistics(runs), label=lab, goal=mean_ci95([t["goal"] for t in runs.values()]))
         row["per_seed"] = [runs[s]["goal"] for s in sorted(runs)]
         rows.append(row)
     return rows

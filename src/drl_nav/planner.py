@@ -75,6 +75,16 @@ class PlannerParams:
         return (-self.chassis_behind + self.chassis_length / 4, -self.chassis_behind - self.chassis_length / 4)
 
 
+def lookup(grid, x0, y0, res, x, y):
+    """grid's values at the points (rows along y from y0, columns along x from x0); inf off the grid."""
+    row = np.floor((np.asarray(y) - y0) / res).astype(int)
+    col = np.floor((np.asarray(x) - x0) / res).astype(int)
+    inside = (row >= 0) & (row < grid.shape[0]) & (col >= 0) & (col < grid.shape[1])
+    out = np.full(np.shape(row), np.inf)
+    out[inside] = grid[row[inside], col[inside]]
+    return out
+
+
 def body_clearance(costmap, params, x, y, yaw):
     """Clearance of the chassis at the poses: the least of its two circles' centre clearances."""
     x, y, yaw = np.asarray(x), np.asarray(y), np.asarray(yaw)
@@ -110,18 +120,9 @@ class CostMap:
         window = occ[r0:max(r0, r1), c0:max(c0, c1)]
         return cls(window, resolution, (origin[0] + c0 * resolution, origin[1] + r0 * resolution), params)
 
-    def cells(self, x, y):
-        col = np.floor((np.asarray(x) - self.origin[0]) / self.resolution).astype(int)
-        row = np.floor((np.asarray(y) - self.origin[1]) / self.resolution).astype(int)
-        return row, col
-
     def clearance(self, x, y):
         """Distance (m) from the points to the nearest occupied cell; inf off the grid."""
-        row, col = self.cells(x, y)
-        inside = (row >= 0) & (row < self.distance.shape[0]) & (col >= 0) & (col < self.distance.shape[1])
-        out = np.full(np.shape(row), np.inf)
-        out[inside] = self.distance[row[inside], col[inside]]
-        return out
+        return lookup(self.distance, self.origin[0], self.origin[1], self.resolution, x, y)
 
     def inflation_cost(self, clearance):
         p = self.params
@@ -166,7 +167,7 @@ class Potential:
             free[g] = True
             self.values = self._dijkstra(free, cost, g)
             self.radius = radius
-            self.reachable_from_robot = math.isfinite(self.at(np.array([robot[0]]), np.array([robot[1]]))[0])
+            self.reachable_from_robot = math.isfinite(self.value_at(robot))
             if self.reachable_from_robot:
                 break
 
@@ -217,12 +218,17 @@ class Potential:
 
     def at(self, x, y):
         """Cost-to-goal at the points; inf where blocked or unreachable."""
-        row = np.floor((np.asarray(y) - self.y0) / self.res).astype(int)
-        col = np.floor((np.asarray(x) - self.x0) / self.res).astype(int)
-        inside = (row >= 0) & (row < self.shape[0]) & (col >= 0) & (col < self.shape[1])
-        out = np.full(np.shape(row), np.inf)
-        out[inside] = self.values[row[inside], col[inside]]
-        return out
+        return lookup(self.values, self.x0, self.y0, self.res, x, y)
+
+    def value_at(self, xy):
+        return float(self.at(np.array([xy[0]]), np.array([xy[1]]))[0])
+
+    def estimate(self, x, y):
+        """Cost-to-goal where the robot has a path; else, with no path in the map as it stands,
+        the straight-line distance: the robot then heads for the goal as the crow flies."""
+        if self.reachable_from_robot:
+            return self.at(x, y)
+        return np.hypot(np.asarray(x) - self.goal[0], np.asarray(y) - self.goal[1])
 
 
 class DWA:
@@ -280,10 +286,7 @@ class DWA:
             return 0.0, self._turn_downhill(pose, potential), False
         # Each trajectory is judged at its lowest point, so one that passes the goal within the
         # horizon is not taken for one that overshoots it.
-        if potential.reachable_from_robot:
-            along = potential.at(traj[..., 0], traj[..., 1])
-        else:  # no path in the map as it stands: head for the goal as the crow flies
-            along = np.hypot(traj[..., 0] - potential.goal[0], traj[..., 1] - potential.goal[1])
+        along = potential.estimate(traj[..., 0], traj[..., 1])
         along = np.where(np.isfinite(along) & valid, along, np.inf)
         # The last of the lowest points: where a turn in place ties everywhere, its final heading counts.
         near_lowest = along <= along.min(axis=1, keepdims=True) + 1e-3
@@ -292,10 +295,7 @@ class DWA:
         at_end = along[np.arange(len(v)), lowest]
         ahead_x = end[:, 0] + p.lookahead * np.cos(end[:, 2])
         ahead_y = end[:, 1] + p.lookahead * np.sin(end[:, 2])
-        if potential.reachable_from_robot:
-            at_ahead = potential.at(ahead_x, ahead_y)
-        else:
-            at_ahead = np.hypot(ahead_x - potential.goal[0], ahead_y - potential.goal[1])
+        at_ahead = potential.estimate(ahead_x, ahead_y)
         at_ahead = np.where(np.isfinite(at_ahead), at_ahead, at_end + 2 * p.lookahead)
         crowding = np.where(valid, costmap.inflation_cost(clearance), 0.0).max(axis=1)
         cost = at_end + at_ahead + p.clearance_weight * crowding \
@@ -321,8 +321,7 @@ class DWA:
         angles = np.linspace(-math.pi, math.pi, 36, endpoint=False)
         x = pose[0] + 0.5 * np.cos(pose[2] + angles)
         y = pose[1] + 0.5 * np.sin(pose[2] + angles)
-        values = potential.at(x, y) if potential.reachable_from_robot else \
-            np.hypot(x - potential.goal[0], y - potential.goal[1])
+        values = potential.estimate(x, y)
         if not np.isfinite(values).any():
             return self.p.max_angular
         turn = angles[int(np.nanargmin(np.where(np.isfinite(values), values, np.nan)))]
@@ -344,18 +343,18 @@ class ClassicalPlanner:
 
     def command(self, pose, v0, w0, occupancy, resolution, origin):
         if self.potential is None or self.since_plan >= self.params.replan_every or \
-                not math.isfinite(self.potential.at(np.array([pose[0]]), np.array([pose[1]]))[0]):
+                not math.isfinite(self.potential.value_at(pose)):
             self.potential = Potential(CostMap(occupancy, resolution, origin, self.params), self.goal, pose)
             self.since_plan, self.plans = 0, self.plans + 1
         self.since_plan += 1
-        p = self.params
-        reach = p.max_linear * p.horizon + p.inflation_radius + 0.5
-        local = CostMap.around(occupancy, resolution, origin, p, pose, reach)
         if self.recovering:
             w = self._face_the_plan(pose)
             if w is not None:
                 return 0.0, w
             self.recovering = False
+        p = self.params
+        reach = p.max_linear * p.horizon + p.inflation_radius + 0.5
+        local = CostMap.around(occupancy, resolution, origin, p, pose, reach)
         v, w, admissible = self.dwa.choose(pose, v0, w0, local, self.potential)
         self.stuck_steps += not admissible
         # DWA's local minimum: facing the lowest potential with an obstacle in the way, standing
