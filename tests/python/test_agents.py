@@ -48,6 +48,20 @@ def test_same_seed_same_result(tmp_path):
     assert not torch.equal(pa, pc)
 
 
+def test_frozen_critic_passes_gradient_to_the_actor_only():
+    from drl_nav.agents.networks import Critic, DeterministicActor, frozen
+
+    actor, critic = DeterministicActor(3, 2, (8,)), Critic(3, 2, (8,), twin=True)
+    obs = torch.rand(5, 3)
+    with frozen(critic):
+        critic(obs, actor(obs))[0].mean().backward()
+    assert all(p.grad is None for p in critic.parameters())
+    assert all(p.grad is not None and p.grad.abs().sum() > 0 for p in actor.parameters())
+    with pytest.raises(RuntimeError), frozen(critic):
+        raise RuntimeError("an update that fails halfway")
+    assert all(p.requires_grad for p in critic.parameters())
+
+
 @pytest.mark.parametrize("algorithm", ["sac", "td3", "ddpg"])
 def test_checkpoint_round_trip(algorithm, tmp_path):
     agent, _ = train(algorithm, tmp_path / "run", steps=700)

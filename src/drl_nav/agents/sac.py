@@ -7,7 +7,7 @@ import torch
 from torch import nn
 
 from drl_nav.agents.base import Agent, to_tensor
-from drl_nav.agents.networks import Critic, GaussianActor, soft_update
+from drl_nav.agents.networks import Critic, GaussianActor, adam, frozen, soft_update
 
 
 class SAC(Agent):
@@ -25,9 +25,9 @@ class SAC(Agent):
         self.temperature.log_alpha = nn.Parameter(torch.tensor(np.log(self.init_alpha), dtype=torch.float32))
         self.modules = {"actor": self.actor, "critic": self.critic, "critic_target": self.critic_target,
                         "temperature": self.temperature}
-        self.optimizers = {"actor": torch.optim.Adam(self.actor.parameters(), lr),
-                           "critic": torch.optim.Adam(self.critic.parameters(), lr),
-                           "alpha": torch.optim.Adam([self.temperature.log_alpha], lr)}
+        self.optimizers = {"actor": adam(self.actor.parameters(), lr),
+                           "critic": adam(self.critic.parameters(), lr),
+                           "alpha": adam([self.temperature.log_alpha], lr)}
 
     @property
     def alpha(self):
@@ -53,12 +53,13 @@ class SAC(Agent):
         critic_loss.backward()
         self.optimizers["critic"].step()
 
-        act, logp = self.actor(b["obs"])
-        q = torch.min(torch.stack(self.critic(b["obs"], act)), dim=0).values
-        actor_loss = (alpha * logp - q).mean()
-        self.optimizers["actor"].zero_grad()
-        actor_loss.backward()
-        self.optimizers["actor"].step()
+        with frozen(self.critic):
+            act, logp = self.actor(b["obs"])
+            q = torch.min(torch.stack(self.critic(b["obs"], act)), dim=0).values
+            actor_loss = (alpha * logp - q).mean()
+            self.optimizers["actor"].zero_grad()
+            actor_loss.backward()
+            self.optimizers["actor"].step()
 
         alpha_loss = -(self.temperature.log_alpha * (logp.detach() + self.target_entropy)).mean()
         self.optimizers["alpha"].zero_grad()

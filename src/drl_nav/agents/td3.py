@@ -10,7 +10,7 @@ import torch
 from torch import nn
 
 from drl_nav.agents.base import Agent, to_tensor
-from drl_nav.agents.networks import Critic, DeterministicActor, soft_update
+from drl_nav.agents.networks import Critic, DeterministicActor, adam, frozen, soft_update
 
 
 class TD3(Agent):
@@ -27,8 +27,8 @@ class TD3(Agent):
         self.actor_target, self.critic_target = copy.deepcopy(self.actor), copy.deepcopy(self.critic)
         self.modules = {"actor": self.actor, "critic": self.critic, "actor_target": self.actor_target,
                         "critic_target": self.critic_target}
-        self.optimizers = {"actor": torch.optim.Adam(self.actor.parameters(), lr),
-                           "critic": torch.optim.Adam(self.critic.parameters(), lr)}
+        self.optimizers = {"actor": adam(self.actor.parameters(), lr),
+                           "critic": adam(self.critic.parameters(), lr)}
 
     def hyperparameters(self):
         return dict(super().hyperparameters(), policy_delay=self.policy_delay, target_noise=self.target_noise,
@@ -57,10 +57,11 @@ class TD3(Agent):
         self.updates += 1
         out = {"critic_loss": float(critic_loss), "q_mean": float(qs[0].mean())}
         if self.updates % self.policy_delay == 0:
-            actor_loss = -self.critic(b["obs"], self.actor(b["obs"]))[0].mean()
-            self.optimizers["actor"].zero_grad()
-            actor_loss.backward()
-            self.optimizers["actor"].step()
+            with frozen(self.critic):
+                actor_loss = -self.critic(b["obs"], self.actor(b["obs"]))[0].mean()
+                self.optimizers["actor"].zero_grad()
+                actor_loss.backward()
+                self.optimizers["actor"].step()
             soft_update(self.actor_target, self.actor, self.tau)
             soft_update(self.critic_target, self.critic, self.tau)
             out["actor_loss"] = float(actor_loss)
