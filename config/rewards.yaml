@@ -6,13 +6,16 @@ goal_radius: 0.3          # eta_D (m): within it the goal counts as reached. The
 min_goal_distance: 0.5    # d in r_Gd = G/d "cannot be zero" (thesis §3.3): it is floored here (m).
 
 sparse:                   # eq. 11
-  goal: 100.0             # r_g: open in the thesis; +100 as in the TD3 Velodyne navigation code
-  collision: -100.0       # r_c: open; -100 as there
+  goal: 200.0             # r_g: open in eq. 11; the thesis's value for the dense reward (Table 4.1). It must beat
+                          # driving in circles: at v = 1 m/s, v - |w| earns 1 per step, worth 1 / (1 - gamma) = 100
+                          # for ever (a time limit is no terminal), so r_g = 100 made loitering as good as the goal
+                          # (SAC-sparse seed 0 learned exactly that: 7/64 goals, mostly timeouts)
+  collision: -100.0       # r_c: open; the thesis's dense value, -100 as in the TD3 Velodyne navigation code
   linear: 1.0             # v - |w| otherwise (thesis: coefficients 1 and 1)
   angular: 1.0
 
 slam:                     # eq. 12-14: r_Gd + r_l + r_v, with eq. 11's terminal rewards
-  goal: 100.0
+  goal: 200.0
   collision: -100.0
   gain: 1.0               # r_Gd = gain * G / max(d, min_goal_distance), G in m^2 of newly known cells
                           # (resolution-free); 1 makes a typical early scan (~1 m^2 at 5 m) worth ~0.2

@@ -5,6 +5,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+import yaml
 
 from drl_nav.env import OBS_DIM, NavEnv, ObservationError, heading_eq3
 from drl_nav.rewards import Reward, RewardError, load_config
@@ -61,7 +62,7 @@ def test_goal_is_terminal_and_the_step_limit_truncates():
     while not done:
         _, r, terminated, truncated, info = env.step([1.0, 0.0])  # 1 m/s
         done, n = terminated or truncated, n + 1
-    assert terminated and not truncated and info["outcome"] == "goal" and r == 100.0
+    assert terminated and not truncated and info["outcome"] == "goal" and r == 200.0
     assert n == 18  # 0.1 m per step: after 18 steps 0.25 m from the goal, inside its 0.3 m radius
     env = NavEnv(FakeSim(), Reward("sparse", REWARDS), max_steps=5)
     env.reset()
@@ -88,6 +89,18 @@ def test_dense_terms():
     assert t["velocity"] == pytest.approx(0.1)
     assert t["map"] == pytest.approx(0.2 * 1.0 / 1.95)
     assert t["laser"] == 0.0 and r == pytest.approx(sum(t.values()))
+
+
+@pytest.mark.parametrize("name", ["sparse", "slam", "dense"])
+def test_the_goal_is_worth_more_than_driving_in_circles_for_ever(name):
+    # A time limit is no terminal, so the critic values a loop at full speed, far from walls and with
+    # nothing new mapped, as that step's reward for ever: r / (1 - gamma). The goal must pay more.
+    with open(package_path("config", "train.yaml")) as f:
+        gamma = yaml.safe_load(f)["gamma"]
+    reward = Reward(name, REWARDS)
+    loop, _ = reward("", 1.0, 0.0, 1.0, 0.0, 3.0, 3.0, 5.0, 5.0, 0.0)
+    goal, _ = reward("goal", 1.0, 0.0, 1.0, 0.0, 0.3, 0.2, 5.0, 5.0, 0.0)
+    assert goal > 1.5 * loop / (1.0 - gamma), (name, goal, loop)
 
 
 def test_slam_gain_term_and_sparse_velocity():

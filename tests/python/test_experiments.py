@@ -4,11 +4,14 @@ confidence intervals, thesis column, findings and figures from run folders."""
 import csv
 import json
 import os
+import xml.etree.ElementTree as ET
 
 import pytest
 import yaml
 
 from drl_nav import experiments as ex
+
+REPO = os.path.join(os.path.dirname(__file__), "..", "..")
 
 
 def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=110000, wall=(600.0, 1500.0),
@@ -87,11 +90,40 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     assert "| td3_sparse_s0 | 110000 | 25.0 | never | 60 % |" in text
     assert "SAC-Dense, sparse: 63.7/64 in the mean over 3 seeds (thesis 64/64): the goal is **not** met" in text
     assert "SAC-Dense, cluttered: 57.0/64 in the mean over 3 seeds (thesis 56/64): the goal is met" in text
-    assert "the thesis's claim that SAC-Dense is the smoothest holds here" in text
+    sparse_findings = text.split("- Sparse: highest success SAC-Dense")[1].split("- Sparse, classical")[0]
+    assert sparse_findings.count("SAC-Dense is the smoothest holds.") == 2
     assert text.rstrip().endswith("hand-written")
     for key, _, _ in ex.METRICS:
         assert (tmp_path / "docs" / "results" / ("results_%s.png" % key)).stat().st_size > 1000
         assert "(results/results_%s.png)" % key in text
+
+
+def test_smoothness_is_judged_among_the_policies_that_reach_their_goals(tmp_path):
+    pol = tmp_path / "policies"
+    make_run(pol, "sac", "dense", 0, (64, 58), jerk=(2.0, 60.0))
+    make_run(pol, "td3", "sparse", 0, (50, 40), jerk=(5.0, 150.0))
+    make_run(pol, "ddpg", "sparse", 0, (5, 0), jerk=(1.0, 20.0))  # turns on the spot, seldom arrives
+    text = ex.report(str(pol), str(tmp_path / "results.md"))
+    sparse = text.split("- Sparse: highest success SAC-Dense")[1].split("- Cluttered")[0]
+    assert "among all learned combinations (3): lowest linear DDPG-Sparse" in sparse
+    assert "smoothest does not hold." in sparse
+    assert "among those with ≥ 50 % success (2): lowest linear SAC-Dense (2.00 m/s³), lowest angular SAC-Dense " \
+           "(60.0 rad/s³): the thesis's claim that SAC-Dense is the smoothest holds." in sparse
+
+
+def test_the_demo_ships_the_best_sac_dense_run(tmp_path):
+    pol = tmp_path / "policies"
+    make_run(pol, "sac", "dense", 0, (62, 50))
+    make_run(pol, "sac", "dense", 1, (64, 48))
+    make_run(pol, "sac", "dense", 2, (63, 49))  # ties seed 1 over both worlds, fewer in sparse
+    make_run(pol, "td3", "dense", 0, (64, 60))
+    _, runs = ex.collect(str(pol))
+    assert ex.best_run(runs) == "sac_dense_s1"
+    assert ex.best_run(runs, "DDPG-Dense") is None
+    # The committed policies and the launch file's default agree.
+    _, committed = ex.collect(os.path.join(REPO, "policies"))
+    default = ET.parse(os.path.join(REPO, "launch", "evaluate.launch")).find("arg[@name='policy']").get("default")
+    assert default == "$(find drl_nav)/policies/" + ex.best_run(committed)
 
 
 def test_one_combination_makes_no_claim_about_the_smoothest(tmp_path):
@@ -115,8 +147,7 @@ def test_every_subcommand_has_help(name, capsys):
 
 def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
     """docs/results.md is make results' output for policies/ as committed: nothing typed by hand."""
-    root = os.path.join(os.path.dirname(__file__), "..", "..")
     out = tmp_path / "docs" / "results.md"
-    text = ex.report(os.path.join(root, "policies"), str(out), os.path.join(root, "docs", "results_notes.md"))
-    with open(os.path.join(root, "docs", "results.md")) as f:
+    text = ex.report(os.path.join(REPO, "policies"), str(out), os.path.join(REPO, "docs", "results_notes.md"))
+    with open(os.path.join(REPO, "docs", "results.md")) as f:
         assert f.read() == text, "run make results and commit docs/results.md"
