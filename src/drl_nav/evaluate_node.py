@@ -92,7 +92,11 @@ def main():
     from drl_nav.rewards import Reward, load_config
     from drl_nav.sim_client import SimClient
 
-    policy = rospy.get_param("~policy", package_path("policies", "sac_dense_s0"))
+    if not rospy.has_param("~policy"):
+        rospy.logfatal("evaluator: ~policy is not set (a run directory, a checkpoint or %s); "
+                       "evaluate.launch sets it", BASELINE)
+        return 2
+    policy = rospy.get_param("~policy")
     world = rospy.get_param("~world", "sparse")
     try:
         if policy == BASELINE:

@@ -219,6 +219,15 @@ def collect(policies):
     return cells, runs
 
 
+def best_run(runs, lab="SAC-Dense"):
+    """The run of a combination that make demo ships: most goals over both unseen worlds, then the
+    sparse world's, then the lowest seed. None while no run of it has both evaluations."""
+    done = [r for r in runs if r["label"] == lab and all(w in r for w in WORLDS)]
+    if not done:
+        return None
+    return max(done, key=lambda r: (sum(r[w]["goal"] for w in WORLDS), r["sparse"]["goal"], -r["seed"]))["name"]
+
+
 def rows_for(cells, world, keys=None):
     order = [label(a, r) for a in ALGORITHMS for r in reversed(REWARDS)] + ["A*+DWA"]
     rows = []
@@ -321,6 +330,10 @@ def report(policies, out_md, notes=None):
     if names:
         parts += ["## Figures", ""] + ["![%s](%s/%s)" % (n, rel, n) for n in names] + [""]
     parts += findings(cells)
+    demo = best_run(runs)
+    if demo:
+        parts += ["- `make demo` and `evaluate.launch` use %s, the SAC-Dense seed with the most goals over both "
+                  "worlds." % demo]
     if notes and os.path.exists(notes):
         with open(notes) as f:
             parts += ["", f.read().rstrip()]
@@ -348,15 +361,22 @@ def findings(cells):
                        "across combinations waits for more." % (world.capitalize(), "one" if rows else "no"))
         else:
             best = max(rows, key=lambda r: r["success_rate"][0])
-            smooth_lin = min(rows, key=lambda r: r["mean_linear_jerk"][0])
-            smooth_ang = min(rows, key=lambda r: r["mean_angular_jerk"][0])
-            out.append("- %s: highest success %s (%.1f %%); lowest linear jerk %s (%.2f m/s³), lowest angular jerk "
-                       "%s (%.1f rad/s³) among the learned policies: the thesis's claim that SAC-Dense is the "
-                       "smoothest %s." % (world.capitalize(), best["label"], best["success_rate"][0],
-                                          smooth_lin["label"], smooth_lin["mean_linear_jerk"][0], smooth_ang["label"],
-                                          smooth_ang["mean_angular_jerk"][0],
-                                          "holds here" if smooth_lin["label"] == smooth_ang["label"] == "SAC-Dense"
-                                          else "does not hold here"))
+            out.append("- %s: highest success %s (%.1f %%)." % (world.capitalize(), best["label"],
+                                                                 best["success_rate"][0]))
+            # A policy that seldom reaches its goal and spends its episodes turning slowly scores a low
+            # jerk too: the thesis's smoothness claim is judged among those that reach half their goals.
+            for pool, which in ((rows, "all learned combinations"),
+                                ([r for r in rows if r["success_rate"][0] >= 50], "those with ≥ 50 % success")):
+                if len(pool) < 2:
+                    out.append("  - Jerk among %s: fewer than two, no verdict." % which)
+                    continue
+                lin = min(pool, key=lambda r: r["mean_linear_jerk"][0])
+                ang = min(pool, key=lambda r: r["mean_angular_jerk"][0])
+                out.append("  - Jerk among %s (%d): lowest linear %s (%.2f m/s³), lowest angular %s (%.1f rad/s³): "
+                           "the thesis's claim that SAC-Dense is the smoothest %s." % (
+                               which, len(pool), lin["label"], lin["mean_linear_jerk"][0], ang["label"],
+                               ang["mean_angular_jerk"][0],
+                               "holds" if lin["label"] == ang["label"] == "SAC-Dense" else "does not hold"))
         base = [r for r in rows_for(cells, world) if r["label"] == "A*+DWA"]
         if base:
             b = base[0]
