@@ -213,6 +213,10 @@ def collect(policies):
             facts["to90_min"] = float(ok[0]["wall_s"]) / 60 if ok else math.nan
             facts["to90_steps"] = int(ok[0]["total_steps"]) if ok else None
             facts["best_train"] = max((float(r["eval/success_rate"]) for r in evals), default=math.nan)
+            # best.pt is the last evaluation at the best success (the trainer keeps ties' later one).
+            at_best = [r for r in evals if float(r["eval/success_rate"]) == facts["best_train"]]
+            facts["best_steps"] = int(at_best[-1]["total_steps"]) if at_best else None
+            facts["best_min"] = float(at_best[-1]["wall_s"]) / 60 if at_best else math.nan
             facts["hidden"] = cfg.get("hidden")
             facts["world"] = cfg.get("world")
         runs.append(facts)
@@ -256,13 +260,14 @@ def world_table(rows, world):
 
 def runs_table(runs):
     lines = ["| Run | Steps | Training wall time (min) | First ≥ 90 % on the training world | Best there | "
-             "Sparse | Cluttered |", "|---|---|---|---|---|---|---|"]
+             "Evaluated policy (best.pt) from | Sparse | Cluttered |", "|---|---|---|---|---|---|---|---|"]
     for f in runs:
         if "steps" not in f:
             continue
         to90 = "%.1f min (%dk steps)" % (f["to90_min"], f["to90_steps"] // 1000) if f["to90_steps"] else "never"
-        lines.append("| %s | %d | %.1f | %s | %.0f %% | %s | %s |" % (
-            f["name"], f["steps"], f["wall_min"], to90, 100 * f["best_train"],
+        best = "%.1f min (%dk steps)" % (f["best_min"], f["best_steps"] // 1000) if f["best_steps"] else "—"
+        lines.append("| %s | %d | %.1f | %s | %.0f %% | %s | %s | %s |" % (
+            f["name"], f["steps"], f["wall_min"], to90, 100 * f["best_train"], best,
             "%d/64" % f["sparse"]["goal"] if "sparse" in f else "—",
             "%d/64" % f["cluttered"]["goal"] if "cluttered" in f else "—"))
     return "\n".join(lines)
@@ -326,7 +331,8 @@ def report(policies, out_md, notes=None):
         parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
     parts += ["## Runs", "", runs_table(runs), "",
               "Wall time is the trainer's, summed over resumed sessions, on the 2-core development machine "
-              "(evaluations of the training world included).", ""]
+              "(evaluations of the training world included). The evaluated policy is the checkpoint picked on the "
+              "training world; its time is the training time to the numbers in the tables above.", ""]
     if names:
         parts += ["## Figures", ""] + ["![%s](%s/%s)" % (n, rel, n) for n in names] + [""]
     parts += findings(cells)

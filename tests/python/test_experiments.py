@@ -86,8 +86,9 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     assert "| TD3-Sparse | 1 | 50.00 (50) |" in sparse and "| 63/64 |" in sparse
     assert "| A*+DWA | 1 | 62.00 (62) |" in cluttered
     assert sparse.index("SAC-Dense") < sparse.index("TD3-Sparse") < sparse.index("A*+DWA")
-    assert "| sac_dense_s1 | 110000 | 25.0 | 25.0 min (110k steps) | 95 % | 64/64 | 56/64 |" in text
-    assert "| td3_sparse_s0 | 110000 | 25.0 | never | 60 % |" in text
+    assert "| sac_dense_s1 | 110000 | 25.0 | 25.0 min (110k steps) | 95 % | 25.0 min (110k steps) | 64/64 | 56/64 |" \
+        in text
+    assert "| td3_sparse_s0 | 110000 | 25.0 | never | 60 % | 25.0 min (110k steps) |" in text
     assert "SAC-Dense, sparse: 63.7/64 in the mean over 3 seeds (thesis 64/64): the goal is **not** met" in text
     assert "SAC-Dense, cluttered: 57.0/64 in the mean over 3 seeds (thesis 56/64): the goal is met" in text
     sparse_findings = text.split("- Sparse: highest success SAC-Dense")[1].split("- Sparse, classical")[0]
@@ -96,6 +97,13 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     for key, _, _ in ex.METRICS:
         assert (tmp_path / "docs" / "results" / ("results_%s.png" % key)).stat().st_size > 1000
         assert "(results/results_%s.png)" % key in text
+
+
+def test_the_evaluated_policy_is_dated_by_the_trainers_rule(tmp_path):
+    make_run(tmp_path, "sac", "dense", 0, (64, 50), success=(0.97, 0.9))
+    make_run(tmp_path, "sac", "dense", 1, (64, 50), success=(0.95, 0.95))  # a tie: the later one is kept
+    _, runs = ex.collect(str(tmp_path))
+    assert [(r["best_steps"], r["best_min"]) for r in runs] == [(55000, 10.0), (110000, 25.0)]
 
 
 def test_smoothness_is_judged_among_the_policies_that_reach_their_goals(tmp_path):
