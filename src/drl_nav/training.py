@@ -3,7 +3,10 @@ returning (obs, reward, terminated, truncated, info), plus reset_eval(i) and
 eval_episodes for the fixed evaluation episodes.
 
 A run directory holds the resolved config, episodes.csv, updates.csv,
-evals.csv, checkpoint.pt (agent and optimisers), buffer.npz and curves.png.
+evals.csv, checkpoint.pt (agent and optimisers), buffer.npz, curves.png,
+best.pt (the best evaluation on the training world) and evals/<steps>.pt, the
+agent at every evaluation, from which a validation world picks the policy
+(drl_nav.select).
 Ctrl-C or a failing environment leaves a loadable checkpoint; resume=True
 continues from it. Training episode k is reset with seed (seed, k), so a
 resumed run draws the same episodes as an uninterrupted one.
@@ -75,6 +78,12 @@ def make_agent(algorithm, obs_dim, act_dim, cfg, agent_options=None):
 
 def episode_seed(seed, episode):
     return (int(seed) * 1000003 + int(episode)) % (2 ** 63)
+
+
+def eval_checkpoint(run_dir, steps):
+    """Where the trainer keeps the agent of the evaluation at `steps`."""
+    os.makedirs(os.path.join(run_dir, "evals"), exist_ok=True)
+    return os.path.join(run_dir, "evals", "%07d.pt" % steps)
 
 
 def evaluate(env, agent, episodes=None):
@@ -186,11 +195,12 @@ class Trainer:
         self.last_eval, self.last_eval_step = result, self.total_steps
         row = dict(result, total_steps=self.total_steps, wall_s=round(self.wall_s(), 1))
         self.evals_log.write(row)
+        extra = {"total_steps": self.total_steps, "wall_s": row["wall_s"],
+                 "eval": {k: v for k, v in result.items() if k != "episodes"}}
+        self.agent.save(eval_checkpoint(self.run_dir, self.total_steps), extra)
         if result["eval/success_rate"] >= self.best_eval:
             self.best_eval = result["eval/success_rate"]
-            self.agent.save(os.path.join(self.run_dir, "best.pt"), {"total_steps": self.total_steps,
-                                                                   "eval": {k: v for k, v in result.items()
-                                                                            if k != "episodes"}})
+            self.agent.save(os.path.join(self.run_dir, "best.pt"), extra)
         return result
 
     def run(self, progress=True):

@@ -37,6 +37,9 @@ def test_each_agent_learns_point_goal(algorithm, tmp_path):
     for name in ("config.yaml", "episodes.csv", "updates.csv", "evals.csv", "checkpoint.pt", "buffer.npz",
                  "curves.png"):
         assert os.path.getsize(tmp_path / "run" / name) > 0, name
+    # The agent of every evaluation (here only the final one) is kept for the validation world to pick from.
+    assert os.listdir(tmp_path / "run" / "evals") == ["0004000.pt"]
+    assert load_agent(str(tmp_path / "run" / "evals" / "0004000.pt")).updates == agent.updates
 
 
 def test_same_seed_same_result(tmp_path):
