@@ -201,6 +201,23 @@ def main(out_dir):
     write_episodes(os.path.join(out_dir, "cluttered.episodes.yaml"), episodes(random.Random(22), cl),
                    "The 64 fixed evaluation episodes of cluttered.sdf, all reachable.")
 
+    # validation: picks each run's policy among its evaluation checkpoints, so that the two test worlds
+    # never choose one. Neither of them: its own partition with two 1 m doors, a dead-end pocket and
+    # 25 obstacles 1.2 m apart.
+    va = walls()
+    va += [wall("partition_a", -10, -1.5, -3.5, -1.5), wall("partition_b", -2.5, -1.5, 5.5, -1.5),
+           wall("partition_c", 6.5, -1.5, 10, -1.5)]
+    va += [wall("pocket_west", -6.0, 4.5, -6.0, 7.5), wall("pocket_east", -4.0, 4.5, -4.0, 7.5),
+           wall("pocket_back", -6.1, 7.5, -3.9, 7.5)]
+    rng = random.Random(14)
+    va = scatter(rng, va, 25, "clutter", (-9, -9, 9, 9), gap=1.2, size_range=(0.4, 1.0))
+    write_world(os.path.join(out_dir, "validation.sdf"), "validation", va,
+                "Validation world: picks a run's policy among its evaluation checkpoints (drl_nav.select), so\n"
+                "     that the test worlds never do. 20 x 20 m, walled, a partition with two 1 m doors, a dead-end\n"
+                "     pocket and 25 obstacles 1.2 m apart.")
+    write_episodes(os.path.join(out_dir, "validation.episodes.yaml"), episodes(random.Random(24), va, count=32),
+                   "The 32 fixed episodes of validation.sdf, all reachable.")
+
     # train: a few fixed structures; boxes named random_box_* are re-placed on every reset.
     tr = walls()
     tr += [wall("block_a", -6, 4, -2, 4), wall("block_b", 2, -4, 6, -4), wall("block_c", 4, 2, 4, 6),

@@ -70,8 +70,9 @@ def load_planner_params(path):
 
 
 def resolve_policy(policy):
+    # A run directory: the agent the validation world picked, else the training world's best, else the last.
     if os.path.isdir(policy):
-        for name in ("best.pt", "checkpoint.pt"):
+        for name in ("selected.pt", "best.pt", "checkpoint.pt"):
             if os.path.exists(os.path.join(policy, name)):
                 return os.path.join(policy, name)
     return policy

@@ -30,7 +30,7 @@ ALGORITHMS = ("sac", "td3", "ddpg")
 REWARDS = ("sparse", "slam", "dense")
 WORLDS = ("sparse", "cluttered")
 BASELINE = "astar_dwa"
-PUBLISHED = ("best.pt", "config.yaml", "evals.csv", "episodes.csv", "curves.png")
+PUBLISHED = ("selected.pt", "validation.csv", "config.yaml", "evals.csv", "episodes.csv", "curves.png")
 
 # Thesis Tables 4.2 and 4.3: successful episodes of 64, one run each. Table 4.2 prints DDPG-Sparse
 # as "53/6"; its 82.81 % is 53/64.
@@ -50,12 +50,15 @@ def label(algorithm, reward):
     return "%s-%s" % (algorithm.upper(), reward.capitalize())
 
 
-def read_evals(run_dir):
-    path = os.path.join(run_dir, "evals.csv")
+def read_csv(path):
     if not os.path.exists(path):
         return []
     with open(path) as f:
         return list(csv.DictReader(f))
+
+
+def read_evals(run_dir):
+    return read_csv(os.path.join(run_dir, "evals.csv"))
 
 
 def trained_steps(run_dir):
@@ -148,6 +151,17 @@ def evaluate(run_dir, world, episodes=64):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+def validate(run_dir):
+    """Picks the run's policy on the validation world (validate.launch): writes selected.pt, validation.csv."""
+    with open(os.path.join(run_dir, "validate.log"), "w") as out:
+        code = start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir)], out).wait()
+    rows = read_csv(os.path.join(run_dir, "validation.csv"))
+    chosen = [r for r in rows if r.get("selected") == "1"]
+    if code != 0 and not chosen:
+        raise RuntimeError("validation of %s failed: see %s" % (run_dir, os.path.join(run_dir, "validate.log")))
+    return chosen[0]
+
+
 def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None):
     names = sorted(n for n in os.listdir(runs) if os.path.isdir(os.path.join(runs, n))) if os.path.isdir(runs) else []
     if baseline and BASELINE not in names:
@@ -158,6 +172,18 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
         run_dir = os.path.join(runs, name)
         if name != BASELINE and (trained_steps(run_dir) < min_steps or not os.path.exists(os.path.join(run_dir, "best.pt"))):
             continue
+        if name != BASELINE and (force or not os.path.exists(os.path.join(run_dir, "selected.pt"))):
+            if not os.path.isdir(os.path.join(run_dir, "evals")):
+                log("%s keeps no evaluation agents (trained before they were kept): its best.pt is evaluated" % name)
+            else:
+                log("validate %s" % name)
+                chosen = validate(run_dir)
+                log("%s: the agent at %s steps (%.0f %% on validation)" % (
+                    name, chosen["total_steps"], 100 * float(chosen["eval/success_rate"])))
+                for world in worlds:  # a new pick makes the old test-world numbers stale
+                    stale = os.path.join(run_dir, "eval_%s.json" % world)
+                    if os.path.exists(stale):
+                        os.remove(stale)
         for world in worlds:
             if os.path.exists(os.path.join(run_dir, "eval_%s.json" % world)) and not force:
                 continue
@@ -174,7 +200,9 @@ def publish(runs, dest, min_steps):
             continue
         out = os.path.join(dest, name)
         os.makedirs(out, exist_ok=True)
-        for f in PUBLISHED + tuple("eval_%s.json" % w for w in WORLDS):
+        # The evaluated agent only: selected.pt, or best.pt for a run that predates validation.
+        policy = ("best.pt",) if not os.path.exists(os.path.join(src, "selected.pt")) else ()
+        for f in PUBLISHED + policy + tuple("eval_%s.json" % w for w in WORLDS):
             if os.path.exists(os.path.join(src, f)):
                 shutil.copy2(os.path.join(src, f), os.path.join(out, f))
         log("published %s -> %s" % (name, out))
@@ -213,10 +241,18 @@ def collect(policies):
             facts["to90_min"] = float(ok[0]["wall_s"]) / 60 if ok else math.nan
             facts["to90_steps"] = int(ok[0]["total_steps"]) if ok else None
             facts["best_train"] = max((float(r["eval/success_rate"]) for r in evals), default=math.nan)
-            # best.pt is the last evaluation at the best success (the trainer keeps ties' later one).
-            at_best = [r for r in evals if float(r["eval/success_rate"]) == facts["best_train"]]
-            facts["best_steps"] = int(at_best[-1]["total_steps"]) if at_best else None
-            facts["best_min"] = float(at_best[-1]["wall_s"]) / 60 if at_best else math.nan
+            # The evaluated agent: the validation world's pick (validation.csv), or for a run without one
+            # best.pt, the last evaluation at the best success (the trainer keeps ties' later one).
+            picked = [r for r in read_csv(os.path.join(d, "validation.csv")) if r.get("selected") == "1"]
+            if picked:
+                facts["picked_by"] = "validation"
+                facts["validation"] = float(picked[0]["eval/success_rate"])
+                at = [r for r in evals if r["total_steps"] == picked[0]["total_steps"]]
+            else:
+                facts["picked_by"] = "training world"
+                at = [r for r in evals if float(r["eval/success_rate"]) == facts["best_train"]]
+            facts["best_steps"] = int(at[-1]["total_steps"]) if at else None
+            facts["best_min"] = float(at[-1]["wall_s"]) / 60 if at else math.nan
             facts["hidden"] = cfg.get("hidden")
             facts["world"] = cfg.get("world")
         runs.append(facts)
@@ -260,14 +296,16 @@ def world_table(rows, world):
 
 def runs_table(runs):
     lines = ["| Run | Steps | Training wall time (min) | First ≥ 90 % on the training world | Best there | "
-             "Evaluated policy (best.pt) from | Sparse | Cluttered |", "|---|---|---|---|---|---|---|---|"]
+             "Evaluated agent from | Picked by | Sparse | Cluttered |", "|---|---|---|---|---|---|---|---|---|"]
     for f in runs:
         if "steps" not in f:
             continue
         to90 = "%.1f min (%dk steps)" % (f["to90_min"], f["to90_steps"] // 1000) if f["to90_steps"] else "never"
         best = "%.1f min (%dk steps)" % (f["best_min"], f["best_steps"] // 1000) if f["best_steps"] else "—"
-        lines.append("| %s | %d | %.1f | %s | %.0f %% | %s | %s | %s |" % (
-            f["name"], f["steps"], f["wall_min"], to90, 100 * f["best_train"], best,
+        picked = ("validation (%.0f %%)" % (100 * f["validation"]) if f["picked_by"] == "validation"
+                  else f["picked_by"])
+        lines.append("| %s | %d | %.1f | %s | %.0f %% | %s | %s | %s | %s |" % (
+            f["name"], f["steps"], f["wall_min"], to90, 100 * f["best_train"], best, picked,
             "%d/64" % f["sparse"]["goal"] if "sparse" in f else "—",
             "%d/64" % f["cluttered"]["goal"] if "cluttered" in f else "—"))
     return "\n".join(lines)
@@ -331,8 +369,10 @@ def report(policies, out_md, notes=None):
         parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
     parts += ["## Runs", "", runs_table(runs), "",
               "Wall time is the trainer's, summed over resumed sessions, on the 2-core development machine "
-              "(evaluations of the training world included). The evaluated policy is the checkpoint picked on the "
-              "training world; its time is the training time to the numbers in the tables above.", ""]
+              "(evaluations of the training world included). Picked by validation: the evaluated agent is the one of "
+              "the run's evaluations (every 10k steps, from 50k on) with the best success on the 32 episodes of the "
+              "`validation` world (`validate.launch`), neither test world; by the training world: `best.pt`, the "
+              "best of those evaluations. Its time is the training time to the numbers in the tables above.", ""]
     if names:
         parts += ["## Figures", ""] + ["![%s](%s/%s)" % (n, rel, n) for n in names] + [""]
     parts += findings(cells)

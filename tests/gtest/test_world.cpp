@@ -173,9 +173,9 @@ bool reachable(const std::vector<char>& free, const Episode& e) {
 }  // namespace
 
 TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
-  for (const char* name : {"sparse", "cluttered"}) {
+  for (const char* name : {"sparse", "cluttered", "validation"}) {
     const World w = loadWorld(resolveWorldPath(name, kWorlds), 0.3);
-    EXPECT_EQ(w.episodes.size(), 64u) << name;
+    EXPECT_EQ(w.episodes.size(), std::string(name) == "validation" ? 32u : 64u) << name;
     EXPECT_TRUE(w.warnings.empty()) << name;
     const auto b = w.bounds();
     EXPECT_NEAR(b[0], -10.2, 1e-3);

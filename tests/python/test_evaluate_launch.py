@@ -1,10 +1,16 @@
 """`roslaunch drl_nav evaluate.launch` on two fixed episodes with the shipped
 policy, then `evaluate_bag` on the bag it recorded; a policy for another state
 size is refused."""
+import csv
 import json
+import os
+import shutil
 import subprocess
+import xml.etree.ElementTree as ET
 
 from drl_nav import rosenv
+
+LAUNCH = os.path.join(os.path.dirname(__file__), "..", "..", "launch")
 
 
 def launch(tmp_path, **args):
@@ -26,7 +32,8 @@ def test_two_episodes_recorded_and_scored_from_the_bag(tmp_path):
     for e in s["episodes"]:
         assert e["outcome"] in ("goal", "collision", "timeout")
         assert e["path_length"] > 0.5 and e["t_end"] > e["t_start"] and e["steps"] > 0
-    assert "sac_dense_s0" in p.stdout
+    default = ET.parse(os.path.join(LAUNCH, "evaluate.launch")).find("arg[@name='policy']").get("default")
+    assert os.path.basename(default) in p.stdout
 
 
 def test_the_classical_baseline_runs_in_the_same_harness(tmp_path):
@@ -54,3 +61,30 @@ def test_a_policy_of_another_state_size_is_refused(tmp_path):
     TD3(5, 2, hidden=(8, 8)).save(str(tmp_path / "small.pt"))
     out = launch(tmp_path, world="sparse", episodes=1, policy=tmp_path / "small.pt", bag=tmp_path / "x.bag")
     assert "a policy for 5 observations" in out
+
+
+def test_the_validation_world_picks_among_the_kept_agents(tmp_path):
+    from drl_nav.agents import SAC
+    from drl_nav.evaluate_node import resolve_policy
+
+    shipped = resolve_policy(os.path.join(os.path.dirname(__file__), "..", "..", "policies", "sac_dense_s2"))
+    run = tmp_path / "run"
+    (run / "evals").mkdir(parents=True)
+    shutil.copy(shipped, run / "evals" / "0060000.pt")
+    SAC(25, 2, hidden=(128, 128)).save(str(run / "evals" / "0070000.pt"))  # untrained: drives nowhere useful
+    SAC(25, 2, hidden=(128, 128)).save(str(run / "evals" / "0040000.pt"))  # before from_step: no candidate
+    port = rosenv.free_port()
+    p = subprocess.run(["roslaunch", "-p", str(port), "drl_nav", "validate.launch", "run_dir:=%s" % run, "episodes:=2"],
+                       env=rosenv.loopback_env(port), capture_output=True, text=True, timeout=300)
+    rows = list(csv.DictReader(open(run / "validation.csv")))
+    assert [r["total_steps"] for r in rows] == ["60000", "70000"], p.stdout[-3000:]
+    assert [r["selected"] for r in rows] == ["1", "0"]
+    assert float(rows[0]["eval/success_rate"]) == 1.0 and float(rows[1]["eval/success_rate"]) < 1.0
+    assert (run / "selected.pt").read_bytes() == (run / "evals" / "0060000.pt").read_bytes()
+
+
+def test_validation_without_kept_agents_says_where_it_looked(tmp_path):
+    port = rosenv.free_port()
+    p = subprocess.run(["roslaunch", "-p", str(port), "drl_nav", "validate.launch", "run_dir:=%s" % tmp_path],
+                       env=rosenv.loopback_env(port), capture_output=True, text=True, timeout=300)
+    assert "no agents kept at or after 50000 steps in %s/evals" % tmp_path in p.stdout + p.stderr

@@ -15,7 +15,8 @@ REPO = os.path.join(os.path.dirname(__file__), "..", "..")
 
 
 def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=110000, wall=(600.0, 1500.0),
-             success=(0.5, 0.95)):
+             success=(0.5, 0.95), picked=None):
+    """picked: (steps, validation success) of the agent validate.launch picked; None: no validation."""
     d = root / ex.run_name(algorithm, reward, seed)
     d.mkdir(parents=True)
     (d / "config.yaml").write_text(yaml.safe_dump({"algorithm": algorithm, "reward": reward, "seed": seed,
@@ -26,6 +27,13 @@ def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=11000
         w.writerow([steps // 2, wall[0], success[0]])
         w.writerow([steps, wall[1], success[1]])
     (d / "best.pt").write_bytes(b"x")
+    if picked:
+        (d / "selected.pt").write_bytes(b"x")
+        with open(d / "validation.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["total_steps", "eval/success_rate", "selected"])
+            for at in (steps // 2, steps):
+                w.writerow([at, picked[1] if at == picked[0] else 0.1, int(at == picked[0])])
     (d / "buffer.npz").write_bytes(b"big")
     for world, goal in zip(ex.WORLDS, goals):
         totals = {"episodes": 64, "goal": goal, "collision": 64 - goal, "timeout": 0, "success_rate": goal / 64,
@@ -53,20 +61,24 @@ def test_finished_runs_are_skipped_and_unfinished_ones_resume(tmp_path):
 
 def test_publish_copies_the_small_files_of_finished_runs_only(tmp_path):
     runs, dest = tmp_path / "runs", tmp_path / "policies"
-    make_run(runs, "sac", "dense", 0, (64, 50))
+    make_run(runs, "sac", "dense", 0, (64, 50), picked=(55000, 0.9))
     make_run(runs, "td3", "slam", 0, (60, 40), steps=20000)
     ex.publish(str(runs), str(dest), 110000)
     assert sorted(os.listdir(dest)) == ["sac_dense_s0"]
     got = set(os.listdir(dest / "sac_dense_s0"))
-    assert {"best.pt", "config.yaml", "evals.csv", "eval_sparse.json", "eval_cluttered.json"} <= got
-    assert "buffer.npz" not in got
+    assert {"selected.pt", "validation.csv", "config.yaml", "evals.csv", "eval_sparse.json",
+            "eval_cluttered.json"} <= got
+    assert "buffer.npz" not in got and "best.pt" not in got
+    make_run(runs, "sac", "dense", 1, (64, 50))  # trained before validation: its best.pt is the policy
+    ex.publish(str(runs), str(dest), 110000)
+    assert "best.pt" in os.listdir(dest / "sac_dense_s1") and "selected.pt" not in os.listdir(dest / "sac_dense_s1")
 
 
 def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path):
     pol = tmp_path / "policies"
     for seed, goals in enumerate([(64, 58), (64, 56), (63, 57)]):
         make_run(pol, "sac", "dense", seed, goals, jerk=(2.0, 60.0))
-    make_run(pol, "td3", "sparse", 0, (50, 20), jerk=(5.0, 150.0), success=(0.2, 0.6))
+    make_run(pol, "td3", "sparse", 0, (50, 20), jerk=(5.0, 150.0), success=(0.2, 0.6), picked=(55000, 0.8))
     base = pol / ex.BASELINE
     base.mkdir()
     for world, goal in zip(ex.WORLDS, (64, 62)):
@@ -86,9 +98,9 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     assert "| TD3-Sparse | 1 | 50.00 (50) |" in sparse and "| 63/64 |" in sparse
     assert "| A*+DWA | 1 | 62.00 (62) |" in cluttered
     assert sparse.index("SAC-Dense") < sparse.index("TD3-Sparse") < sparse.index("A*+DWA")
-    assert "| sac_dense_s1 | 110000 | 25.0 | 25.0 min (110k steps) | 95 % | 25.0 min (110k steps) | 64/64 | 56/64 |" \
-        in text
-    assert "| td3_sparse_s0 | 110000 | 25.0 | never | 60 % | 25.0 min (110k steps) |" in text
+    assert "| sac_dense_s1 | 110000 | 25.0 | 25.0 min (110k steps) | 95 % | 25.0 min (110k steps) | training world " \
+           "| 64/64 | 56/64 |" in text
+    assert "| td3_sparse_s0 | 110000 | 25.0 | never | 60 % | 10.0 min (55k steps) | validation (80 %) |" in text
     assert "SAC-Dense, sparse: 63.7/64 in the mean over 3 seeds (thesis 64/64): the goal is **not** met" in text
     assert "SAC-Dense, cluttered: 57.0/64 in the mean over 3 seeds (thesis 56/64): the goal is met" in text
     sparse_findings = text.split("- Sparse: highest success SAC-Dense")[1].split("- Sparse, classical")[0]
@@ -99,11 +111,23 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
         assert "(results/results_%s.png)" % key in text
 
 
-def test_the_evaluated_policy_is_dated_by_the_trainers_rule(tmp_path):
+def test_the_evaluated_agent_is_dated_by_the_validation_pick_or_the_trainers_rule(tmp_path):
     make_run(tmp_path, "sac", "dense", 0, (64, 50), success=(0.97, 0.9))
     make_run(tmp_path, "sac", "dense", 1, (64, 50), success=(0.95, 0.95))  # a tie: the later one is kept
+    make_run(tmp_path, "sac", "dense", 2, (64, 50), success=(0.5, 0.95), picked=(55000, 0.9))
     _, runs = ex.collect(str(tmp_path))
-    assert [(r["best_steps"], r["best_min"]) for r in runs] == [(55000, 10.0), (110000, 25.0)]
+    assert [(r["best_steps"], r["best_min"], r["picked_by"]) for r in runs] == [
+        (55000, 10.0, "training world"), (110000, 25.0, "training world"), (55000, 10.0, "validation")]
+
+
+def test_validation_picks_success_then_fewer_collisions_then_the_later_agent():
+    from drl_nav.validate_node import pick
+
+    rows = [{"total_steps": s, "eval/success_rate": g, "eval/collision_rate": c}
+            for s, g, c in [(50000, 0.9, 0.1), (60000, 0.9, 0.0), (70000, 0.8, 0.0), (80000, 0.9, 0.0)]]
+    assert pick(rows)["total_steps"] == 80000
+    rows[3]["eval/collision_rate"] = 0.05
+    assert pick(rows)["total_steps"] == 60000
 
 
 def test_smoothness_is_judged_among_the_policies_that_reach_their_goals(tmp_path):

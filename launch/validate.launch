@@ -1,0 +1,29 @@
+<!-- Picks a finished run's policy among the agents its trainer kept at every evaluation, on the
+     validation world's fixed episodes (never the test worlds):
+       roslaunch drl_nav validate.launch run_dir:=runs/experiments/sac_dense_s0
+     Writes <run_dir>/validation.csv and <run_dir>/selected.pt, which evaluate.launch then evaluates. -->
+<launch>
+  <arg name="run_dir"/>
+  <arg name="world" default="validation"/>
+  <arg name="from_step" default="50000"/>  <!-- earlier agents are not candidates -->
+  <arg name="max_steps" default="500"/>    <!-- an episode's step limit, as in training and evaluation -->
+  <arg name="episodes" default="0"/>       <!-- 0: all 32 fixed episodes of the world -->
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="drl_nav" type="sim_node" name="sim" required="true">
+    <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="lockstep" value="true"/>
+    <param name="lidar/publish_cloud" value="false"/>
+  </node>
+  <include file="$(find drl_nav)/launch/mapping.launch">
+    <arg name="octomap" value="false"/>
+  </include>
+  <node pkg="drl_nav" type="validate" name="validator" output="screen" required="true">
+    <param name="run_dir" value="$(arg run_dir)"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="from_step" value="$(arg from_step)"/>
+    <param name="max_steps" value="$(arg max_steps)"/>
+    <param name="episodes" value="$(arg episodes)"/>
+  </node>
+</launch>
