@@ -72,8 +72,8 @@ def soft_update(target, source, tau):
 
 
 def adam(params, lr):
-    # One multi-tensor kernel per step instead of a loop of small ones: the same arithmetic,
-    # a sixth less time per SAC update on this CPU (torch 1.13 leaves it off on the CPU).
+    # One multi-tensor kernel per step instead of a loop of small ones, the same arithmetic
+    # (torch 1.13 leaves it off on the CPU). With frozen() below: 3-5 % less time per update here.
     return torch.optim.Adam(params, lr, foreach=True)
 
 
