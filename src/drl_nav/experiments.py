@@ -153,11 +153,14 @@ def evaluate(run_dir, world, episodes=64):
 
 def validate(run_dir):
     """Picks the run's policy on the validation world (validate.launch): writes selected.pt, validation.csv."""
+    for old in ("validation.csv", "selected.pt"):  # a failed run must not leave the last pick standing
+        if os.path.exists(os.path.join(run_dir, old)):
+            os.remove(os.path.join(run_dir, old))
     with open(os.path.join(run_dir, "validate.log"), "w") as out:
-        code = start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir)], out).wait()
+        start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir)], out).wait()
     rows = read_csv(os.path.join(run_dir, "validation.csv"))
     chosen = [r for r in rows if r.get("selected") == "1"]
-    if code != 0 and not chosen:
+    if not chosen:
         raise RuntimeError("validation of %s failed: see %s" % (run_dir, os.path.join(run_dir, "validate.log")))
     return chosen[0]
 
