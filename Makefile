@@ -63,7 +63,8 @@ results: build
 	  --notes $(CURDIR)/docs/results_notes.md
 
 # The whole grid from scratch: 9 combinations x 3 seeds at config/train.yaml's budget
-# (about 30 min each here), resumable: run it again after an interruption. Each finished
+# (25 min a run alone on this 2-core machine, 45-60 min two at a time: about 12 hours in all),
+# resumable: run it again after an interruption. Each finished
 # run is evaluated and copied into policies/, then docs/results.md is rewritten.
 RUNS ?= $(CURDIR)/runs/experiments
 retrain: build
