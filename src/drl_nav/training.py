@@ -152,6 +152,7 @@ class Trainer:
         # Training wall time summed over resumed sessions: evals.csv's wall_s is the run's, not the process's.
         self.wall_before, self.wall_start = 0.0, time.time()
         self.last_eval, self.last_eval_step = None, -1
+        self.resumed_eval_step = None  # the last evaluation before a resume, if any
         self.recent = deque(maxlen=50)
         self.ckpt = os.path.join(run_dir, "checkpoint.pt")
         self.buffer_path = os.path.join(run_dir, "buffer.npz")
@@ -160,6 +161,7 @@ class Trainer:
             self.total_steps, self.episode = extra["total_steps"], extra["episode"]
             self.best_eval = extra.get("best_eval", -1.0)
             self.wall_before = float(extra.get("wall_s", 0.0))
+            self.resumed_eval_step = extra.get("last_eval_step", -1)
             self.recent.extend(extra.get("recent", []))
             self.rng.bit_generator.state = extra["trainer_rng"]
             if os.path.exists(self.buffer_path):
@@ -183,7 +185,7 @@ class Trainer:
     def save(self):
         extra = {"total_steps": self.total_steps, "episode": self.episode, "best_eval": self.best_eval,
                  "recent": list(self.recent), "trainer_rng": self.rng.bit_generator.state,
-                 "wall_s": self.wall_s()}
+                 "wall_s": self.wall_s(), "last_eval_step": self.last_eval_step}
         self.agent.save(self.ckpt, extra)
         self.buffer.save(self.buffer_path)
 
@@ -211,6 +213,10 @@ class Trainer:
         steps0 = self.total_steps
         t_updates, n_updates = time.time(), 0
         try:
+            # Interrupted during an evaluation: the checkpoint holds its step, not its result.
+            if (self.resumed_eval_step is not None and cfg["eval_every"] and 0 < self.total_steps < cfg["steps"]
+                    and self.total_steps % cfg["eval_every"] == 0 and self.resumed_eval_step != self.total_steps):
+                self._evaluate()
             while self.total_steps < cfg["steps"]:
                 obs = env.reset(seed=episode_seed(cfg["seed"], self.episode))
                 ret, steps, done, info, terms = 0.0, 0, False, {}, {t: 0.0 for t in self.term_names}

@@ -109,6 +109,24 @@ def test_resume_continues_the_run(tmp_path):
     assert int(rows[-1].split(",")[1]) == 1200
 
 
+def test_an_evaluation_cut_short_is_run_again_on_resume(tmp_path):
+    class CutDuringEvaluation(PointGoal):
+        def reset_eval(self, i):
+            raise KeyboardInterrupt
+
+    cfg = resolve_config(dict(SMALL, steps=1200, eval_every=600))
+    env = CutDuringEvaluation(0)
+    with pytest.raises(KeyboardInterrupt):
+        Trainer(env, make_agent("td3", env.obs_dim, env.act_dim, cfg), cfg, str(tmp_path / "run")).run(progress=False)
+    env = PointGoal(0)
+    trainer = Trainer(env, make_agent("td3", env.obs_dim, env.act_dim, cfg), cfg, str(tmp_path / "run"), resume=True)
+    assert trainer.total_steps == 600
+    trainer.run(progress=False)
+    steps = [line.split(",")[0] for line in open(tmp_path / "run" / "evals.csv").read().splitlines()[1:]]
+    assert steps == ["600", "1200"]
+    assert sorted(os.listdir(tmp_path / "run" / "evals")) == ["0000600.pt", "0001200.pt"]
+
+
 def test_time_limit_is_not_terminal(tmp_path):
     cfg = resolve_config(dict(SMALL, steps=300, start_steps=10000))  # random actions: mostly timeouts
     env = PointGoal(0)
