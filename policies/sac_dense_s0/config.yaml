@@ -24,12 +24,12 @@ rewards:
   goal_radius: 0.3
   min_goal_distance: 0.5
   sparse:
-    goal: 100.0
+    goal: 200.0
     collision: -100.0
     linear: 1.0
     angular: 1.0
   slam:
-    goal: 100.0
+    goal: 200.0
     collision: -100.0
     gain: 1.0
     laser: 0.5

@@ -67,7 +67,8 @@ def test_the_validation_world_picks_among_the_kept_agents(tmp_path):
     from drl_nav.agents import SAC
     from drl_nav.evaluate_node import resolve_policy
 
-    shipped = resolve_policy(os.path.join(os.path.dirname(__file__), "..", "..", "policies", "sac_dense_s2"))
+    default = ET.parse(os.path.join(LAUNCH, "evaluate.launch")).find("arg[@name='policy']").get("default")
+    shipped = resolve_policy(os.path.join(LAUNCH, "..", "policies", os.path.basename(default)))
     run = tmp_path / "run"
     (run / "evals").mkdir(parents=True)
     shutil.copy(shipped, run / "evals" / "0060000.pt")
