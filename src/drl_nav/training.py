@@ -6,7 +6,7 @@ A run directory holds the resolved config, episodes.csv, updates.csv,
 evals.csv, checkpoint.pt (agent and optimisers), buffer.npz, curves.png,
 best.pt (the best evaluation on the training world) and evals/<steps>.pt, the
 agent at every evaluation, from which a validation world picks the policy
-(drl_nav.select).
+(drl_nav.validate_node).
 Ctrl-C or a failing environment leaves a loadable checkpoint; resume=True
 continues from it. Training episode k is reset with seed (seed, k), so a
 resumed run draws the same episodes as an uninterrupted one.

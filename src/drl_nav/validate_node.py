@@ -37,17 +37,19 @@ def pick(rows):
     return max(rows, key=lambda r: (r["eval/success_rate"], -r["eval/collision_rate"], r["total_steps"]))
 
 
-def write_results(run_dir, rows, chosen_path):
+def write_results(run_dir, rows):
+    """validation.csv and selected.pt for the pick among rows (each with its checkpoint's path); returns it."""
+    best = pick(rows)
     tmp = os.path.join(run_dir, "validation.csv.tmp")
     with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, FIELDS + ["selected"])
         w.writeheader()
-        best = pick(rows)
         for r in rows:
             w.writerow(dict({k: r[k] for k in FIELDS}, selected=int(r is best)))
-    shutil.copyfile(chosen_path, os.path.join(run_dir, "selected.pt.tmp"))
+    shutil.copyfile(best["path"], os.path.join(run_dir, "selected.pt.tmp"))
     os.replace(os.path.join(run_dir, "selected.pt.tmp"), os.path.join(run_dir, "selected.pt"))
     os.replace(tmp, os.path.join(run_dir, "validation.csv"))
+    return best
 
 
 def main():
@@ -84,8 +86,7 @@ def main():
         rospy.loginfo("validator: %s at %d steps: %.0f%% goals, %.0f%% collisions on %d episodes of %s",
                       os.path.basename(run_dir.rstrip("/")), steps, 100 * result["eval/success_rate"],
                       100 * result["eval/collision_rate"], episodes or env.eval_episodes, world)
-    best = pick(rows)
-    write_results(run_dir, rows, best["path"])
+    best = write_results(run_dir, rows)
     rospy.loginfo("validator: picked the agent at %d steps (%.0f%% on %s) -> %s", best["total_steps"],
                   100 * best["eval/success_rate"], world, os.path.join(run_dir, "selected.pt"))
     return 0
