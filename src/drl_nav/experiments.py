@@ -61,6 +61,11 @@ def read_evals(run_dir):
     return read_csv(os.path.join(run_dir, "evals.csv"))
 
 
+def validation_pick(run_dir):
+    """The row of validation.csv that validate.launch selected, or None."""
+    return next((r for r in read_csv(os.path.join(run_dir, "validation.csv")) if r.get("selected") == "1"), None)
+
+
 def trained_steps(run_dir):
     rows = read_evals(run_dir)
     return max((int(r["total_steps"]) for r in rows), default=0)
@@ -158,11 +163,10 @@ def validate(run_dir):
             os.remove(os.path.join(run_dir, old))
     with open(os.path.join(run_dir, "validate.log"), "w") as out:
         start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir)], out).wait()
-    rows = read_csv(os.path.join(run_dir, "validation.csv"))
-    chosen = [r for r in rows if r.get("selected") == "1"]
-    if not chosen:
+    chosen = validation_pick(run_dir)
+    if chosen is None:
         raise RuntimeError("validation of %s failed: see %s" % (run_dir, os.path.join(run_dir, "validate.log")))
-    return chosen[0]
+    return chosen
 
 
 def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None):
@@ -246,11 +250,11 @@ def collect(policies):
             facts["best_train"] = max((float(r["eval/success_rate"]) for r in evals), default=math.nan)
             # The evaluated agent: the validation world's pick (validation.csv), or for a run without one
             # best.pt, the last evaluation at the best success (the trainer keeps ties' later one).
-            picked = [r for r in read_csv(os.path.join(d, "validation.csv")) if r.get("selected") == "1"]
+            picked = validation_pick(d)
             if picked:
                 facts["picked_by"] = "validation"
-                facts["validation"] = float(picked[0]["eval/success_rate"])
-                at = [r for r in evals if r["total_steps"] == picked[0]["total_steps"]]
+                facts["validation"] = float(picked["eval/success_rate"])
+                at = [r for r in evals if r["total_steps"] == picked["total_steps"]]
             else:
                 facts["picked_by"] = "training world"
                 at = [r for r in evals if float(r["eval/success_rate"]) == facts["best_train"]]

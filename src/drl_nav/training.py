@@ -82,7 +82,6 @@ def episode_seed(seed, episode):
 
 def eval_checkpoint(run_dir, steps):
     """Where the trainer keeps the agent of the evaluation at `steps`."""
-    os.makedirs(os.path.join(run_dir, "evals"), exist_ok=True)
     return os.path.join(run_dir, "evals", "%07d.pt" % steps)
 
 
@@ -172,6 +171,7 @@ class Trainer:
             os.makedirs(run_dir, exist_ok=True)
             with open(os.path.join(run_dir, "config.yaml"), "w") as f:
                 yaml.safe_dump(resolved or cfg, f, sort_keys=False)
+        os.makedirs(os.path.dirname(eval_checkpoint(run_dir, 0)), exist_ok=True)
         self.episodes_log = CsvLog(os.path.join(run_dir, "episodes.csv"),
                                    ["episode", "total_steps", "return", "steps", "outcome", "success", "collision",
                                     "timeout", "wall_s"] + ["reward/" + t for t in self.term_names])
