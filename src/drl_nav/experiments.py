@@ -430,6 +430,7 @@ def findings(cells):
                                which, len(pool), lin["label"], lin["mean_linear_jerk"][0], ang["label"],
                                ang["mean_angular_jerk"][0],
                                "holds" if lin["label"] == ang["label"] == "SAC-Dense" else "does not hold"))
+            out += against_thesis(rows, world)
         base = [r for r in rows_for(cells, world) if r["label"] == "A*+DWA"]
         if base:
             b = base[0]
@@ -437,6 +438,29 @@ def findings(cells):
                 world.capitalize(), b["goal"][0], b["mean_linear_jerk"][0], b["mean_angular_jerk"][0]))
     return out
 
+
+def against_thesis(rows, world):
+    """Our mean beside the thesis's single run, and where seeds allow, whether its figure falls outside our
+    95 % interval: a single run of the thesis is one draw from a spread it never measured."""
+    above, below, outside, inside = [], [], [], []
+    for r in rows:
+        thesis = THESIS[world].get(r["label"])
+        if thesis is None:
+            continue
+        m, h = r["goal"]
+        (above if m >= thesis else below).append("%s %.1f vs %d" % (r["label"], m, thesis))
+        if not math.isnan(h):
+            (outside if abs(m - thesis) > h else inside).append("%s (%.1f ± %.1f vs %d)" % (r["label"], m, h, thesis))
+    if not above and not below:
+        return []
+    out = ["  - Against the thesis (our mean successes vs its run): at or above it in %d of %d%s; below in %d%s." % (
+        len(above), len(above) + len(below), " (%s)" % ", ".join(above) if above else "", len(below),
+        " (%s)" % ", ".join(below) if below else "")]
+    if outside or inside:
+        out.append("  - With several seeds, the thesis's figure lies outside our 95 %% interval (our mean differs from "
+                   "it at the 5 %% level) for %s; inside it (no evidence of a difference) for %s." % (
+                       ", ".join(outside) or "none", ", ".join(inside) or "none"))
+    return out
 
 def main(argv=None):
     import argparse

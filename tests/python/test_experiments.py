@@ -105,10 +105,26 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     assert "SAC-Dense, cluttered: 57.0/64 in the mean over 3 seeds (thesis 56/64): the goal is met" in text
     sparse_findings = text.split("- Sparse: highest success SAC-Dense")[1].split("- Sparse, classical")[0]
     assert sparse_findings.count("SAC-Dense is the smoothest holds.") == 2
+    # 63.67 ± 1.43 holds 64; 57.0 ± 2.5 (58, 56, 57) holds 56 too; TD3-Sparse's single run makes no interval.
+    assert "at or above it in 0 of 2; below in 2 (SAC-Dense 63.7 vs 64, TD3-Sparse 50.0 vs 63)." in sparse_findings
+    assert "outside our 95 % interval (our mean differs from it at the 5 % level) for none; inside it (no evidence " \
+           "of a difference) for SAC-Dense (63.7 ± 1.4 vs 64)." in sparse_findings
+    cluttered_findings = text.split("- Cluttered: highest success")[1].split("- Cluttered, classical")[0]
+    assert "at or above it in 1 of 2 (SAC-Dense 57.0 vs 56); below in 1 (TD3-Sparse 20.0 vs 40)." in cluttered_findings
     assert text.rstrip().endswith("hand-written")
     for key, _, _ in ex.METRICS:
         assert (tmp_path / "docs" / "results" / ("results_%s.png" % key)).stat().st_size > 1000
         assert "(results/results_%s.png)" % key in text
+
+
+def test_a_thesis_figure_outside_our_interval_is_named_as_a_difference():
+    rows = [{"label": "SAC-Dense", "goal": (61.33, 1.43)}, {"label": "TD3-Dense", "goal": (61.0, float("nan"))},
+            {"label": "A*+DWA", "goal": (64.0, float("nan"))}]
+    lines = ex.against_thesis(rows, "sparse")
+    assert lines[0].endswith("at or above it in 1 of 2 (TD3-Dense 61.0 vs 58); below in 1 (SAC-Dense 61.3 vs 64).")
+    assert "5 % level) for SAC-Dense (61.3 ± 1.4 vs 64); inside it (no evidence of a difference) for none." in lines[1]
+    assert ex.against_thesis(rows[1:], "sparse")[1:] == []  # single runs make no interval
+    assert ex.against_thesis(rows[2:], "sparse") == []
 
 
 def test_the_evaluated_agent_is_dated_by_the_validation_pick_or_the_trainers_rule(tmp_path):
