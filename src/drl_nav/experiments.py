@@ -301,6 +301,26 @@ def world_table(rows, world):
     return "\n".join(lines)
 
 
+def outcomes_table(cells):
+    """How the episodes end, mean over seeds: a policy that times out (circles, creeps) fails otherwise than
+    one that collides, and the success tables cannot tell them apart."""
+    lines = ["| Algorithm | " + " | ".join("%s: goal / collision / timeout" % w.capitalize() for w in WORLDS) + " |",
+             "|---|" + "---|" * len(WORLDS)]
+    by_world = {w: {r["label"]: r for r in rows_for(cells, w)} for w in WORLDS}
+    labels = list(dict.fromkeys(lab for w in WORLDS for lab in by_world[w]))
+    for lab in labels:
+        parts = []
+        for w in WORLDS:
+            runs = cells.get((lab, w))
+            if not runs or any("collision" not in t or "timeout" not in t for t in runs.values()):
+                parts.append("—")
+                continue
+            parts.append(" / ".join("%.1f" % (sum(t[k] for t in runs.values()) / len(runs))
+                                    for k in ("goal", "collision", "timeout")))
+        lines.append("| %s | %s |" % (lab, " | ".join(parts)))
+    return "\n".join(lines)
+
+
 def runs_table(runs):
     lines = ["| Run | Steps | Training wall time (min) | First ≥ 90 % on the training world | Best there | "
              "Evaluated agent from | Picked by | Sparse | Cluttered |", "|---|---|---|---|---|---|---|---|---|"]
@@ -374,6 +394,9 @@ def report(policies, out_md, notes=None):
         rows = rows_for(cells, world)
         parts += ["## %s world (thesis Table %s)" % (world.capitalize(), table), ""]
         parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
+    if cells:
+        parts += ["## How the episodes end", "", "Episodes of 64 per world, mean over seeds.", "",
+                  outcomes_table(cells), ""]
     parts += ["## Runs", "", runs_table(runs), "",
               "Wall time is the trainer's, summed over resumed sessions, on the 2-core development machine "
               "(evaluations of the training world included). Picked by validation: the evaluated agent is the one of "

@@ -98,6 +98,9 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     assert "| TD3-Sparse | 1 | 50.00 (50) |" in sparse and "| 63/64 |" in sparse
     assert "| A*+DWA | 1 | 62.00 (62) |" in cluttered
     assert sparse.index("SAC-Dense") < sparse.index("TD3-Sparse") < sparse.index("A*+DWA")
+    endings = text.split("## How the episodes end")[1].split("## Runs")[0]
+    assert "| SAC-Dense | 63.7 / 0.3 / 0.0 | 57.0 / 7.0 / 0.0 |" in endings
+    assert "| A*+DWA | — | — |" in endings  # its summaries here lack the outcome counts
     assert "| sac_dense_s1 | 110000 | 25.0 | 25.0 min (110k steps) | 95 % | 25.0 min (110k steps) | training world " \
            "| 64/64 | 56/64 |" in text
     assert "| td3_sparse_s0 | 110000 | 25.0 | never | 60 % | 10.0 min (55k steps) | validation (80 %) |" in text
