@@ -306,8 +306,7 @@ def outcomes_table(cells):
     one that collides, and the success tables cannot tell them apart."""
     lines = ["| Algorithm | " + " | ".join("%s: goal / collision / timeout" % w.capitalize() for w in WORLDS) + " |",
              "|---|" + "---|" * len(WORLDS)]
-    by_world = {w: {r["label"]: r for r in rows_for(cells, w)} for w in WORLDS}
-    labels = list(dict.fromkeys(lab for w in WORLDS for lab in by_world[w]))
+    labels = list(dict.fromkeys(r["label"] for w in WORLDS for r in rows_for(cells, w)))
     for lab in labels:
         parts = []
         for w in WORLDS:
@@ -484,6 +483,7 @@ def against_thesis(rows, world):
                    "it at the 5 %% level) for %s; inside it (no evidence of a difference) for %s." % (
                        ", ".join(outside) or "none", ", ".join(inside) or "none"))
     return out
+
 
 def main(argv=None):
     import argparse
