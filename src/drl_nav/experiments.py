@@ -241,7 +241,11 @@ def collect(policies):
             path = os.path.join(d, "eval_%s.json" % world)
             if os.path.exists(path):
                 with open(path) as f:
-                    totals = json.load(f)["bags"][0]["totals"]
+                    bag = json.load(f)["bags"][0]
+                totals = bag["totals"]
+                episodes = bag.get("episodes") or []
+                if episodes and all("index" in e for e in episodes):
+                    totals = dict(totals, goal_episodes=[e["index"] for e in episodes if e["outcome"] == "goal"])
                 cells.setdefault((lab, world), {})[seed] = totals
                 facts[world] = totals
         if cfg is not None:
@@ -324,6 +328,87 @@ def outcomes_table(cells):
     return "\n".join(lines)
 
 
+def _segment_crosses_box(p0, p1, box, margin=0.0):
+    """Liang-Barsky clipping of the segment p0-p1 against a box footprint (kind, x, y, yaw, (sx, sy))."""
+    _, bx, by, yaw, (sx, sy) = box
+    c, s = math.cos(yaw), math.sin(yaw)
+
+    def local(p):
+        dx, dy = p[0] - bx, p[1] - by
+        return c * dx + s * dy, -s * dx + c * dy
+
+    (u0, v0), (u1, v1) = local(p0), local(p1)
+    t0, t1 = 0.0, 1.0
+    for start, delta, half in ((u0, u1 - u0, sx / 2 + margin), (v0, v1 - v0, sy / 2 + margin)):
+        for q, r in ((-delta, start + half), (delta, half - start)):
+            if q == 0:
+                if r < 0:
+                    return False
+                continue
+            t = r / q
+            if q < 0:
+                t0 = max(t0, t)
+            else:
+                t1 = min(t1, t)
+            if t0 > t1:
+                return False
+    return True
+
+
+def goals_behind_walls(world_sdf, episodes_file, min_wall=3.5):
+    """(indices of the episodes whose straight line from start to goal crosses a wall, episode count).
+    A wall is a box at least min_wall long (in our worlds the outer walls and the partitions' segments; the
+    pocket's walls and the obstacles are shorter): steering at such a goal runs into it."""
+    from drl_nav.env import load_episodes
+    from drl_nav.figures import world_footprints
+
+    walls = [b for b in world_footprints(world_sdf) if b[0] == "box" and max(b[4]) >= min_wall]
+    episodes = load_episodes(episodes_file)
+    blocked = {i for i, (start, goal) in enumerate(episodes)
+               if any(_segment_crosses_box(start[:2], goal, w) for w in walls)}
+    return blocked, len(episodes)
+
+
+def behind_walls_table(cells, blocked):
+    """Successes split by whether the goal is behind a wall; blocked: {world: (indices, episodes)}, worlds
+    without such episodes left out. None when no world has any."""
+    worlds = [w for w in WORLDS if w in blocked and blocked[w][0]]
+    if not worlds:
+        return None
+    head = ["| Algorithm |"]
+    for w in worlds:
+        n_blocked, n = len(blocked[w][0]), blocked[w][1]
+        head.append(" %s: goal behind a wall (of %d) | %s: the others (of %d) |"
+                    % (w.capitalize(), n_blocked, w.capitalize(), n - n_blocked))
+    lines = ["".join(head), "|---|" + "---|---|" * len(worlds)]
+    lower = {w: [] for w in worlds}  # learned combinations with a smaller share of the goals behind walls
+    learned = {w: 0 for w in worlds}
+    for lab in dict.fromkeys(r["label"] for w in worlds for r in rows_for(cells, w)):
+        parts = []
+        for w in worlds:
+            runs = cells.get((lab, w), {})
+            seeds = [runs[s]["goal_episodes"] for s in sorted(runs) if "goal_episodes" in runs[s]]
+            if not seeds or len(seeds) < len(runs):
+                parts += ["—", "—"]
+                continue
+            means = []
+            for behind in (True, False):
+                counts = [sum((i in blocked[w][0]) == behind for i in goals) for goals in seeds]
+                means.append(sum(counts) / len(counts))
+                parts.append("%.1f (%s)" % (means[-1], ", ".join(str(c) for c in counts)))
+            if lab != "A*+DWA":
+                learned[w] += 1
+                n_blocked, n = len(blocked[w][0]), blocked[w][1]
+                if means[0] / n_blocked < means[1] / max(n - n_blocked, 1):
+                    lower[w].append(lab)
+        lines.append("| %s | %s |" % (lab, " | ".join(parts)))
+    lines.append("")
+    for w in worlds:
+        lines.append("%s: %d of %d learned combinations reach a smaller share of the goals behind a wall than of "
+                     "the others." % (w.capitalize(), len(lower[w]), learned[w]))
+    return "\n".join(lines)
+
+
 def runs_table(runs):
     lines = ["| Run | Steps | Training wall time (min) | First ≥ 90 % on the training world | Best there | "
              "Evaluated agent from | Picked by | Sparse | Cluttered |", "|---|---|---|---|---|---|---|---|---|"]
@@ -380,7 +465,9 @@ def figures(cells, out_dir):
     return written
 
 
-def report(policies, out_md, notes=None):
+def report(policies, out_md, notes=None, worlds_dir=None):
+    """worlds_dir: where <world>.sdf and <world>.episodes.yaml lie, for the table of goals behind walls
+    (left out without it)."""
     cells, runs = collect(policies)
     fig_dir = os.path.join(os.path.dirname(out_md), "results")
     names = figures(cells, fig_dir) if cells else []
@@ -401,6 +488,17 @@ def report(policies, out_md, notes=None):
     if cells:
         parts += ["## How the episodes end", "", "Episodes of 64 per world, mean over seeds.", "",
                   outcomes_table(cells), ""]
+    blocked = {w: goals_behind_walls(os.path.join(worlds_dir, w + ".sdf"),
+                                     os.path.join(worlds_dir, w + ".episodes.yaml")) for w in WORLDS} \
+        if worlds_dir else {}
+    walls = behind_walls_table(cells, blocked) if cells else None
+    if walls:
+        parts += ["## Goals behind a wall", "",
+                  "Successes, mean over seeds (per seed in brackets), on the episodes whose straight line from "
+                  "start to goal crosses a wall (a box at least 3.5 m long: in `cluttered` a segment of the "
+                  "partition; `sparse` has none inside), and on the others. The policy's state holds the goal's "
+                  "bearing and 21 sector minima but no memory, so a goal behind a wall asks it to find a door it "
+                  "may not see.", "", walls, ""]
     parts += ["## Runs", "", runs_table(runs), "",
               "Wall time is the trainer's, summed over resumed sessions, on the 2-core development machine "
               "(evaluations of the training world included). Picked by validation: the evaluated agent is the one of "
@@ -527,7 +625,16 @@ def main(argv=None):
     p.add_argument("--policies", required=True)
     p.add_argument("--out", required=True)
     p.add_argument("--notes", default="")
+    p.add_argument("--worlds", default="", help="folder of the worlds' .sdf and .episodes.yaml; "
+                   "default: the package's worlds/")
     args = ap.parse_args(argv)
+
+    def worlds_dir():
+        if getattr(args, "worlds", ""):
+            return args.worlds
+        from drl_nav.train_node import package_path
+
+        return package_path("worlds")
 
     def budget(steps):
         if steps:
@@ -547,14 +654,15 @@ def main(argv=None):
             evaluate_all(args.runs, min_steps=steps)
             if args.publish:
                 publish(args.runs, args.publish, steps)
-            report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"), args.notes or None)
+            report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"), args.notes or None,
+                   worlds_dir())
     elif args.command == "evaluate":
         evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
                      only=args.only)
     elif args.command == "publish":
         publish(args.runs, args.to, budget(args.steps))
     elif args.command == "report":
-        print(report(args.policies, args.out, args.notes or None))
+        print(report(args.policies, args.out, args.notes or None, worlds_dir()))
     return 0
 
 

@@ -196,9 +196,63 @@ def test_every_subcommand_has_help(name, capsys):
     assert e.value.code == 0 and "usage" in capsys.readouterr().out
 
 
+def write_walled_world(tmp_path, episodes):
+    """A 4.5 m wall along y = 0 from x = -5 to -0.5 and one from 0.5 to 5 (a 1 m door at x = 0), a 1 m
+    block at (3, 3) and a 10 m outer wall at y = -6 turned by 90 degrees to x = 6."""
+    def box(name, x, y, yaw, sx):
+        return ("<model name='%s'><pose>%g %g 0 0 0 %g</pose><link name='l'><collision name='c'><geometry>"
+                "<box><size>%g 0.2 1</size></box></geometry></collision></link></model>" % (name, x, y, yaw, sx))
+
+    sdf = tmp_path / "w.sdf"
+    sdf.write_text("<sdf version='1.6'><world name='w'>%s</world></sdf>" % "".join(
+        [box("west", -2.75, 0, 0, 4.5), box("east", 2.75, 0, 0, 4.5), box("block", 3, 3, 0, 1.0),
+         box("outer", 6, 0, 1.5708, 10.0)]))
+    eps = tmp_path / "w.episodes.yaml"
+    eps.write_text(yaml.safe_dump([{"start": list(s), "goal": list(g)} for s, g in episodes]))
+    return str(sdf), str(eps)
+
+
+def test_a_goal_is_behind_a_wall_when_the_straight_line_crosses_one(tmp_path):
+    sdf, eps = write_walled_world(tmp_path, [
+        ([-3, -2, 0], [-3, 2]),     # straight through the west wall
+        ([0, -2, 0], [0, 2]),       # through the door
+        ([2, 2, 0], [4, 4]),        # through the 1 m block only: not a wall
+        ([-3, -2, 0], [-3, -0.2]),  # ends 0.1 m short of the wall
+        ([-6, 0, 0], [-5.05, 0]),   # along the wall's axis, stopping short of its end
+        ([-6, 0, 0], [-4.9, 0]),    # along its axis, into its end
+        ([5, -3, 0], [7, -3]),      # through the turned outer wall
+        ([1, -1, 0], [5.5, 1]),     # diagonally across the east wall
+    ])
+    blocked, n = ex.goals_behind_walls(sdf, eps)
+    assert n == 8 and blocked == {0, 5, 6, 7}
+    assert ex.goals_behind_walls(sdf, eps, min_wall=20.0) == (set(), 8)
+
+
+def test_successes_are_split_by_goals_behind_walls(tmp_path):
+    pol = tmp_path / "policies"
+    for seed, goals in enumerate([[0, 1, 2, 3], [1, 3]]):
+        d = make_run(pol, "sac", "dense", seed, (4, len(goals)))
+        summary = json.loads((d / "eval_cluttered.json").read_text())
+        summary["bags"][0]["episodes"] = [{"index": i, "outcome": "goal" if i in goals else "timeout"}
+                                          for i in range(4)]
+        (d / "eval_cluttered.json").write_text(json.dumps(summary))
+    make_run(pol, "td3", "dense", 0, (4, 2))  # its summaries keep no episodes
+    cells, _ = ex.collect(str(pol))
+    table = ex.behind_walls_table(cells, {"sparse": (set(), 4), "cluttered": ({0, 2}, 4)})
+    lines = table.splitlines()
+    assert lines[0] == "| Algorithm | Cluttered: goal behind a wall (of 2) | Cluttered: the others (of 2) |"
+    assert "| SAC-Dense | 1.0 (2, 0) | 2.0 (2, 2) |" in lines
+    assert "| TD3-Dense | — | — |" in lines
+    assert lines[-1] == "Cluttered: 1 of 1 learned combinations reach a smaller share of the goals behind a wall " \
+        "than of the others."
+    assert ex.behind_walls_table(cells, {"sparse": (set(), 4)}) is None
+
+
 def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
     """docs/results.md is make results' output for policies/ as committed: nothing typed by hand."""
     out = tmp_path / "docs" / "results.md"
-    text = ex.report(os.path.join(REPO, "policies"), str(out), os.path.join(REPO, "docs", "results_notes.md"))
+    text = ex.report(os.path.join(REPO, "policies"), str(out), os.path.join(REPO, "docs", "results_notes.md"),
+                     os.path.join(REPO, "worlds"))
+    assert "## Goals behind a wall" in text
     with open(os.path.join(REPO, "docs", "results.md")) as f:
         assert f.read() == text, "run make results and commit docs/results.md"
