@@ -328,7 +328,7 @@ def outcomes_table(cells):
     return "\n".join(lines)
 
 
-def _segment_crosses_box(p0, p1, box, margin=0.0):
+def _segment_crosses_box(p0, p1, box):
     """Liang-Barsky clipping of the segment p0-p1 against a box footprint (kind, x, y, yaw, (sx, sy))."""
     _, bx, by, yaw, (sx, sy) = box
     c, s = math.cos(yaw), math.sin(yaw)
@@ -339,7 +339,7 @@ def _segment_crosses_box(p0, p1, box, margin=0.0):
 
     (u0, v0), (u1, v1) = local(p0), local(p1)
     t0, t1 = 0.0, 1.0
-    for start, delta, half in ((u0, u1 - u0, sx / 2 + margin), (v0, v1 - v0, sy / 2 + margin)):
+    for start, delta, half in ((u0, u1 - u0, sx / 2), (v0, v1 - v0, sy / 2)):
         for q, r in ((-delta, start + half), (delta, half - start)):
             if q == 0:
                 if r < 0:

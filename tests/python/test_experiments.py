@@ -198,7 +198,7 @@ def test_every_subcommand_has_help(name, capsys):
 
 def write_walled_world(tmp_path, episodes):
     """A 4.5 m wall along y = 0 from x = -5 to -0.5 and one from 0.5 to 5 (a 1 m door at x = 0), a 1 m
-    block at (3, 3) and a 10 m outer wall at y = -6 turned by 90 degrees to x = 6."""
+    block at (3, 3), and a 10 m wall along x = 6 (a box turned by 90 degrees)."""
     def box(name, x, y, yaw, sx):
         return ("<model name='%s'><pose>%g %g 0 0 0 %g</pose><link name='l'><collision name='c'><geometry>"
                 "<box><size>%g 0.2 1</size></box></geometry></collision></link></model>" % (name, x, y, yaw, sx))
