@@ -556,12 +556,36 @@ def findings(cells):
                                ang["mean_angular_jerk"][0],
                                "holds" if lin["label"] == ang["label"] == "SAC-Dense" else "does not hold"))
             out += against_thesis(rows, world)
+            out += reward_ranking(rows, world)
         base = [r for r in rows_for(cells, world) if r["label"] == "A*+DWA"]
         if base:
             b = base[0]
             out.append("- %s, classical A*+DWA: %.0f/64, linear jerk %.2f m/s³, angular jerk %.1f rad/s³." % (
                 world.capitalize(), b["goal"][0], b["mean_linear_jerk"][0], b["mean_angular_jerk"][0]))
     return out
+
+
+def reward_ranking(rows, world):
+    """Per algorithm with all three rewards evaluated: the rewards ordered by our mean successes, beside the
+    thesis's order, and for how many algorithms the dense reward leads."""
+    by = {r["label"]: r["goal"][0] for r in rows}
+    parts, leads, thesis_leads = [], 0, 0
+    for algorithm in ALGORITHMS:
+        labs = [label(algorithm, reward) for reward in REWARDS]
+        if not all(lab in by for lab in labs):
+            continue
+        ours = sorted(labs, key=lambda lab: -by[lab])
+        theirs = sorted(labs, key=lambda lab: -THESIS[world][lab])
+        dense = label(algorithm, "dense")
+        leads += by[dense] >= max(by[lab] for lab in labs)
+        thesis_leads += THESIS[world][dense] >= max(THESIS[world][lab] for lab in labs)
+        parts.append("%s %s (thesis %s)" % (
+            algorithm.upper(), ", ".join("%s %.1f" % (lab.split("-")[1], by[lab]) for lab in ours),
+            ", ".join("%s %d" % (lab.split("-")[1], THESIS[world][lab]) for lab in theirs)))
+    if not parts:
+        return []
+    return ["  - Rewards by mean successes: %s. The dense reward has the most successes (alone or tied) for %d of "
+            "%d algorithms here, for %d in the thesis." % ("; ".join(parts), leads, len(parts), thesis_leads)]
 
 
 def against_thesis(rows, world):

@@ -130,6 +130,21 @@ def test_a_thesis_figure_outside_our_interval_is_named_as_a_difference():
     assert ex.against_thesis(rows[2:], "sparse") == []
 
 
+def test_rewards_are_ranked_per_algorithm_beside_the_thesis():
+    nan = float("nan")
+    rows = [{"label": "SAC-Dense", "goal": (50.0, nan)}, {"label": "SAC-Slam", "goal": (50.0, nan)},
+            {"label": "SAC-Sparse", "goal": (10.0, nan)}, {"label": "TD3-Dense", "goal": (20.0, nan)},
+            {"label": "TD3-Slam", "goal": (30.0, nan)}, {"label": "TD3-Sparse", "goal": (40.0, nan)},
+            {"label": "DDPG-Dense", "goal": (60.0, nan)}]  # DDPG lacks two rewards: left out
+    (line,) = ex.reward_ranking(rows, "sparse")
+    assert "SAC Slam 50.0, Dense 50.0, Sparse 10.0 (thesis Dense 64, Sparse 63, Slam 63)" in line
+    assert "TD3 Sparse 40.0, Slam 30.0, Dense 20.0 (thesis Sparse 63, Slam 63, Dense 58)" in line
+    assert "DDPG" not in line
+    # SAC's dense ties with its SLAM reward and counts; the thesis's dense leads for SAC only (sparse world).
+    assert line.endswith("for 1 of 2 algorithms here, for 1 in the thesis.")
+    assert ex.reward_ranking(rows[:2], "sparse") == []
+
+
 def test_the_evaluated_agent_is_dated_by_the_validation_pick_or_the_trainers_rule(tmp_path):
     make_run(tmp_path, "sac", "dense", 0, (64, 50), success=(0.97, 0.9))
     make_run(tmp_path, "sac", "dense", 1, (64, 50), success=(0.95, 0.95))  # a tie: the later one is kept
