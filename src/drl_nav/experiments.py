@@ -375,13 +375,13 @@ def behind_walls_table(cells, blocked):
     worlds = [w for w in WORLDS if w in blocked and blocked[w][0]]
     if not worlds:
         return None
-    head = ["| Algorithm |"]
-    for w in worlds:
-        n_blocked, n = len(blocked[w][0]), blocked[w][1]
-        head.append(" %s: goal behind a wall (of %d) | %s: the others (of %d) |"
-                    % (w.capitalize(), n_blocked, w.capitalize(), n - n_blocked))
-    lines = ["".join(head), "|---|" + "---|---|" * len(worlds)]
-    lower = {w: [] for w in worlds}  # learned combinations with a smaller share of the goals behind walls
+    # Episodes behind a wall and the others, per world.
+    sizes = {w: (len(blocked[w][0]), blocked[w][1] - len(blocked[w][0])) for w in worlds}
+    lines = ["| Algorithm |" + "".join(" %s: goal behind a wall (of %d) | %s: the others (of %d) |"
+                                       % (w.capitalize(), sizes[w][0], w.capitalize(), sizes[w][1])
+                                       for w in worlds),
+             "|---|" + "---|---|" * len(worlds)]
+    lower = {w: 0 for w in worlds}  # learned combinations with a smaller share of the goals behind walls
     learned = {w: 0 for w in worlds}
     for lab in dict.fromkeys(r["label"] for w in worlds for r in rows_for(cells, w)):
         parts = []
@@ -398,14 +398,12 @@ def behind_walls_table(cells, blocked):
                 parts.append("%.1f (%s)" % (means[-1], ", ".join(str(c) for c in counts)))
             if lab != "A*+DWA":
                 learned[w] += 1
-                n_blocked, n = len(blocked[w][0]), blocked[w][1]
-                if means[0] / n_blocked < means[1] / max(n - n_blocked, 1):
-                    lower[w].append(lab)
+                lower[w] += means[0] / sizes[w][0] < means[1] / max(sizes[w][1], 1)
         lines.append("| %s | %s |" % (lab, " | ".join(parts)))
     lines.append("")
     for w in worlds:
         lines.append("%s: %d of %d learned combinations reach a smaller share of the goals behind a wall than of "
-                     "the others." % (w.capitalize(), len(lower[w]), learned[w]))
+                     "the others." % (w.capitalize(), lower[w], learned[w]))
     return "\n".join(lines)
 
 
