@@ -165,6 +165,7 @@ class Trainer:
             self.rng.bit_generator.state = extra["trainer_rng"]
             if os.path.exists(self.buffer_path):
                 self.buffer.load(self.buffer_path)
+            self._record_budget(cfg["steps"])
         else:
             if os.path.isdir(run_dir) and os.listdir(run_dir):
                 raise ConfigError("run directory %s exists and is not empty: pass resume, or another run_dir" % run_dir)
@@ -181,6 +182,20 @@ class Trainer:
         self.evals_log = CsvLog(os.path.join(run_dir, "evals.csv"),
                                 ["total_steps", "wall_s", "eval/success_rate", "eval/collision_rate",
                                  "eval/mean_return", "eval/mean_steps"])
+
+    def _record_budget(self, steps):
+        """A run resumed with a larger budget says so in its config.yaml, which reports and the grid read."""
+        path = os.path.join(self.run_dir, "config.yaml")
+        if not os.path.exists(path):
+            return
+        with open(path) as f:
+            stored = yaml.safe_load(f) or {}
+        if stored.get("steps") == steps:
+            return
+        stored["steps"] = steps
+        with open(path + ".tmp", "w") as f:
+            yaml.safe_dump(stored, f, sort_keys=False)
+        os.replace(path + ".tmp", path)
 
     def save(self):
         extra = {"total_steps": self.total_steps, "episode": self.episode, "best_eval": self.best_eval,

@@ -6,6 +6,7 @@ import os
 import numpy as np
 import pytest
 import torch
+import yaml
 
 from drl_nav.agents import CheckpointError, load_agent
 from drl_nav.tasks import PointGoal
@@ -107,6 +108,7 @@ def test_resume_continues_the_run(tmp_path):
     rows = open(tmp_path / "run" / "episodes.csv").read().splitlines()
     assert rows[0].startswith("episode,") and rows.count(rows[0]) == 1  # appended, one header
     assert int(rows[-1].split(",")[1]) == 1200
+    assert yaml.safe_load(open(tmp_path / "run" / "config.yaml"))["steps"] == 1200  # the budget it now has
 
 
 def test_an_evaluation_cut_short_is_run_again_on_resume(tmp_path):
