@@ -5,8 +5,10 @@ import os
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 PACKAGE_VIEW = os.path.join(ROOT, "catkin_ws", "src", "drl_nav")
 # Repository entries that are not part of the catkin package.
-# out/ and runs/ are what make demo and training write (git ignores them).
-NOT_PACKAGE = {".git", ".ci", ".gitignore", "catkin_ws", "Makefile", "README.md", "docs", ".pytest_cache", "out", "runs"}
+# out/ and runs/ are what make demo and training write (git ignores them); pilots/ holds trial runs beside the
+# grid, read by path like docs/, not shipped with the package as policies/ is.
+NOT_PACKAGE = {".git", ".ci", ".gitignore", "catkin_ws", "Makefile", "README.md", "docs", ".pytest_cache", "out", "runs",
+               "pilots"}
 
 
 def test_every_package_entry_is_linked():
