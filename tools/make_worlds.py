@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the shipped worlds (train, sparse, cluttered) and their fixed episodes.
+"""Writes the shipped worlds (train, train_clutter, validation, sparse, cluttered) and their fixed episodes.
 
 The output is committed; run this only to change the worlds:
     /usr/bin/python3 tools/make_worlds.py worlds/
@@ -94,6 +94,20 @@ def scatter(rng, shapes, count, prefix, region, gap, size_range=(0.4, 1.0), cyli
         else:
             s = Shape(f"{prefix}_{added}", "box", x, y, rng.uniform(-math.pi, math.pi),
                       (rng.uniform(*size_range), rng.uniform(*size_range), rng.uniform(0.5, 1.2)))
+        if clearance(shapes, x, y) - s.radius() < gap:
+            continue
+        shapes.append(s)
+        added += 1
+    return shapes
+
+
+def scatter_walls(rng, shapes, count, prefix, region, gap, length):
+    """Adds `count` straight walls `length` long at random headings, at least `gap` apart."""
+    added, tries = 0, 0
+    while added < count and tries < 20000:
+        tries += 1
+        x, y = rng.uniform(region[0], region[2]), rng.uniform(region[1], region[3])
+        s = Shape(f"{prefix}_{added}", "box", x, y, rng.uniform(-math.pi, math.pi), (length, WALL_T, WALL_H))
         if clearance(shapes, x, y) - s.radius() < gap:
             continue
         shapes.append(s)
@@ -238,6 +252,20 @@ def main(out_dir):
     write_world(os.path.join(out_dir, "train.sdf"), "train", boxes,
                 "Training world (thesis Fig. 4.1a): 20 x 20 m, walled, four fixed walls and 12 boxes\n"
                 "     that the simulator re-places at random on every reset.", plugin)
+
+    # train_clutter: the train world's fixed walls with the clutter of the test worlds re-placed on every
+    # reset: 24 boxes and cylinders and six 3 m walls, so that a policy learns to go round walls and through
+    # gaps, which the train world's 12 boxes rarely ask of it.
+    rng = random.Random(15)
+    clutter = scatter_walls(rng, list(tr), 6, "random_box_wall", (-8, -8, 8, 8), gap=1.0, length=3.0)
+    clutter = scatter(rng, clutter, 24, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.4, 1.0), cylinders=0.3)
+    write_episodes(os.path.join(out_dir, "train_clutter.episodes.yaml"),
+                   episodes(random.Random(25), tr, count=32, min_dist=3.0),
+                   "32 fixed evaluation episodes of train_clutter.sdf (movable models placed by the simulator "
+                   "with seed = index).")
+    write_world(os.path.join(out_dir, "train_clutter.sdf"), "train_clutter", clutter,
+                "Cluttered training world: train.sdf's walls and four blocks, and 24 boxes and cylinders and\n"
+                "     six 3 m walls that the simulator re-places at random on every reset.", plugin)
 
 
 if __name__ == "__main__":

@@ -186,7 +186,19 @@ TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
   const World sparse = loadWorld(kWorlds + "/sparse.sdf", 0.3);
   const World cluttered = loadWorld(kWorlds + "/cluttered.sdf", 0.3);
   EXPECT_GT(cluttered.obstacles.size(), 3 * sparse.obstacles.size());
+  auto movables = [](const World& w) {
+    return std::count_if(w.obstacles.begin(), w.obstacles.end(), [](const Obstacle& o) { return o.movable; });
+  };
   const World train = loadWorld(kWorlds + "/train.sdf", 0.3);
   EXPECT_TRUE(train.randomizer.enabled);
-  EXPECT_GE(std::count_if(train.obstacles.begin(), train.obstacles.end(), [](const Obstacle& o) { return o.movable; }), 8);
+  EXPECT_GE(movables(train), 8);
+  // The cluttered training world re-places walls as well as boxes, and more of them than train does.
+  const World train_clutter = loadWorld(resolveWorldPath("train_clutter", kWorlds), 0.3);
+  EXPECT_TRUE(train_clutter.randomizer.enabled);
+  EXPECT_TRUE(train_clutter.warnings.empty());
+  EXPECT_EQ(train_clutter.episodes.size(), 32u);
+  EXPECT_GE(movables(train_clutter), 2 * movables(train));
+  EXPECT_TRUE(std::any_of(train_clutter.obstacles.begin(), train_clutter.obstacles.end(), [](const Obstacle& o) {
+    return o.movable && o.model.rfind("random_box_wall", 0) == 0;
+  }));
 }
