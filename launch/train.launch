@@ -11,6 +11,9 @@
   <arg name="world" default="train"/>
   <arg name="config" default="$(find drl_nav)/config/train.yaml"/>
   <arg name="rewards" default="$(find drl_nav)/config/rewards.yaml"/>
+  <!-- The SLAM and dense rewards read the mapper's information gain; the sparse reward needs no map, and a
+       mapper beside it would only restart its map at every reset. mapping:=true starts it anyway (for rviz). -->
+  <arg name="mapping" default="$(eval arg('reward') != 'sparse')"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">
@@ -20,7 +23,7 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="lidar/publish_cloud" value="false"/>  <!-- the state needs the planar scan only -->
   </node>
-  <include file="$(find drl_nav)/launch/mapping.launch">
+  <include if="$(arg mapping)" file="$(find drl_nav)/launch/mapping.launch">
     <arg name="octomap" value="false"/>
   </include>
   <node pkg="drl_nav" type="train" name="trainer" output="screen" required="true">

@@ -37,7 +37,8 @@ def rows(path):
 
 def test_short_run_writes_the_run_directory_and_resumes(tmp_path, tiny_config):
     run = tmp_path / "run"
-    launch(tmp_path, algorithm="td3", reward="dense", seed=3, run_dir=run, config=tiny_config)
+    out = launch(tmp_path, algorithm="td3", reward="dense", seed=3, run_dir=run, config=tiny_config)
+    assert "mapper (drl_nav/mapper_node)" in out  # the dense reward reads the map's information gain
     for name in ("config.yaml", "episodes.csv", "updates.csv", "evals.csv", "checkpoint.pt", "best.pt", "buffer.npz",
                  "curves.png"):
         assert (run / name).exists(), name
@@ -58,6 +59,16 @@ def test_short_run_writes_the_run_directory_and_resumes(tmp_path, tiny_config):
     assert len(evals) == 2
     # Wall time carries on from the first session's instead of starting again at zero.
     assert float(evals[-1]["wall_s"]) > first_wall
+
+
+def test_the_sparse_reward_trains_without_a_mapper(tmp_path, tiny_config):
+    run = tmp_path / "run"
+    out = launch(tmp_path, algorithm="sac", reward="sparse", run_dir=run, config=tiny_config)
+    assert "mapper (drl_nav/mapper_node)" not in out and "odometry jumped" not in out
+    assert int(rows(run / "episodes.csv")[-1]["total_steps"]) == 300
+    out = launch(tmp_path, algorithm="sac", reward="sparse", run_dir=tmp_path / "watched", config=tiny_config,
+                 mapping="true")
+    assert "mapper (drl_nav/mapper_node)" in out
 
 
 def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
