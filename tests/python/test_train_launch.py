@@ -69,6 +69,10 @@ def test_the_sparse_reward_trains_without_a_mapper(tmp_path, tiny_config):
     out = launch(tmp_path, algorithm="sac", reward="sparse", run_dir=tmp_path / "watched", config=tiny_config,
                  mapping="true")
     assert "mapper (drl_nav/mapper_node)" in out
+    # The mapper only listens: the run beside it is the same run, episode for episode.
+    def without_wall_time(path):
+        return [{k: v for k, v in row.items() if k != "wall_s"} for row in rows(path)]
+    assert without_wall_time(tmp_path / "watched" / "episodes.csv") == without_wall_time(run / "episodes.csv")
 
 
 def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
