@@ -82,37 +82,37 @@ def clearance(shapes, x, y):
     return min(float(s.distance(np.array(x), np.array(y))) for s in shapes)
 
 
-def scatter(rng, shapes, count, prefix, region, gap, size_range=(0.4, 1.0), cylinders=0.4):
-    """Adds `count` boxes and cylinders at least `gap` apart (footprint to footprint)."""
+def place(rng, shapes, count, region, gap, make):
+    """Adds `count` shapes made by make(index, x, y) at random points of `region`, at least `gap` apart
+    (footprint to footprint)."""
     added, tries = 0, 0
     while added < count and tries < 20000:
         tries += 1
         x, y = rng.uniform(region[0], region[2]), rng.uniform(region[1], region[3])
-        if rng.random() < cylinders:
-            r = rng.uniform(size_range[0], size_range[1]) / 2
-            s = Shape(f"{prefix}_{added}", "cylinder", x, y, 0.0, (r, rng.uniform(0.5, 1.2)))
-        else:
-            s = Shape(f"{prefix}_{added}", "box", x, y, rng.uniform(-math.pi, math.pi),
-                      (rng.uniform(*size_range), rng.uniform(*size_range), rng.uniform(0.5, 1.2)))
+        s = make(added, x, y)
         if clearance(shapes, x, y) - s.radius() < gap:
             continue
         shapes.append(s)
         added += 1
     return shapes
+
+
+def scatter(rng, shapes, count, prefix, region, gap, size_range=(0.4, 1.0), cylinders=0.4):
+    """Adds `count` boxes and cylinders."""
+    def make(i, x, y):
+        if rng.random() < cylinders:
+            r = rng.uniform(size_range[0], size_range[1]) / 2
+            return Shape(f"{prefix}_{i}", "cylinder", x, y, 0.0, (r, rng.uniform(0.5, 1.2)))
+        return Shape(f"{prefix}_{i}", "box", x, y, rng.uniform(-math.pi, math.pi),
+                     (rng.uniform(*size_range), rng.uniform(*size_range), rng.uniform(0.5, 1.2)))
+    return place(rng, shapes, count, region, gap, make)
 
 
 def scatter_walls(rng, shapes, count, prefix, region, gap, length):
-    """Adds `count` straight walls `length` long at random headings, at least `gap` apart."""
-    added, tries = 0, 0
-    while added < count and tries < 20000:
-        tries += 1
-        x, y = rng.uniform(region[0], region[2]), rng.uniform(region[1], region[3])
-        s = Shape(f"{prefix}_{added}", "box", x, y, rng.uniform(-math.pi, math.pi), (length, WALL_T, WALL_H))
-        if clearance(shapes, x, y) - s.radius() < gap:
-            continue
-        shapes.append(s)
-        added += 1
-    return shapes
+    """Adds `count` straight walls `length` long at random headings."""
+    def make(i, x, y):
+        return Shape(f"{prefix}_{i}", "box", x, y, rng.uniform(-math.pi, math.pi), (length, WALL_T, WALL_H))
+    return place(rng, shapes, count, region, gap, make)
 
 
 def free_raster(shapes, inflate):

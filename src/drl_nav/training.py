@@ -170,8 +170,7 @@ class Trainer:
             if os.path.isdir(run_dir) and os.listdir(run_dir):
                 raise ConfigError("run directory %s exists and is not empty: pass resume, or another run_dir" % run_dir)
             os.makedirs(run_dir, exist_ok=True)
-            with open(os.path.join(run_dir, "config.yaml"), "w") as f:
-                yaml.safe_dump(resolved or cfg, f, sort_keys=False)
+            self._write_config(resolved or cfg)
         os.makedirs(os.path.dirname(eval_checkpoint(run_dir, 0)), exist_ok=True)
         self.episodes_log = CsvLog(os.path.join(run_dir, "episodes.csv"),
                                    ["episode", "total_steps", "return", "steps", "outcome", "success", "collision",
@@ -190,11 +189,13 @@ class Trainer:
             return
         with open(path) as f:
             stored = yaml.safe_load(f) or {}
-        if stored.get("steps") == steps:
-            return
-        stored["steps"] = steps
+        if stored.get("steps") != steps:
+            self._write_config(dict(stored, steps=steps))
+
+    def _write_config(self, config):
+        path = os.path.join(self.run_dir, "config.yaml")
         with open(path + ".tmp", "w") as f:
-            yaml.safe_dump(stored, f, sort_keys=False)
+            yaml.safe_dump(config, f, sort_keys=False)
         os.replace(path + ".tmp", path)
 
     def save(self):
