@@ -9,7 +9,8 @@
   <arg name="max_steps" default="500"/>                <!-- an episode's step limit (the thesis code's max_ep) -->
   <arg name="bag" default="$(env PWD)/evaluation_$(arg world).bag"/>
   <arg name="reward" default="dense"/>                 <!-- the reward summed per episode -->
-  <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml"/>  <!-- policy:=astar_dwa only -->
+  <arg name="guidance" default=""/>  <!-- direct | path: the goal along the plan on the map; "": as the run trained -->
+  <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml"/>  <!-- astar_dwa, guidance:=path -->
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">
@@ -32,6 +33,7 @@
     <param name="first" value="$(arg first)"/>
     <param name="max_steps" value="$(arg max_steps)"/>
     <param name="reward" value="$(arg reward)"/>
+    <param name="guidance" value="$(arg guidance)"/>
     <param name="baseline_config" value="$(arg baseline_config)"/>
     <param name="recorder" value="/recorder"/>
   </node>

@@ -11,9 +11,13 @@
   <arg name="world" default="train"/>
   <arg name="config" default="$(find drl_nav)/config/train.yaml"/>
   <arg name="rewards" default="$(find drl_nav)/config/rewards.yaml"/>
-  <!-- The SLAM and dense rewards read the mapper's information gain; the sparse reward needs no map, and a
-       mapper beside it would only restart its map at every reset. mapping:=true starts it anyway (for rviz). -->
-  <arg name="mapping" default="$(eval arg('reward') != 'sparse')"/>
+  <!-- direct: the thesis's state; path: its goal moved onto the global plan on the mapper's grid
+       (config/baseline.yaml's planner). A resumed run keeps its own. -->
+  <arg name="guidance" default="direct"/>
+  <!-- The SLAM and dense rewards read the mapper's information gain and the path guide its map; the sparse
+       reward alone needs none, and a mapper beside it would only restart its map at every reset.
+       mapping:=true starts it anyway (for rviz). -->
+  <arg name="mapping" default="$(eval arg('reward') != 'sparse' or arg('guidance') == 'path')"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">
@@ -36,5 +40,6 @@
     <param name="world" value="$(arg world)"/>
     <param name="config" value="$(arg config)"/>
     <param name="rewards" value="$(arg rewards)"/>
+    <param name="guidance" value="$(arg guidance)"/>
   </node>
 </launch>

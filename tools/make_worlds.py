@@ -267,6 +267,20 @@ def main(out_dir):
                 "Cluttered training world: train.sdf's walls and four blocks, and 24 boxes and cylinders and\n"
                 "     six 3 m walls that the simulator re-places at random on every reset.", plugin)
 
+    # train_doors: train's walls and blocks and its 12 random boxes, split by a partition with two 1 m
+    # doors, so that a policy learns to find a door and pass it. The partition runs north-south, across
+    # the test worlds' east-west ones, at doors of its own.
+    doors = list(tr) + [wall("partition_a", 0, -10, 0, -6.5), wall("partition_b", 0, -5.5, 0, 2.5),
+                        wall("partition_c", 0, 3.5, 0, 10)]
+    rng = random.Random(17)
+    boxes = scatter(rng, list(doors), 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.5, 1.0), cylinders=0.0)
+    write_episodes(os.path.join(out_dir, "train_doors.episodes.yaml"),
+                   episodes(random.Random(27), doors, count=32, min_dist=3.0),
+                   "32 fixed evaluation episodes of train_doors.sdf (boxes placed by the simulator with seed = index).")
+    write_world(os.path.join(out_dir, "train_doors.sdf"), "train_doors", boxes,
+                "Training world with doors: train.sdf's walls and four blocks, a north-south partition with two\n"
+                "     1 m doors, and 12 boxes that the simulator re-places at random on every reset.", plugin)
+
 
 if __name__ == "__main__":
     main(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "worlds"))

@@ -4,7 +4,8 @@ SLAM-based rewards.
 
 State (25 numbers): the 21 sector minima of the front 180° scan divided by the
 lidar's range, the goal distance divided by 10 m, the heading error normalised
-by eq. 3, and the previous action. Actions in [-1, 1]^2 map to v in [0, 1] m/s
+by eq. 3, and the previous action. With guidance:=path the goal is the one
+along the plan on the mapper's grid (drl_nav.planner.PathGuide). Actions in [-1, 1]^2 map to v in [0, 1] m/s
 and w in [-pi/2, pi/2] rad/s.
 """
 import math
@@ -41,10 +42,14 @@ def load_episodes(path):
 
 class NavEnv:
     def __init__(self, sim, reward, mapper=None, max_steps=300, eval_episodes_file=None, eval_seed=10 ** 6,
-                 curriculum_start=0.0, curriculum_steps=0, cell_area=0.0025):
+                 curriculum_start=0.0, curriculum_steps=0, cell_area=0.0025, guide=None):
         if reward.needs_gain and mapper is None:
             raise ValueError("the %s reward needs the mapper's gain" % reward.name)
-        self.sim, self.reward, self.mapper = sim, reward, mapper
+        if guide is not None and mapper is None:
+            raise ValueError("the path guide needs the mapper's pose estimate")
+        # guide (guidance:=path): begin(obs, pose) at each reset and goal(obs, pose) -> (distance,
+        # heading error) at each step replace the state's goal with one along the plan on the map.
+        self.sim, self.reward, self.mapper, self.guide = sim, reward, mapper, guide
         self.max_steps, self.eval_seed, self.cell_area = int(max_steps), int(eval_seed), float(cell_area)
         self.curriculum_start, self.curriculum_steps = float(curriculum_start), int(curriculum_steps)
         self.fixed = load_episodes(eval_episodes_file) if eval_episodes_file else []
@@ -62,6 +67,8 @@ class NavEnv:
         self.last_obs = obs
         # The first scan's gain is the initial map, not a reward; its pose places the map frame.
         self.last_gain = self.mapper.gain(obs.stamp) if self.mapper is not None else None
+        if self.guide is not None:
+            self.guide.begin(obs, self.last_gain.pose)
         self.steps, self.d_total, self.d_prev = 0, max(obs.goal_distance, 1e-6), obs.goal_distance
         self.prev_action = np.zeros(ACT_DIM, np.float32)
         self.prev_v = self.prev_w = 0.0
@@ -87,8 +94,10 @@ class NavEnv:
         if sectors.shape != (SECTORS,):
             raise ObservationError("the simulator sent %d sectors; the state needs %d (lidar/state_sectors)"
                                    % (sectors.size, SECTORS))
+        goal = (obs.goal_distance, obs.heading_error) if self.guide is None else \
+            self.guide.goal(obs, self.last_gain.pose)
         state = np.concatenate([np.minimum(sectors, LIDAR_RANGE) / LIDAR_RANGE,
-                                [min(obs.goal_distance / DISTANCE_SCALE, 3.0), heading_eq3(obs.heading_error)],
+                                [min(goal[0] / DISTANCE_SCALE, 3.0), heading_eq3(goal[1])],
                                 self.prev_action]).astype(np.float32)
         if not np.all(np.isfinite(state)):
             bad = ["sectors"] * (not np.all(np.isfinite(sectors))) + \

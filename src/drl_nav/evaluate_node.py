@@ -2,17 +2,16 @@
 classical baseline, policy:=astar_dwa) on a world's fixed episodes through the
 lockstep simulator, with episode events and the applied commands published so
 that the recorded bag alone can be scored."""
-import math
 import os
 import time
 
-import numpy as np
 import rospy
 import yaml
 from geometry_msgs.msg import Pose2D, Twist
 
 from drl_nav.msg import EpisodeEvent
 from drl_nav.train_node import package_path
+from drl_nav.training import GUIDANCE, run_guidance
 
 BASELINE = "astar_dwa"
 
@@ -31,32 +30,41 @@ class PolicyDriver:
 
 
 class PlannerDriver:
-    """The classical baseline on the mapper's grid (dynamic_map) and pose estimate. The goal
-    enters the map frame once, at the start, from the same relative goal the policies see."""
+    """The classical baseline on the mapper's grid and pose estimate."""
 
-    def __init__(self, params, map_service="/dynamic_map"):
-        from nav_msgs.srv import GetMap
-
+    def __init__(self, params):
+        from drl_nav.mapper_client import MapReader
         from drl_nav.planner import ClassicalPlanner
 
-        rospy.wait_for_service(map_service, 30)
-        self.get_map = rospy.ServiceProxy(map_service, GetMap, persistent=True)
+        self.map = MapReader()
         self.planner = ClassicalPlanner(params)
 
     def begin(self, env):
+        from drl_nav.planner import goal_in_map
+
         o, pose = env.last_obs, env.last_gain.pose
-        bearing = pose.theta + o.heading_error
-        self.planner.reset((pose.x + o.goal_distance * math.cos(bearing), pose.y + o.goal_distance * math.sin(bearing)))
+        self.planner.reset(goal_in_map((pose.x, pose.y, pose.theta), o.goal_distance, o.heading_error))
 
     def action(self, env, state):
         from drl_nav.actions import from_velocity
 
-        m = self.get_map().map
-        grid = np.asarray(m.data, np.int8).reshape(m.info.height, m.info.width)
         pose, o = env.last_gain.pose, env.last_obs
-        v, w = self.planner.command((pose.x, pose.y, pose.theta), o.command_linear, o.command_angular, grid,
-                                    m.info.resolution, (m.info.origin.position.x, m.info.origin.position.y))
+        v, w = self.planner.command((pose.x, pose.y, pose.theta), o.command_linear, o.command_angular,
+                                    *self.map.grid())
         return from_velocity(v, w)
+
+
+def check_guidance(guidance):
+    if guidance not in GUIDANCE:
+        raise ValueError("guidance:=%s: expected one of %s" % (guidance, ", ".join(GUIDANCE)))
+    return guidance
+
+
+def make_guide(guidance, params):
+    """NavEnv's guide: None for direct, the path guide on the mapper's grid for path."""
+    from drl_nav.mapper_client import MapPathGuide
+
+    return MapPathGuide(params) if check_guidance(guidance) == "path" else None
 
 
 def load_planner_params(path):
@@ -99,17 +107,22 @@ def main():
         return 2
     policy = rospy.get_param("~policy")
     world = rospy.get_param("~world", "sparse")
+    baseline_config = rospy.get_param("~baseline_config", package_path("config", "baseline.yaml"))
     try:
         if policy == BASELINE:
-            planner_params = load_planner_params(rospy.get_param("~baseline_config",
-                                                                 package_path("config", "baseline.yaml")))
+            planner_params = load_planner_params(baseline_config)
         else:
             policy = resolve_policy(policy)
             agent = load_agent(policy)
             if (agent.obs_dim, agent.act_dim) != (OBS_DIM, ACT_DIM):
                 raise CheckpointError("%s: a policy for %d observations and %d actions; the robot has %d and %d" % (
                     policy, agent.obs_dim, agent.act_dim, OBS_DIM, ACT_DIM))
-            driver = PolicyDriver(agent)
+        # "": as the run was trained. The baseline plans by itself and sees the goal as it is.
+        guidance = check_guidance(rospy.get_param("~guidance", "") or
+                                  (run_guidance(policy) if policy != BASELINE else "direct"))
+        if policy == BASELINE and guidance != "direct":
+            raise ValueError("guidance:=%s: the classical baseline plans by itself (guidance:=direct)" % guidance)
+        guide_params = load_planner_params(baseline_config) if guidance == "path" else None
         _, episodes_file = world_files(world)
         available = len(load_episodes(episodes_file))
     except (CheckpointError, OSError, ValueError) as e:
@@ -124,9 +137,9 @@ def main():
     events = rospy.Publisher(EVENTS_TOPIC, EpisodeEvent, queue_size=1000)
     cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1000)
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
-                 eval_episodes_file=episodes_file)
-    if policy == BASELINE:
-        driver = PlannerDriver(planner_params)
+                 eval_episodes_file=episodes_file, guide=make_guide(guidance, guide_params))
+    driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)
+    rospy.loginfo("evaluator: %s on %s, guidance %s", policy, world, guidance)
     recorder = rospy.get_param("~recorder", "")
     if recorder:  # everything published before the recorder listens would be missing from the bag
         wait_connected(recorder, [EVENTS_TOPIC, "/ground_truth/odom", "/cmd_vel", "/scan"], time.monotonic() + 60)

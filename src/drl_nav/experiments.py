@@ -126,8 +126,10 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1):
     return failed
 
 
-def evaluate(run_dir, world, episodes=64):
-    """Evaluates one run (or the baseline, run_dir=<dir>/astar_dwa) on a world; writes eval_<world>.json."""
+def evaluate(run_dir, world, episodes=64, guidance=""):
+    """Evaluates one run (or the baseline, run_dir=<dir>/astar_dwa) on a world; writes eval_<world>.json.
+    guidance: evaluate.launch's (direct, path; "": as the run was trained)."""
+    from drl_nav.training import run_guidance  # torch, which the report does not need
     name = os.path.basename(run_dir.rstrip("/"))
     policy = BASELINE if name == BASELINE else run_dir
     os.makedirs(run_dir, exist_ok=True)
@@ -136,7 +138,7 @@ def evaluate(run_dir, world, episodes=64):
         bag = os.path.join(tmp, "evaluation_%s.bag" % world)
         with open(os.path.join(tmp, "launch.log"), "w") as out:
             start_launch(["evaluate.launch", "policy:=" + policy, "world:=" + world, "episodes:=%d" % episodes,
-                          "bag:=" + bag], out).wait()
+                          "bag:=" + bag] + (["guidance:=" + guidance] if guidance else []), out).wait()
         report = os.path.join(tmp, "report")
         p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", bag, "--out", report], capture_output=True, text=True)
         if p.returncode != 0 or not os.path.exists(os.path.join(report, "summary.json")):
@@ -146,6 +148,7 @@ def evaluate(run_dir, world, episodes=64):
         with open(os.path.join(report, "summary.json")) as f:
             summary = json.load(f)
         # Paths on this machine mean nothing in a clone: keep the run's name.
+        summary["guidance"] = guidance or (run_guidance(run_dir) if policy != BASELINE else "direct")
         for bag_summary in summary["bags"]:
             bag_summary["bag"] = os.path.basename(bag_summary["bag"])
             for e in bag_summary["episodes"]:
@@ -170,10 +173,12 @@ def validate(run_dir):
 
 
 def is_trained(run_dir, min_steps):
-    return trained_steps(run_dir) >= min_steps and os.path.exists(os.path.join(run_dir, "best.pt"))
+    """Trained to min_steps with an agent to evaluate (a published run keeps only selected.pt)."""
+    return trained_steps(run_dir) >= min_steps and any(os.path.exists(os.path.join(run_dir, f))
+                                                       for f in ("best.pt", "selected.pt"))
 
 
-def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None):
+def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None, guidance=""):
     names = sorted(n for n in os.listdir(runs) if os.path.isdir(os.path.join(runs, n))) if os.path.isdir(runs) else []
     if baseline and BASELINE not in names:
         names.append(BASELINE)
@@ -199,7 +204,7 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
             if os.path.exists(os.path.join(run_dir, "eval_%s.json" % world)) and not force:
                 continue
             log("evaluate %s on %s" % (name, world))
-            t = evaluate(run_dir, world)
+            t = evaluate(run_dir, world, guidance=guidance if name != BASELINE else "")
             log("%s on %s: %d/%d goals" % (name, world, t["goal"], t["episodes"]))
 
 
@@ -642,6 +647,9 @@ def main(argv=None):
     p.add_argument("--only", nargs="+", default=None, help="run names (astar_dwa: the baseline)")
     p.add_argument("--force", action="store_true")
     p.add_argument("--no-baseline", action="store_true")
+    p.add_argument("--guidance", choices=("direct", "path"), default=None,
+                   help="path: each policy's goal moved onto the global plan on the mapper's grid; "
+                   "default: as each run was trained")
     p = sub.add_parser("publish", help="copy finished runs' small files into the policies folder")
     p.add_argument("--runs", default=os.path.join(os.getcwd(), "runs", "experiments"))
     p.add_argument("--to", required=True)
@@ -684,7 +692,7 @@ def main(argv=None):
                    worlds_dir())
     elif args.command == "evaluate":
         evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
-                     only=args.only)
+                     only=args.only, guidance=args.guidance or "")
     elif args.command == "publish":
         publish(args.runs, args.to, budget(args.steps))
     elif args.command == "report":

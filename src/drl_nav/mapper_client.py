@@ -1,9 +1,11 @@
 """The mapper's per-scan gain, waited for by stamp: in lockstep, the gain of
-a step is the MapGain whose stamp equals the step's observation stamp."""
+a step is the MapGain whose stamp equals the step's observation stamp. Its
+grid (dynamic_map), for the classical baseline and the path guide."""
 import threading
 import time
 import xmlrpc.client
 
+import numpy as np
 import rosgraph
 import rospy
 
@@ -73,3 +75,36 @@ class MapperClient:
     def close(self):
         self._sub.unregister()
         self._reset.close()
+
+
+class MapReader:
+    """The mapper's grid as it stands (nav_msgs/GetMap on dynamic_map, the SLAM map as of the last scan)."""
+
+    def __init__(self, map_service="/dynamic_map", timeout=30.0):
+        from nav_msgs.srv import GetMap
+
+        rospy.wait_for_service(map_service, timeout)
+        self.get_map = rospy.ServiceProxy(map_service, GetMap, persistent=True)
+
+    def grid(self):
+        """(occupancy, rows along y; resolution; origin) of the map."""
+        m = self.get_map().map
+        return (np.asarray(m.data, np.int8).reshape(m.info.height, m.info.width), m.info.resolution,
+                (m.info.origin.position.x, m.info.origin.position.y))
+
+
+class MapPathGuide:
+    """NavEnv's guide for guidance:=path: drl_nav.planner.PathGuide on the mapper's grid and pose estimate."""
+
+    def __init__(self, params, map_service="/dynamic_map"):
+        from drl_nav.planner import PathGuide
+
+        self.map = MapReader(map_service)
+        self.guide = PathGuide(params)
+
+    def begin(self, obs, pose):
+        self.guide.begin((pose.x, pose.y, pose.theta), obs.goal_distance, obs.heading_error)
+
+    def goal(self, obs, pose):
+        return self.guide.relative_goal((pose.x, pose.y, pose.theta), obs.goal_distance, obs.heading_error,
+                                        self.map.grid)

@@ -11,7 +11,7 @@ import yaml
 
 from drl_nav.rewards import NAMES as REWARDS
 from drl_nav.rewards import Reward, RewardError, load_config
-from drl_nav.training import ConfigError, Trainer, make_agent, resolve_config
+from drl_nav.training import GUIDANCE, ConfigError, Trainer, make_agent, resolve_config
 
 ENV_DEFAULTS = {"max_steps": 500, "curriculum_start": 4.0, "curriculum_steps": 60000}
 
@@ -20,7 +20,7 @@ def package_path(*parts):
     return os.path.join(rospkg.RosPack().get_path("drl_nav"), *parts)
 
 
-def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rewards_file, world):
+def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rewards_file, world, guidance="direct"):
     """Everything checked before any run directory is touched: names, types, ranges."""
     from drl_nav.agents import ALGORITHMS
 
@@ -38,6 +38,7 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
         if steps:
             train_cfg["steps"] = int(steps)
         env_cfg, rewards_cfg = resolved["env"], resolved["rewards"]
+        guidance = resolved.get("guidance", "direct")  # a run resumes as it began
     else:
         with open(config_file) as f:
             user = yaml.safe_load(f) or {}
@@ -58,7 +59,10 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
     if not run_dir:
         run_dir = os.path.join(os.getcwd(), "runs", "%s_%s_s%d_%s" % (algorithm, reward_name, cfg["seed"],
                                                                       time.strftime("%Y%m%d-%H%M%S")))
-    resolved = dict(cfg, algorithm=algorithm, reward=reward_name, world=world, env=env_cfg, rewards=rewards_cfg)
+    if guidance not in GUIDANCE:
+        raise ConfigError("guidance: unknown '%s' (choose from %s)" % (guidance, ", ".join(GUIDANCE)))
+    resolved = dict(cfg, algorithm=algorithm, reward=reward_name, world=world, env=env_cfg, rewards=rewards_cfg,
+                    guidance=guidance)
     return cfg, env_cfg, reward, run_dir, resolved
 
 
@@ -70,7 +74,7 @@ def main(algorithm=None):
         cfg, env_cfg, reward, run_dir, resolved = build(
             algorithm, p("reward", "dense"), p("seed", 0), p("steps", 0), p("run_dir", ""), p("resume", ""),
             p("config", package_path("config", "train.yaml")), p("rewards", package_path("config", "rewards.yaml")),
-            p("world", "train"))
+            p("world", "train"), p("guidance", "direct"))
     except (ConfigError, RewardError, OSError, KeyError, yaml.YAMLError) as e:
         rospy.logfatal("trainer: %s", e)
         return 2
@@ -79,16 +83,23 @@ def main(algorithm=None):
     from drl_nav.mapper_client import MapperClient
     from drl_nav.sim_client import SimClient
 
-    from drl_nav.evaluate_node import world_files
+    from drl_nav.evaluate_node import load_planner_params, make_guide, world_files
 
     world = resolved["world"]
     episodes = world_files(world)[1]
     sim = SimClient("/sim")
-    mapper = MapperClient("/mapper") if reward.needs_gain else None
+    guided = resolved["guidance"] == "path"
+    mapper = MapperClient("/mapper") if reward.needs_gain or guided else None
     resolution = rospy.get_param("/mapper/resolution", 0.05)
+    try:
+        guide = make_guide(resolved["guidance"], load_planner_params(p("baseline_config", package_path(
+            "config", "baseline.yaml")))) if guided else None
+    except (OSError, ValueError) as e:
+        rospy.logfatal("trainer: %s", e)
+        return 2
     env = NavEnv(sim, reward, mapper, max_steps=env_cfg["max_steps"], eval_episodes_file=episodes,
                  curriculum_start=env_cfg["curriculum_start"], curriculum_steps=env_cfg["curriculum_steps"],
-                 cell_area=resolution ** 2)
+                 cell_area=resolution ** 2, guide=guide)
     agent = make_agent(algorithm, OBS_DIM, ACT_DIM, cfg)
     try:
         trainer = Trainer(env, agent, cfg, run_dir, resume=bool(p("resume", "")), term_names=reward.terms,

@@ -41,6 +41,20 @@ DEFAULTS = {
 TYPES = {"hidden": list}
 
 
+# The goal in the state: as it is (the thesis's), or along the plan on the mapper's grid (NavEnv's guide).
+GUIDANCE = ("direct", "path")
+
+
+def run_guidance(policy):
+    """The guidance a run was trained with, from its config.yaml beside the checkpoint; direct without one
+    (a bare checkpoint, or a run from before guidance existed)."""
+    path = os.path.join(policy if os.path.isdir(policy) else os.path.dirname(policy), "config.yaml")
+    if not os.path.exists(path):
+        return "direct"
+    with open(path) as f:
+        return (yaml.safe_load(f) or {}).get("guidance", "direct")
+
+
 class ConfigError(ValueError):
     """A configuration value of the wrong type or range; the message names the field."""
 

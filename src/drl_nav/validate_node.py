@@ -56,11 +56,11 @@ def main():
     rospy.init_node("validator", disable_signals=True)
     from drl_nav.agents import CheckpointError, load_agent
     from drl_nav.env import NavEnv
-    from drl_nav.evaluate_node import world_files
+    from drl_nav.evaluate_node import load_planner_params, make_guide, world_files
     from drl_nav.mapper_client import MapperClient
     from drl_nav.rewards import Reward, load_config
     from drl_nav.sim_client import SimClient
-    from drl_nav.training import evaluate
+    from drl_nav.training import evaluate, run_guidance
 
     run_dir = rospy.get_param("~run_dir", "")
     world = rospy.get_param("~world", "validation")
@@ -72,8 +72,14 @@ def main():
                        "this trainer)", from_step, run_dir or "<run_dir unset>")
         return 2
     reward = Reward(rospy.get_param("~reward", "dense"), load_config(package_path("config", "rewards.yaml")))
+    guidance = run_guidance(run_dir)  # the candidates are judged as they were trained
+    try:
+        guide = make_guide(guidance, load_planner_params(package_path("config", "baseline.yaml")))
+    except (OSError, ValueError) as e:
+        rospy.logfatal("validator: %s: %s", os.path.join(run_dir, "config.yaml"), e)
+        return 2
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
-                 eval_episodes_file=world_files(world)[1])
+                 eval_episodes_file=world_files(world)[1], guide=guide)
     rows = []
     for steps, path in found:
         try:

@@ -201,4 +201,14 @@ TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
   EXPECT_TRUE(std::any_of(train_clutter.obstacles.begin(), train_clutter.obstacles.end(), [](const Obstacle& o) {
     return o.movable && o.model.rfind("random_box_wall", 0) == 0;
   }));
+  // The training world with doors: train's random boxes, and a fixed partition whose doors every
+  // fixed episode across it must pass.
+  const World train_doors = loadWorld(resolveWorldPath("train_doors", kWorlds), 0.3);
+  EXPECT_TRUE(train_doors.randomizer.enabled);
+  EXPECT_TRUE(train_doors.warnings.empty());
+  EXPECT_EQ(train_doors.episodes.size(), 32u);
+  EXPECT_EQ(movables(train_doors), movables(train));
+  EXPECT_EQ(std::count_if(train_doors.obstacles.begin(), train_doors.obstacles.end(), [](const Obstacle& o) {
+              return !o.movable && o.model.rfind("partition", 0) == 0;
+            }), 3);
 }

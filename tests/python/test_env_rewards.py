@@ -1,5 +1,6 @@
 """NavEnv and the rewards with a stand-in simulator: the state of thesis §3.1,
-episode ends, the reward terms, and refused observations."""
+its goal moved by a path guide, episode ends, the reward terms, and refused
+observations."""
 import math
 from types import SimpleNamespace
 
@@ -41,7 +42,7 @@ class FakeMapper:
         return 0.1
 
     def gain(self, stamp):
-        return SimpleNamespace(gain=400)  # 1 m^2 at 5 cm
+        return SimpleNamespace(gain=400, pose=SimpleNamespace(x=0.0, y=0.0, theta=0.0))  # 1 m^2 at 5 cm
 
 
 def test_state_layout_and_heading_normalisation():
@@ -53,6 +54,34 @@ def test_state_layout_and_heading_normalisation():
     assert heading_eq3(-1.5 * math.pi) == pytest.approx(0.5)
     s, *_ = env.step([1.0, 0.0])
     assert list(s[23:]) == [1.0, 0.0]  # the previous action
+
+
+class SteeringGuide:
+    """A guide that puts the goal 5 m away, 90 deg to the left, from the second step on."""
+
+    def __init__(self):
+        self.begun, self.calls = 0, 0
+
+    def begin(self, obs, pose):
+        self.begun += 1
+
+    def goal(self, obs, pose):
+        self.calls += 1
+        return (obs.goal_distance, obs.heading_error) if obs.step == 0 else (5.0, math.pi / 2)
+
+
+def test_a_guide_replaces_the_goal_in_the_state_but_not_in_the_reward():
+    guide = SteeringGuide()
+    env = NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper(), guide=guide)
+    s = env.reset(seed=1)
+    assert s[21] == pytest.approx(0.205) and s[22] == 0.0 and guide.begun == 1
+    s, r, terminated, truncated, info = env.step([1.0, 0.0])
+    assert s[21] == pytest.approx(0.5) and s[22] == pytest.approx(0.5)
+    unguided = NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper())
+    unguided.reset(seed=1)
+    assert r == unguided.step([1.0, 0.0])[1] and info["terms"]["progress"] > 0  # the true goal's progress
+    with pytest.raises(ValueError, match="mapper"):
+        NavEnv(FakeSim(), Reward("sparse", REWARDS), None, guide=guide)
 
 
 def test_goal_is_terminal_and_the_step_limit_truncates():

@@ -1,6 +1,6 @@
 """`roslaunch drl_nav evaluate.launch` on two fixed episodes with the shipped
-policy, then `evaluate_bag` on the bag it recorded; a policy for another state
-size is refused."""
+policy, then `evaluate_bag` on the bag it recorded; the classical baseline and
+path guidance in the same harness; a policy for another state size is refused."""
 import csv
 import json
 import os
@@ -45,6 +45,24 @@ def test_the_classical_baseline_runs_in_the_same_harness(tmp_path):
     s = json.load(open(tmp_path / "r" / "summary.json"))["bags"][0]
     assert [(e["policy"], e["outcome"]) for e in s["episodes"]] == [("astar_dwa", "goal")] * 2
     assert s["totals"]["mean_angular_jerk"] > 0
+
+
+def test_path_guidance_changes_the_way_behind_a_wall_and_bad_guidance_is_refused(tmp_path):
+    lengths = {}
+    for guidance in ("direct", "path"):  # cluttered episode 0: the goal lies behind the partition
+        bag = tmp_path / ("%s.bag" % guidance)
+        out = launch(tmp_path, world="cluttered", episodes=1, guidance=guidance, bag=bag)
+        assert "guidance %s" % guidance in out
+        p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", str(bag), "--out", str(tmp_path / guidance)],
+                           capture_output=True, text=True, timeout=120)
+        assert p.returncode == 0, p.stderr
+        episode = json.load(open(tmp_path / guidance / "summary.json"))["bags"][0]["episodes"][0]
+        lengths[guidance] = episode["path_length"]
+    assert abs(lengths["path"] - lengths["direct"]) > 0.5, lengths
+    out = launch(tmp_path, world="sparse", episodes=1, guidance="maybe", bag=tmp_path / "x.bag")
+    assert "guidance:=maybe: expected one of direct, path" in out
+    out = launch(tmp_path, world="sparse", episodes=1, policy="astar_dwa", guidance="path", bag=tmp_path / "x.bag")
+    assert "the classical baseline plans by itself" in out
 
 
 def test_a_bad_baseline_config_is_refused_by_name(tmp_path):

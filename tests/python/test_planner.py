@@ -1,13 +1,14 @@
 """The classical baseline on hand-made grids, without ROS: the potential goes
 through doors and keeps off walls, DWA drives a unicycle through a door to the
-goal without coming closer than its footprint, and bad parameters are named."""
+goal without coming closer than its footprint, the path guide points a policy
+at the door, and bad parameters are named."""
 import math
 
 import numpy as np
 import pytest
 
 from drl_nav.actions import from_velocity, to_velocity
-from drl_nav.planner import ClassicalPlanner, CostMap, PlannerParams, Potential, body_clearance
+from drl_nav.planner import ClassicalPlanner, CostMap, PathGuide, PlannerParams, Potential, body_clearance
 
 RES = 0.05
 
@@ -151,3 +152,39 @@ def test_from_velocity_inverts_to_velocity():
     for v, w in [(0.0, 0.0), (1.0, math.pi / 2), (0.37, -0.8)]:
         back = to_velocity(from_velocity(v, w))
         assert back == pytest.approx((v, w), abs=1e-6)
+
+
+def test_the_path_guide_points_at_the_door_when_the_goal_is_behind_the_wall():
+    guide = PathGuide()
+    guide.reset((2.0, 8.0))
+    distance, bearing = guide.guide((2.0, 2.0, 0.0), lambda: (room(), RES, (0.0, 0.0)))
+    # At least the taut string past the west jamb (6.5, 5) at lethal_radius; at most the way through
+    # the door's middle on the 8-connected plan.
+    past_jamb = 2 * math.hypot(6.5 + guide.params.lethal_radius - 2.0, 3.0)
+    assert past_jamb <= distance <= 1.1 * 2 * math.hypot(7.0 - 2.0, 3.0)
+    # The goal is straight up (+90 deg) through the wall; the door's west jamb is at +34 deg.
+    assert math.radians(25) < bearing < math.radians(34)
+    assert guide.plans == 1
+
+
+def test_the_path_guide_leaves_a_goal_in_sight_alone_and_a_goal_without_a_plan_too():
+    guide = PathGuide()
+    guide.reset((8.0, 3.0))
+    assert guide.guide((2.0, 1.0, 1.0), lambda: (np.zeros((200, 200), np.int8), RES, (0.0, 0.0))) is None
+    guide.reset((2.0, 8.0))  # through the door, the goal is in sight again
+    assert guide.guide((7.0, 6.0, 0.0), lambda: (room(), RES, (0.0, 0.0))) is None
+    guide.reset((2.0, 8.0))  # behind a wall without a door there is no plan
+    assert guide.guide((2.0, 2.0, 0.0), lambda: (room(door=(6.5, 6.5)), RES, (0.0, 0.0))) is None
+
+
+def test_the_guided_relative_goal_turns_the_heading_by_the_corner_and_keeps_it_in_sight():
+    guide = PathGuide()
+    pose = (2.0, 2.0, math.pi / 2)  # facing the goal straight ahead, through the wall
+    guide.begin(pose, 6.0, 0.0)
+    assert guide.goal == pytest.approx((2.0, 8.0))
+    distance, heading = guide.relative_goal(pose, 6.0, 0.0, lambda: (room(), RES, (0.0, 0.0)))
+    # The corner (east, +25..34 deg) lies 55..65 deg to the right of the goal's bearing.
+    assert math.radians(-65) < heading < math.radians(-55) and distance > 11.0
+    open_room = np.zeros((200, 200), np.int8)
+    guide.begin(pose, 6.0, 0.1)  # a new episode plans anew, here on an empty map
+    assert guide.relative_goal(pose, 6.0, 0.1, lambda: (open_room, RES, (0.0, 0.0))) == (6.0, 0.1)

@@ -75,12 +75,22 @@ def test_the_sparse_reward_trains_without_a_mapper(tmp_path, tiny_config):
     assert without_wall_time(tmp_path / "watched" / "episodes.csv") == without_wall_time(run / "episodes.csv")
 
 
+def test_a_path_guided_run_starts_the_mapper_and_records_its_guidance(tmp_path, tiny_config):
+    run = tmp_path / "run"
+    out = launch(tmp_path, algorithm="sac", reward="sparse", guidance="path", run_dir=run, config=tiny_config)
+    assert "mapper (drl_nav/mapper_node)" in out  # the guide plans on the map, whatever the reward
+    assert yaml.safe_load((run / "config.yaml").read_text())["guidance"] == "path"
+    assert int(rows(run / "episodes.csv")[-1]["total_steps"]) == 300
+
+
 def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
     out = launch(tmp_path, algorithm="ppo", run_dir=tmp_path / "a", config=tiny_config)
     assert "unknown 'ppo'" in out
     out = launch(tmp_path, reward="shaped", run_dir=tmp_path / "b", config=tiny_config)
     assert "unknown 'shaped'" in out
-    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+    out = launch(tmp_path, guidance="maybe", run_dir=tmp_path / "d", config=tiny_config)
+    assert "guidance: unknown 'maybe'" in out
+    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists() and not (tmp_path / "d").exists()
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(dict(TINY, batch_size="large")))
     out = launch(tmp_path, run_dir=tmp_path / "c", config=bad)
