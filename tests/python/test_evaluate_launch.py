@@ -49,16 +49,18 @@ def test_the_classical_baseline_runs_in_the_same_harness(tmp_path):
 
 def test_path_guidance_changes_the_way_behind_a_wall_and_bad_guidance_is_refused(tmp_path):
     lengths = {}
-    for guidance in ("direct", "path"):  # cluttered episode 0: the goal lies behind the partition
+    # Cluttered episode 22: the goal lies behind the partition. The shipped policy finds a door after
+    # 22 m unguided, and goes through the nearer one when guided.
+    for guidance in ("direct", "path"):
         bag = tmp_path / ("%s.bag" % guidance)
-        out = launch(tmp_path, world="cluttered", episodes=1, guidance=guidance, bag=bag)
+        out = launch(tmp_path, world="cluttered", first=22, episodes=1, guidance=guidance, bag=bag)
         assert "guidance %s" % guidance in out
         p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", str(bag), "--out", str(tmp_path / guidance)],
                            capture_output=True, text=True, timeout=120)
         assert p.returncode == 0, p.stderr
         episode = json.load(open(tmp_path / guidance / "summary.json"))["bags"][0]["episodes"][0]
         lengths[guidance] = episode["path_length"]
-    assert abs(lengths["path"] - lengths["direct"]) > 0.5, lengths
+    assert lengths["path"] < lengths["direct"] - 3.0, lengths
     out = launch(tmp_path, world="sparse", episodes=1, guidance="maybe", bag=tmp_path / "x.bag")
     assert "guidance:=maybe: expected one of direct, path" in out
     out = launch(tmp_path, world="sparse", episodes=1, policy="astar_dwa", guidance="path", bag=tmp_path / "x.bag")
