@@ -5,8 +5,8 @@ SLAM-based rewards.
 State (25 numbers): the 21 sector minima of the front 180° scan divided by the
 lidar's range, the goal distance divided by 10 m, the heading error normalised
 by eq. 3, and the previous action. With guidance:=path the goal is the one
-along the plan on the mapper's grid (drl_nav.planner.PathGuide). Actions in [-1, 1]^2 map to v in [0, 1] m/s
-and w in [-pi/2, pi/2] rad/s.
+along the plan on the mapper's grid (drl_nav.planner.PathGuide). Actions in
+[-1, 1]^2 map to v in [0, 1] m/s and w in [-pi/2, pi/2] rad/s.
 """
 import math
 

@@ -386,12 +386,12 @@ def goal_in_map(pose, distance, heading_error):
 
 
 class PathGuide:
-    """The goal as a path-guided policy sees it (evaluate.launch guidance:=path). The policies'
-    state has no memory, so a goal behind a partition draws them straight at the wall; the plan
-    on the map built so far knows the door. The guide pulls the plan taut from the robot: its
-    first corner, the last point of the plan in the robot's line of sight, gives the bearing,
-    and the distance is the way to the goal through it. While the goal itself is in sight, as
-    always in the open or in unmapped space, the goal stays what it is."""
+    """The goal as a path-guided policy sees it (guidance:=path). The policies' state has no
+    memory, so a goal behind a partition draws them straight at the wall; the plan on the map
+    built so far knows the door. The guide pulls the plan taut from the robot: its first corner,
+    the last point of the plan in the robot's line of sight, gives the bearing, and the distance
+    is the way to the goal through it. While the goal itself is in sight, as it is in the open
+    and in unmapped space, the goal stays what it is."""
 
     def __init__(self, params=None):
         self.params = params or PlannerParams()
