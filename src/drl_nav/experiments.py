@@ -255,7 +255,8 @@ def collect(policies):
                 facts[world] = totals
         if cfg is not None:
             evals = read_evals(d)
-            facts["steps"] = cfg["steps"]
+            # The steps trained: a run stopped before its budget (Ctrl-C) has evaluations up to there only.
+            facts["steps"] = int(evals[-1]["total_steps"]) if evals else cfg["steps"]
             facts["wall_min"] = float(evals[-1]["wall_s"]) / 60 if evals else math.nan
             ok = [r for r in evals if float(r["eval/success_rate"]) >= 0.9]
             facts["to90_min"] = float(ok[0]["wall_s"]) / 60 if ok else math.nan

@@ -74,6 +74,14 @@ def test_publish_copies_the_small_files_of_finished_runs_only(tmp_path):
     assert "best.pt" in os.listdir(dest / "sac_dense_s1") and "selected.pt" not in os.listdir(dest / "sac_dense_s1")
 
 
+def test_a_run_stopped_before_its_budget_reports_the_steps_it_trained(tmp_path):
+    d = make_run(tmp_path, "sac", "dense", 0, (61, 58), steps=70000, picked=(70000, 0.97))
+    config = yaml.safe_load((d / "config.yaml").read_text())
+    (d / "config.yaml").write_text(yaml.safe_dump(dict(config, steps=110000)))  # Ctrl-C at 70,000 of 110,000
+    table = ex.runs_table(ex.collect(str(tmp_path))[1])
+    assert "| sac_dense_s0 | 70000 |" in table
+
+
 def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path):
     pol = tmp_path / "policies"
     for seed, goals in enumerate([(64, 58), (64, 56), (63, 57)]):
