@@ -39,6 +39,9 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
             train_cfg["steps"] = int(steps)
         env_cfg, rewards_cfg = resolved["env"], resolved["rewards"]
         guidance = resolved.get("guidance", "direct")  # a run resumes as it began
+        if resolved.get("world", "train") != world:  # the simulator is already up in the launch's world
+            raise ConfigError("resume: %s was trained in world %s, not %s (pass world:=%s)" % (
+                resume, resolved.get("world", "train"), world, resolved.get("world", "train")))
     else:
         with open(config_file) as f:
             user = yaml.safe_load(f) or {}

@@ -52,6 +52,8 @@ def test_short_run_writes_the_run_directory_and_resumes(tmp_path, tiny_config):
     assert rows(run / "evals.csv")[-1]["eval/success_rate"] != ""
 
     first_wall = float(rows(run / "evals.csv")[-1]["wall_s"])
+    out = launch(tmp_path, algorithm="td3", reward="dense", resume=run, steps=450, world="sparse")
+    assert "was trained in world train, not sparse (pass world:=train)" in out
     launch(tmp_path, algorithm="td3", reward="dense", resume=run, steps=450)
     episodes = rows(run / "episodes.csv")
     assert int(episodes[-1]["total_steps"]) == 450
