@@ -201,8 +201,8 @@ TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
   EXPECT_TRUE(std::any_of(train_clutter.obstacles.begin(), train_clutter.obstacles.end(), [](const Obstacle& o) {
     return o.movable && o.model.rfind("random_box_wall", 0) == 0;
   }));
-  // The training world with doors: train's random boxes, and a fixed partition whose doors every
-  // fixed episode across it must pass.
+  // The training world with doors: train's random boxes, and a fixed partition of three walls with
+  // the two 1 m doors between them.
   const World train_doors = loadWorld(resolveWorldPath("train_doors", kWorlds), 0.3);
   EXPECT_TRUE(train_doors.randomizer.enabled);
   EXPECT_TRUE(train_doors.warnings.empty());
