@@ -60,11 +60,14 @@ def check_guidance(guidance):
     return guidance
 
 
-def make_guide(guidance, params):
-    """NavEnv's guide: None for direct, the path guide on the mapper's grid for path."""
+def make_guide(guidance, baseline_config):
+    """NavEnv's guide: None for direct; for path, the path guide on the mapper's grid with the
+    planner of baseline_config (read only then)."""
+    if check_guidance(guidance) == "direct":
+        return None
     from drl_nav.mapper_client import MapPathGuide
 
-    return MapPathGuide(params) if check_guidance(guidance) == "path" else None
+    return MapPathGuide(load_planner_params(baseline_config))
 
 
 def load_planner_params(path):
@@ -122,9 +125,9 @@ def main():
                                   (run_guidance(policy) if policy != BASELINE else "direct"))
         if policy == BASELINE and guidance != "direct":
             raise ValueError("guidance:=%s: the classical baseline plans by itself (guidance:=direct)" % guidance)
-        guide_params = load_planner_params(baseline_config) if guidance == "path" else None
         _, episodes_file = world_files(world)
         available = len(load_episodes(episodes_file))
+        guide = make_guide(guidance, baseline_config)  # waits for the mapper's grid: after the checks above
     except (CheckpointError, OSError, ValueError) as e:
         rospy.logfatal("evaluator: %s", e)
         return 2
@@ -137,7 +140,7 @@ def main():
     events = rospy.Publisher(EVENTS_TOPIC, EpisodeEvent, queue_size=1000)
     cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1000)
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
-                 eval_episodes_file=episodes_file, guide=make_guide(guidance, guide_params))
+                 eval_episodes_file=episodes_file, guide=guide)
     driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)
     rospy.loginfo("evaluator: %s on %s, guidance %s", policy, world, guidance)
     recorder = rospy.get_param("~recorder", "")

@@ -328,25 +328,41 @@ class DWA:
         return float(math.copysign(self.p.max_angular, turn)) if abs(turn) > 1e-6 else 0.0
 
 
-class ClassicalPlanner:
-    """A goal in the map frame, a map and a pose per step in, (v, w) out."""
+class Replanning:
+    """A global plan to a goal in the map frame, made anew every replan_every steps and at once
+    when the robot's cell is cut off: what the classical baseline and the path guide share."""
 
     def __init__(self, params=None):
         self.params = params or PlannerParams()
-        self.dwa = DWA(self.params)
         self.reset(None)
 
     def reset(self, goal):
-        self.goal, self.potential, self.since_plan = goal, None, 0
-        self.plans = self.stuck_steps = self.recoveries = 0
+        self.goal, self.potential, self.costmap, self.since_plan, self.plans = goal, None, None, 0, 0
+
+    def replan_if_due(self, pose, grid):
+        """grid() gives (occupancy, resolution, origin) of the map as it stands; asked only to plan."""
+        if self.potential is None or self.since_plan >= self.params.replan_every or \
+                not math.isfinite(self.potential.value_at(pose)):
+            self.costmap = CostMap(*grid(), self.params)
+            self.potential = Potential(self.costmap, self.goal, pose)
+            self.since_plan, self.plans = 0, self.plans + 1
+        self.since_plan += 1
+
+
+class ClassicalPlanner(Replanning):
+    """A goal in the map frame, a map and a pose per step in, (v, w) out."""
+
+    def __init__(self, params=None):
+        self.dwa = DWA(params or PlannerParams())
+        super().__init__(self.dwa.p)
+
+    def reset(self, goal):
+        super().reset(goal)
+        self.stuck_steps = self.recoveries = 0
         self.idle, self.recovering = 0, False
 
     def command(self, pose, v0, w0, occupancy, resolution, origin):
-        if self.potential is None or self.since_plan >= self.params.replan_every or \
-                not math.isfinite(self.potential.value_at(pose)):
-            self.potential = Potential(CostMap(occupancy, resolution, origin, self.params), self.goal, pose)
-            self.since_plan, self.plans = 0, self.plans + 1
-        self.since_plan += 1
+        self.replan_if_due(pose, lambda: (occupancy, resolution, origin))
         if self.recovering:
             w = self._face_the_plan(pose)
             if w is not None:
@@ -385,20 +401,13 @@ def goal_in_map(pose, distance, heading_error):
     return pose[0] + distance * math.cos(bearing), pose[1] + distance * math.sin(bearing)
 
 
-class PathGuide:
+class PathGuide(Replanning):
     """The goal as a path-guided policy sees it (guidance:=path). The policies' state has no
     memory, so a goal behind a partition draws them straight at the wall; the plan on the map
     built so far knows the door. The guide pulls the plan taut from the robot: its first corner,
     the last point of the plan in the robot's line of sight, gives the bearing, and the distance
     is the way to the goal through it. While the goal itself is in sight, as it is in the open
     and in unmapped space, the goal stays what it is."""
-
-    def __init__(self, params=None):
-        self.params = params or PlannerParams()
-        self.reset(None)
-
-    def reset(self, goal):
-        self.goal, self.potential, self.costmap, self.since_plan, self.plans = goal, None, None, 0, 0
 
     def begin(self, pose, distance, heading_error):
         self.reset(goal_in_map(pose, distance, heading_error))
@@ -417,14 +426,8 @@ class PathGuide:
 
     def guide(self, pose, grid):
         """(distance to the goal via the corner, bearing of the corner in the map frame), or None
-        where the goal is in sight or there is no plan. grid() gives (occupancy, resolution, origin)
-        of the map as it stands; it is asked only when the guide plans anew, every replan_every steps."""
-        if self.potential is None or self.since_plan >= self.params.replan_every or \
-                not math.isfinite(self.potential.value_at(pose)):
-            self.costmap = CostMap(*grid(), self.params)
-            self.potential = Potential(self.costmap, self.goal, pose)
-            self.since_plan, self.plans = 0, self.plans + 1
-        self.since_plan += 1
+        where the goal is in sight or there is no plan (grid: as Replanning.replan_if_due's)."""
+        self.replan_if_due(pose, grid)
         if not self.potential.reachable_from_robot:
             return None
         path = self.potential.path(pose)

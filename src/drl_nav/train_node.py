@@ -39,9 +39,10 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
             train_cfg["steps"] = int(steps)
         env_cfg, rewards_cfg = resolved["env"], resolved["rewards"]
         guidance = resolved.get("guidance", "direct")  # a run resumes as it began
-        if resolved.get("world", "train") != world:  # the simulator is already up in the launch's world
+        trained_in = resolved.get("world", "train")
+        if trained_in != world:  # the simulator is already up in the launch's world
             raise ConfigError("resume: %s was trained in world %s, not %s (pass world:=%s)" % (
-                resume, resolved.get("world", "train"), world, resolved.get("world", "train")))
+                resume, trained_in, world, trained_in))
     else:
         with open(config_file) as f:
             user = yaml.safe_load(f) or {}
@@ -86,7 +87,7 @@ def main(algorithm=None):
     from drl_nav.mapper_client import MapperClient
     from drl_nav.sim_client import SimClient
 
-    from drl_nav.evaluate_node import load_planner_params, make_guide, world_files
+    from drl_nav.evaluate_node import make_guide, world_files
 
     world = resolved["world"]
     episodes = world_files(world)[1]
@@ -95,8 +96,7 @@ def main(algorithm=None):
     mapper = MapperClient("/mapper") if reward.needs_gain or guided else None
     resolution = rospy.get_param("/mapper/resolution", 0.05)
     try:
-        guide = make_guide(resolved["guidance"], load_planner_params(p("baseline_config", package_path(
-            "config", "baseline.yaml")))) if guided else None
+        guide = make_guide(resolved["guidance"], p("baseline_config", package_path("config", "baseline.yaml")))
     except (OSError, ValueError) as e:
         rospy.logfatal("trainer: %s", e)
         return 2

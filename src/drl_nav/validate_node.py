@@ -56,7 +56,7 @@ def main():
     rospy.init_node("validator", disable_signals=True)
     from drl_nav.agents import CheckpointError, load_agent
     from drl_nav.env import NavEnv
-    from drl_nav.evaluate_node import load_planner_params, make_guide, world_files
+    from drl_nav.evaluate_node import make_guide, world_files
     from drl_nav.mapper_client import MapperClient
     from drl_nav.rewards import Reward, load_config
     from drl_nav.sim_client import SimClient
@@ -74,7 +74,7 @@ def main():
     reward = Reward(rospy.get_param("~reward", "dense"), load_config(package_path("config", "rewards.yaml")))
     guidance = run_guidance(run_dir)  # the candidates are judged as they were trained
     try:
-        guide = make_guide(guidance, load_planner_params(package_path("config", "baseline.yaml")))
+        guide = make_guide(guidance, package_path("config", "baseline.yaml"))
     except (OSError, ValueError) as e:
         rospy.logfatal("validator: %s: %s", os.path.join(run_dir, "config.yaml"), e)
         return 2
