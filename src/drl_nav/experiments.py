@@ -648,7 +648,7 @@ def main(argv=None):
     p.add_argument("--only", nargs="+", default=None, help="run names (astar_dwa: the baseline)")
     p.add_argument("--force", action="store_true")
     p.add_argument("--no-baseline", action="store_true")
-    p.add_argument("--guidance", choices=("direct", "path"), default=None,
+    p.add_argument("--guidance", choices=("direct", "path"), default="",
                    help="path: each policy's goal moved onto the global plan on the mapper's grid; "
                    "default: as each run was trained")
     p = sub.add_parser("publish", help="copy finished runs' small files into the policies folder")
@@ -693,7 +693,7 @@ def main(argv=None):
                    worlds_dir())
     elif args.command == "evaluate":
         evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
-                     only=args.only, guidance=args.guidance or "")
+                     only=args.only, guidance=args.guidance)
     elif args.command == "publish":
         publish(args.runs, args.to, budget(args.steps))
     elif args.command == "report":
