@@ -82,19 +82,22 @@ def start_launch(args, out):
                             stdout=out, stderr=subprocess.STDOUT)
 
 
-def train_command(run_dir, algorithm, reward, seed, steps, world):
+def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="direct", rewards_file=""):
+    """train.launch's arguments for a new run or for the resume of an unfinished one. A resumed run keeps the
+    reward coefficients it began with (its config.yaml); world and guidance must match it, or the trainer refuses."""
     args = ["train.launch", "algorithm:=" + algorithm, "reward:=" + reward, "seed:=%d" % seed,
-            "steps:=%d" % steps, "world:=" + world]
+            "steps:=%d" % steps, "world:=" + world, "guidance:=" + guidance]
     if os.path.exists(os.path.join(run_dir, "checkpoint.pt")):
         return args + ["resume:=" + run_dir]
     if os.path.isdir(run_dir) and os.listdir(run_dir):
         # A directory the trainer refuses (no checkpoint yet): a run killed in its first minutes.
         shutil.rmtree(run_dir)
-    return args + ["run_dir:=" + run_dir]
+    return args + ["run_dir:=" + run_dir] + (["rewards:=" + os.path.abspath(rewards_file)] if rewards_file else [])
 
 
-def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1):
-    """Trains every missing or unfinished run; `jobs` at a time."""
+def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidance="direct", rewards_file=""):
+    """Trains every missing or unfinished run; `jobs` at a time. guidance and rewards_file (train.launch's
+    guidance and rewards) apply to every run alike."""
     # SAC-dense first, all its seeds: the goals are stated for it and make demo ships it.
     todo = sorted(((a, r, s) for s in seeds for a in algorithms for r in rewards
                    if trained_steps(os.path.join(runs, run_name(a, r, s))) < steps),
@@ -107,7 +110,7 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1):
         while todo and len(running) < jobs:
             a, r, s = todo.pop(0)
             run_dir = os.path.abspath(os.path.join(runs, run_name(a, r, s)))
-            args = train_command(run_dir, a, r, s, steps, world)
+            args = train_command(run_dir, a, r, s, steps, world, guidance, rewards_file)
             log("train %s (%s)" % (run_name(a, r, s), "resume" if "resume:=" + run_dir in args else "new"))
             logfile = open(run_dir + ".train.log", "a")
             proc = start_launch(args, logfile)
@@ -633,6 +636,10 @@ def main(argv=None):
         p.add_argument("--steps", type=int, default=0, help="env steps per run; 0: config/train.yaml's")
         p.add_argument("--jobs", type=int, default=1, help="trainings at once (two cores: 1 or 2)")
         p.add_argument("--world", default="train")
+        p.add_argument("--guidance", choices=("direct", "path"), default="direct",
+                       help="the state's goal: the true goal (the thesis's) or the path guide's (train.launch)")
+        p.add_argument("--rewards-file", default="", help="reward coefficients for new runs; "
+                       "default: config/rewards.yaml")
 
     for name, text in (("train", "train missing or unfinished runs (resuming checkpoints)"),
                        ("all", "train, evaluate, publish to --publish and write the report")):
@@ -681,7 +688,8 @@ def main(argv=None):
 
     if args.command in ("train", "all"):
         steps = budget(args.steps)
-        failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, args.world, args.jobs)
+        failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, args.world, args.jobs,
+                       args.guidance, args.rewards_file)
         if failed:
             log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))
             return 1

@@ -59,6 +59,19 @@ def test_finished_runs_are_skipped_and_unfinished_ones_resume(tmp_path):
     assert "run_dir:=" + str(early) in args and not early.exists()
 
 
+def test_a_guided_grid_passes_its_guidance_always_and_its_rewards_to_new_runs_only(tmp_path):
+    rewards = tmp_path / "rewards.yaml"
+    args = ex.train_command(str(tmp_path / "sac_dense_s0"), "sac", "dense", 0, 110000, "train_doors", "path",
+                            str(rewards))
+    assert {"world:=train_doors", "guidance:=path", "rewards:=" + str(rewards)} <= set(args)
+    half = make_run(tmp_path, "td3", "dense", 0, (60, 40), steps=50000)
+    (half / "checkpoint.pt").write_bytes(b"x")
+    args = ex.train_command(str(half), "td3", "dense", 0, 110000, "train_doors", "path", str(rewards))
+    # The trainer refuses a resume in another world or guidance; the coefficients come from the run's config.yaml.
+    assert "guidance:=path" in args and "resume:=" + str(half) in args
+    assert not any(a.startswith("rewards:=") for a in args)
+
+
 def test_publish_copies_the_small_files_of_finished_runs_only(tmp_path):
     runs, dest = tmp_path / "runs", tmp_path / "policies"
     make_run(runs, "sac", "dense", 0, (64, 50), picked=(55000, 0.9))

@@ -83,6 +83,10 @@ def test_a_path_guided_run_starts_the_mapper_and_records_its_guidance(tmp_path, 
     assert "mapper (drl_nav/mapper_node)" in out  # the guide plans on the map, whatever the reward
     assert yaml.safe_load((run / "config.yaml").read_text())["guidance"] == "path"
     assert int(rows(run / "episodes.csv")[-1]["total_steps"]) == 300
+    # Resumed without its guidance, the sparse run would come up without the mapper its guide reads.
+    out = launch(tmp_path, algorithm="sac", reward="sparse", resume=run, steps=350)
+    assert "was trained with guidance path, not direct (pass guidance:=path)" in out
+    assert int(rows(run / "episodes.csv")[-1]["total_steps"]) == 300
 
 
 def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
