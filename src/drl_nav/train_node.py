@@ -38,14 +38,14 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
         if steps:
             train_cfg["steps"] = int(steps)
         env_cfg, rewards_cfg = resolved["env"], resolved["rewards"]
-        trained_in = resolved.get("world", "train")
-        if trained_in != world:  # the simulator is already up in the launch's world
-            raise ConfigError("resume: %s was trained in world %s, not %s (pass world:=%s)" % (
-                resume, trained_in, world, trained_in))
-        trained_with = resolved.get("guidance", "direct")
-        if trained_with != guidance:  # the launch starts the mapper the path guide reads only for guidance:=path
-            raise ConfigError("resume: %s was trained with guidance %s, not %s (pass guidance:=%s)" % (
-                resume, trained_with, guidance, trained_with))
+        # The launch has already started the simulator in its world, and the mapper the path guide
+        # reads only for guidance:=path: a run resumes only as it began.
+        for arg, given, default, how in (("world", world, "train", "in world"),
+                                         ("guidance", guidance, "direct", "with guidance")):
+            trained = resolved.get(arg, default)
+            if trained != given:
+                raise ConfigError("resume: %s was trained %s %s, not %s (pass %s:=%s)" % (
+                    resume, how, trained, given, arg, trained))
     else:
         with open(config_file) as f:
             user = yaml.safe_load(f) or {}
