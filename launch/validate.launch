@@ -1,10 +1,16 @@
-<!-- Picks a finished run's policy among the agents its trainer kept at every evaluation, on the
-     validation world's fixed episodes (never the test worlds):
-       roslaunch drl_nav validate.launch run_dir:=runs/experiments/sac_dense_s0
-     Writes <run_dir>/validation.csv and <run_dir>/selected.pt, which evaluate.launch then evaluates. -->
+<!-- Picks a finished run's policy among the agents its trainer kept at every evaluation, on the fixed
+     episodes of two validation worlds (never the test worlds): `validation` (a partition with doors, a
+     pocket, clutter) and `validation_open` (open space, isolated obstacles). The simulator loads one world,
+     so run it once per world:
+       roslaunch drl_nav validate.launch run_dir:=runs/experiments/sac_dense_s0 world:=validation
+       roslaunch drl_nav validate.launch run_dir:=runs/experiments/sac_dense_s0 world:=validation_open
+     (rosrun drl_nav experiments evaluate runs both). Each writes <run_dir>/validation/<world>.csv; the one
+     that completes the worlds pools their episodes and writes <run_dir>/validation.csv and
+     <run_dir>/selected.pt, which evaluate.launch then evaluates. -->
 <launch>
   <arg name="run_dir"/>
-  <arg name="world" default="validation"/>
+  <arg name="world" default="validation"/>  <!-- the world this launch judges the agents in -->
+  <arg name="worlds" default="validation validation_open"/>  <!-- the worlds whose episodes the pick pools -->
   <arg name="from_step" default="50000"/>  <!-- earlier agents are not candidates -->
   <arg name="max_steps" default="500"/>    <!-- an episode's step limit, as in training and evaluation -->
   <arg name="episodes" default="0"/>       <!-- 0: all 32 fixed episodes of the world -->
@@ -22,6 +28,7 @@
   <node pkg="drl_nav" type="validate" name="validator" output="screen" required="true">
     <param name="run_dir" value="$(arg run_dir)"/>
     <param name="world" value="$(arg world)"/>
+    <param name="worlds" value="$(arg worlds)"/>
     <param name="from_step" value="$(arg from_step)"/>
     <param name="max_steps" value="$(arg max_steps)"/>
     <param name="episodes" value="$(arg episodes)"/>

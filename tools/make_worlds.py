@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the shipped worlds (train, train_clutter, validation, sparse, cluttered) and their fixed episodes.
+"""Writes the shipped worlds (train, train_clutter, train_doors, validation, validation_open, sparse, cluttered)
+and their fixed episodes.
 
 The output is committed; run this only to change the worlds:
     /usr/bin/python3 tools/make_worlds.py worlds/
@@ -231,6 +232,18 @@ def main(out_dir):
                 "     pocket and 25 obstacles 1.2 m apart.")
     write_episodes(os.path.join(out_dir, "validation.episodes.yaml"), episodes(random.Random(24), va, count=32),
                    "The 32 fixed episodes of validation.sdf, all reachable.")
+
+    # validation_open: the open-space driving that `sparse` asks of a policy and `validation` does not (a pick
+    # there chose agents that collide in the open): its own 10 isolated obstacles, goals anywhere, near the
+    # outer walls too. The pick pools both validation worlds' episodes.
+    rng = random.Random(16)
+    vo = scatter(rng, walls(), 10, "obstacle", (-8.5, -8.5, 8.5, 8.5), gap=2.5, size_range=(0.6, 1.4))
+    write_world(os.path.join(out_dir, "validation_open.sdf"), "validation_open", vo,
+                "Open validation world: with validation.sdf, picks a run's policy among its evaluation checkpoints.\n"
+                "     20 x 20 m, walled, 10 isolated obstacles: the open-space driving that validation.sdf lacks.")
+    write_episodes(os.path.join(out_dir, "validation_open.episodes.yaml"),
+                   episodes(random.Random(26), vo, count=32),
+                   "The 32 fixed episodes of validation_open.sdf, all reachable.")
 
     # train: a few fixed structures; boxes named random_box_* are re-placed on every reset.
     tr = walls()

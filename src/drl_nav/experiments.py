@@ -163,12 +163,16 @@ def evaluate(run_dir, world, episodes=64, guidance=""):
 
 
 def validate(run_dir):
-    """Picks the run's policy on the validation world (validate.launch): writes selected.pt, validation.csv."""
-    for old in ("validation.csv", "selected.pt"):  # a failed run must not leave the last pick standing
-        if os.path.exists(os.path.join(run_dir, old)):
-            os.remove(os.path.join(run_dir, old))
+    """Picks the run's policy on the validation worlds (validate.launch, once per world): writes selected.pt,
+    validation.csv."""
+    from drl_nav.validate_node import DEFAULT_WORLDS, remove_pick
+
+    remove_pick(run_dir)  # a failed validation must not leave the last pick standing
+    shutil.rmtree(os.path.join(run_dir, "validation"), ignore_errors=True)
     with open(os.path.join(run_dir, "validate.log"), "w") as out:
-        start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir)], out).wait()
+        for world in DEFAULT_WORLDS:
+            start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir), "world:=" + world,
+                          "worlds:=" + " ".join(DEFAULT_WORLDS)], out).wait()
     chosen = validation_pick(run_dir)
     if chosen is None:
         raise RuntimeError("validation of %s failed: see %s" % (run_dir, os.path.join(run_dir, "validate.log")))
@@ -197,7 +201,7 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
             else:
                 log("validate %s" % name)
                 chosen = validate(run_dir)
-                log("%s: the agent at %s steps (%.0f %% on validation)" % (
+                log("%s: the agent at %s steps (%.0f %% on the validation worlds)" % (
                     name, chosen["total_steps"], 100 * float(chosen["eval/success_rate"])))
                 for world in worlds:  # a new pick makes the old test-world numbers stale
                     stale = os.path.join(run_dir, "eval_%s.json" % world)
@@ -271,6 +275,10 @@ def collect(policies):
             if picked:
                 facts["picked_by"] = "validation"
                 facts["validation"] = float(picked["eval/success_rate"])
+                # A pick on one world (before validation_open) has no per-world columns.
+                facts["validation_worlds"] = [k.split("/")[0] for k in picked
+                                              if k.endswith("/success_rate") and k != "eval/success_rate"] or \
+                    ["validation"]
                 at = [r for r in evals if r["total_steps"] == picked["total_steps"]]
             else:
                 facts["picked_by"] = "training world"
@@ -416,6 +424,16 @@ def behind_walls_table(cells, blocked):
     return "\n".join(lines)
 
 
+def validation_text(runs):
+    """What the runs' picks were judged on: the grid's one validation world, or the two pooled."""
+    sets = sorted({tuple(f["validation_worlds"]) for f in runs if f.get("picked_by") == "validation"})
+    if sets in ([], [("validation",)]):
+        return "the 32 episodes of the `validation` world"
+    said = ["the " + " and ".join("`%s`" % w for w in ws) + (" worlds, pooled" if len(ws) > 1 else " world")
+            for ws in sets]
+    return " or, for some runs, ".join(said) + " (32 episodes per world)"
+
+
 def runs_table(runs):
     lines = ["| Run | Steps | Training wall time (min) | First ≥ 90 % on the training world | Best there | "
              "Evaluated agent from | Picked by | Sparse | Cluttered |", "|---|---|---|---|---|---|---|---|---|"]
@@ -512,9 +530,10 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None):
     parts += ["## Runs", "", runs_table(runs), "",
               "Wall time is the trainer's, summed over resumed sessions, on the 2-core development machine "
               "(evaluations of the training world included). Picked by validation: the evaluated agent is the one of "
-              "the run's evaluations (every 10k steps, from 50k on) with the best success on the 32 episodes of the "
-              "`validation` world (`validate.launch`), neither test world; by the training world: `best.pt`, the "
-              "best of those evaluations. Its time is the training time to the numbers in the tables above.", ""]
+              "the run's evaluations (every 10k steps, from 50k on) with the best success on %s "
+              "(`validate.launch`), neither test world; by the training world: `best.pt`, the "
+              "best of those evaluations. Its time is the training time to the numbers in the tables above."
+              % validation_text(runs), ""]
     if names:
         parts += ["## Figures", ""] + ["![%s](%s/%s)" % (n, rel, n) for n in names] + [""]
     parts += findings(cells)

@@ -249,7 +249,7 @@ std::string resolveWorldPath(const std::string& name, const std::string& worlds_
   if (fileExists(path)) return path;
   if (is_path) throw WorldError("world file '" + path + "' does not exist");
   std::string known;
-  for (const char* w : {"train", "validation", "sparse", "cluttered"})
+  for (const char* w : {"train", "train_clutter", "train_doors", "validation", "validation_open", "sparse", "cluttered"})
     if (fileExists(worlds_dir + "/" + w + ".sdf")) known += std::string(known.empty() ? "" : ", ") + w;
   throw WorldError("unknown world '" + name + "': no " + path + " (worlds shipped: " + known + ")");
 }

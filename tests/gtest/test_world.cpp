@@ -173,9 +173,10 @@ bool reachable(const std::vector<char>& free, const Episode& e) {
 }  // namespace
 
 TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
-  for (const char* name : {"sparse", "cluttered", "validation"}) {
+  for (const char* name : {"sparse", "cluttered", "validation", "validation_open"}) {
     const World w = loadWorld(resolveWorldPath(name, kWorlds), 0.3);
-    EXPECT_EQ(w.episodes.size(), std::string(name) == "validation" ? 32u : 64u) << name;
+    const bool test_world = std::string(name) == "sparse" || std::string(name) == "cluttered";
+    EXPECT_EQ(w.episodes.size(), test_world ? 64u : 32u) << name;
     EXPECT_TRUE(w.warnings.empty()) << name;
     const auto b = w.bounds();
     EXPECT_NEAR(b[0], -10.2, 1e-3);

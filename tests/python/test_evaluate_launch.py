@@ -94,14 +94,29 @@ def test_the_validation_world_picks_among_the_kept_agents(tmp_path):
     shutil.copy(shipped, run / "evals" / "0060000.pt")
     SAC(25, 2, hidden=(128, 128)).save(str(run / "evals" / "0070000.pt"))  # untrained: drives nowhere useful
     SAC(25, 2, hidden=(128, 128)).save(str(run / "evals" / "0040000.pt"))  # before from_step: no candidate
-    port = rosenv.free_port()
-    p = subprocess.run(["roslaunch", "-p", str(port), "drl_nav", "validate.launch", "run_dir:=%s" % run, "episodes:=2"],
-                       env=rosenv.loopback_env(port), capture_output=True, text=True, timeout=300)
+
+    def validate(world):
+        port = rosenv.free_port()
+        return subprocess.run(["roslaunch", "-p", str(port), "drl_nav", "validate.launch", "run_dir:=%s" % run,
+                               "world:=" + world, "episodes:=2"],
+                              env=rosenv.loopback_env(port), capture_output=True, text=True, timeout=300)
+
+    # One world alone makes no pick: the pick pools both, and says which is still to run.
+    p = validate("validation")
+    assert "the pick waits for validation_open" in p.stdout, p.stdout[-3000:]
+    assert not (run / "validation.csv").exists() and not (run / "selected.pt").exists()
+    p = validate("validation_open")
     rows = list(csv.DictReader(open(run / "validation.csv")))
     assert [r["total_steps"] for r in rows] == ["60000", "70000"], p.stdout[-3000:]
     assert [r["selected"] for r in rows] == ["1", "0"]
     assert float(rows[0]["eval/success_rate"]) == 1.0 and float(rows[1]["eval/success_rate"]) < 1.0
+    assert float(rows[0]["validation/success_rate"]) == float(rows[0]["validation_open/success_rate"]) == 1.0
     assert (run / "selected.pt").read_bytes() == (run / "evals" / "0060000.pt").read_bytes()
+    # A retrained agent makes the other world's results stale: no pick stands until that world runs again.
+    SAC(25, 2, hidden=(128, 128), seed=5).save(str(run / "evals" / "0070000.pt"))
+    p = validate("validation_open")
+    assert "validation/validation.csv judged other agents" in p.stdout + p.stderr, p.stdout[-3000:]
+    assert not (run / "selected.pt").exists()
 
 
 def test_validation_without_kept_agents_says_where_it_looked(tmp_path):

@@ -15,8 +15,9 @@ REPO = os.path.join(os.path.dirname(__file__), "..", "..")
 
 
 def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=110000, wall=(600.0, 1500.0),
-             success=(0.5, 0.95), picked=None):
-    """picked: (steps, validation success) of the agent validate.launch picked; None: no validation."""
+             success=(0.5, 0.95), picked=None, validation_worlds=()):
+    """picked: (steps, validation success) of the agent validate.launch picked; None: no validation.
+    validation_worlds: the worlds whose per-world success columns validation.csv has (none: the one-world pick)."""
     d = root / ex.run_name(algorithm, reward, seed)
     d.mkdir(parents=True)
     (d / "config.yaml").write_text(yaml.safe_dump({"algorithm": algorithm, "reward": reward, "seed": seed,
@@ -31,9 +32,11 @@ def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=11000
         (d / "selected.pt").write_bytes(b"x")
         with open(d / "validation.csv", "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["total_steps", "eval/success_rate", "selected"])
+            w.writerow(["total_steps", "eval/success_rate"] + [v + "/success_rate" for v in validation_worlds] +
+                       ["selected"])
             for at in (steps // 2, steps):
-                w.writerow([at, picked[1] if at == picked[0] else 0.1, int(at == picked[0])])
+                rate = picked[1] if at == picked[0] else 0.1
+                w.writerow([at, rate] + [rate] * len(validation_worlds) + [int(at == picked[0])])
     (d / "buffer.npz").write_bytes(b"big")
     for world, goal in zip(ex.WORLDS, goals):
         totals = {"episodes": 64, "goal": goal, "collision": 64 - goal, "timeout": 0, "success_rate": goal / 64,
@@ -183,6 +186,47 @@ def test_validation_picks_success_then_fewer_collisions_then_the_later_agent():
     assert pick(rows)["total_steps"] == 80000
     rows[3]["eval/collision_rate"] = 0.05
     assert pick(rows)["total_steps"] == 60000
+
+
+def test_the_pick_pools_the_validation_worlds_and_refuses_stale_ones():
+    from drl_nav.validate_node import StaleValidation, combine, parse_worlds, pick
+
+    found = [(50000, "/r/evals/0050000.pt", "aa"), (60000, "/r/evals/0060000.pt", "bb")]
+
+    def rows(successes, collisions, episodes, digests=("aa", "bb")):
+        return [{"total_steps": s, "checkpoint": d, "episodes": episodes, "eval/success_rate": g,
+                 "eval/collision_rate": c, "eval/mean_return": 100 * g, "eval/mean_steps": 200.0}
+                for s, d, g, c in zip((50000, 60000), digests, successes, collisions)]
+
+    # 60k leads in the cluttered world and loses more in the open one: pooled, 50k is the better driver.
+    per_world = {"validation": rows((0.90, 0.97), (0.1, 0.03), 32), "validation_open": rows((1.0, 0.8), (0, 0.2), 32)}
+    combined = combine(found, per_world)
+    assert [round(r["eval/success_rate"], 4) for r in combined] == [0.95, 0.885]
+    assert combined[1]["validation/success_rate"] == 0.97 and combined[1]["validation_open/success_rate"] == 0.8
+    assert pick(combined)["path"] == "/r/evals/0050000.pt"
+    # Unequal episode counts weigh each world by its episodes.
+    per_world["validation_open"] = rows((1.0, 0.8), (0, 0.2), 96)
+    assert round(combine(found, per_world)[0]["eval/success_rate"], 4) == 0.975
+    with pytest.raises(StaleValidation, match="validation_open"):
+        combine(found, dict(per_world, validation_open=rows((1, 1), (0, 0), 32, digests=("aa", "cc"))))
+    with pytest.raises(StaleValidation, match="validation"):
+        combine(found, {"validation": rows((1, 1), (0, 0), 32)[:1]})  # a candidate kept since
+    assert parse_worlds("validation, validation_open") == ("validation", "validation_open")
+    with pytest.raises(ValueError, match="distinct world names"):
+        parse_worlds("validation validation")
+
+
+def test_the_report_says_which_worlds_picked(tmp_path):
+    one = tmp_path / "one"
+    make_run(one, "sac", "dense", 0, (64, 58), picked=(55000, 0.9))
+    assert "best success on the 32 episodes of the `validation` world (`validate.launch`)" in \
+        ex.report(str(one), str(tmp_path / "one.md"))
+    two = tmp_path / "two"
+    make_run(two, "sac", "dense", 0, (64, 58), picked=(55000, 0.9), validation_worlds=("validation", "validation_open"))
+    text = ex.report(str(two), str(tmp_path / "two.md"))
+    assert "best success on the `validation` and `validation_open` worlds, pooled (32 episodes per world) " \
+           "(`validate.launch`)" in text
+    assert "| validation (90 %) |" in text
 
 
 def test_smoothness_is_judged_among_the_policies_that_reach_their_goals(tmp_path):

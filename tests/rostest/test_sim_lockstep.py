@@ -80,14 +80,18 @@ class LockstepTest(unittest.TestCase):
         s1 = rospy.Subscriber("/scan", LaserScan, scans.append)
         s2 = rospy.Subscriber("/clock", Clock, clocks.append)
         buf = tf2_ros.Buffer(cache_time=rospy.Duration(100))
-        tf2_ros.TransformListener(buf)
-        deadline = rospy.get_time() + 10
-        while (s1.get_num_connections() == 0 or s2.get_num_connections() == 0) and rospy.get_time() < deadline:
+        listener = tf2_ros.TransformListener(buf)
+        # The sim publishes /tf only when it steps: a listener not yet connected would miss every transform.
+        subscribers = (s1, s2, listener.tf_sub)
+        deadline = rospy.get_time() + 20
+        while any(s.get_num_connections() == 0 for s in subscribers) and rospy.get_time() < deadline:
             rospy.sleep(0.05)
         self.sim.reset(start=(0.0, -8.0, 0.0), goal=(0.0, 8.0))
         stamps = [self.sim.step(0.5, 0.2) for _ in range(10)]
-        deadline = rospy.get_time() + 5
-        while (not scans or scans[-1].header.stamp != stamps[-1].stamp) and rospy.get_time() < deadline:
+        last_stamp = stamps[-1].stamp
+        deadline = rospy.get_time() + 10
+        while rospy.get_time() < deadline and not (scans and scans[-1].header.stamp == last_stamp
+                                                   and clocks and clocks[-1].clock == last_stamp):
             rospy.sleep(0.05)
         s1.unregister()
         s2.unregister()
