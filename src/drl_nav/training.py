@@ -8,8 +8,10 @@ best.pt (the best evaluation on the training world) and evals/<steps>.pt, the
 agent at every evaluation, from which a validation world picks the policy
 (drl_nav.validate_node).
 Ctrl-C or a failing environment leaves a loadable checkpoint; resume=True
-continues from it. Training episode k is reset with seed (seed, k), so a
-resumed run draws the same episodes as an uninterrupted one.
+continues from it. Training episode k is reset with seed (seed, k). A stop
+cuts the episode it falls in and the resumed run goes on with the next one,
+so it is not the uninterrupted run step for step; a run trained again with
+the same seed and no stop is.
 """
 import csv
 import math
