@@ -123,7 +123,7 @@ def remove_pick(run_dir):
 
 
 def parse_worlds(value):
-    worlds = tuple(w for w in str(value).replace(",", " ").split() if w)
+    worlds = tuple(str(value).replace(",", " ").split())
     if not worlds or len(set(worlds)) != len(worlds):
         raise ValueError("worlds:=%r: expected distinct world names, e.g. %r" % (value, " ".join(DEFAULT_WORLDS)))
     return worlds
@@ -183,7 +183,7 @@ def main():
                       100 * result["eval/success_rate"], 100 * result["eval/collision_rate"], rows[-1]["episodes"],
                       world)
     write_world_results(run_dir, world, rows)
-    per_world = {w: read_world_results(run_dir, w) for w in worlds}
+    per_world = {w: rows if w == world else read_world_results(run_dir, w) for w in worlds}
     missing = [w for w, r in per_world.items() if r is None]
     if missing:
         rospy.loginfo("validator: %s written; the pick waits for %s: roslaunch drl_nav validate.launch run_dir:=%s "

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sdf/sdf.hh>
@@ -248,9 +249,13 @@ std::string resolveWorldPath(const std::string& name, const std::string& worlds_
   const std::string path = is_path ? name : worlds_dir + "/" + name + ".sdf";
   if (fileExists(path)) return path;
   if (is_path) throw WorldError("world file '" + path + "' does not exist");
+  // What the folder holds, so that the message cannot fall behind the worlds shipped.
+  std::set<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(worlds_dir, ec))
+    if (entry.path().extension() == ".sdf") names.insert(entry.path().stem().string());
   std::string known;
-  for (const char* w : {"train", "train_clutter", "train_doors", "validation", "validation_open", "sparse", "cluttered"})
-    if (fileExists(worlds_dir + "/" + w + ".sdf")) known += std::string(known.empty() ? "" : ", ") + w;
+  for (const auto& w : names) known += (known.empty() ? "" : ", ") + w;
   throw WorldError("unknown world '" + name + "': no " + path + " (worlds shipped: " + known + ")");
 }
 
