@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the shipped worlds (train, train_clutter, train_doors, validation, validation_open, sparse, cluttered)
-and their fixed episodes.
+"""Writes the shipped worlds (train, train_clutter, train_doors, train_doors_near, validation, validation_open,
+sparse, cluttered) and their fixed episodes.
 
 The output is committed; run this only to change the worlds:
     /usr/bin/python3 tools/make_worlds.py worlds/
@@ -165,6 +165,18 @@ def episodes(rng, shapes, count=64, min_dist=6.0):
     return out
 
 
+def randomizer(clearance):
+    """The plugin that has the simulator re-place the random_box_* models on every reset, each keeping
+    `clearance` (m) beyond its bounding circle and the robot's radius from the start and the goal."""
+    return f"""    <!-- drl_nav re-places the random_box_* models on every reset; Gazebo ignores this plugin. -->
+    <plugin name="drl_nav_randomizer" filename="drl_nav_randomizer">
+      <model_prefix>random_box</model_prefix>
+      <region>-9.2 -9.2 9.2 9.2</region>
+      <clearance>{clearance}</clearance>
+    </plugin>
+"""
+
+
 def write_world(path, name, shapes, comment, plugin=""):
     with open(path, "w") as f:
         f.write(f"""<?xml version="1.0"?>
@@ -251,13 +263,7 @@ def main(out_dir):
            wall("block_d", -4, -6, -4, -2)]
     rng = random.Random(13)
     boxes = scatter(rng, list(tr), 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.5, 1.0), cylinders=0.0)
-    plugin = """    <!-- drl_nav re-places the random_box_* models on every reset; Gazebo ignores this plugin. -->
-    <plugin name="drl_nav_randomizer" filename="drl_nav_randomizer">
-      <model_prefix>random_box</model_prefix>
-      <region>-9.2 -9.2 9.2 9.2</region>
-      <clearance>0.6</clearance>
-    </plugin>
-"""
+    plugin = randomizer(clearance=0.6)
     # Fixed evaluation episodes of the training world: reachable around the fixed walls; the
     # simulator places the boxes clear of start and goal, seeded by the episode's index.
     write_episodes(os.path.join(out_dir, "train.episodes.yaml"), episodes(random.Random(23), tr, count=32, min_dist=3.0),
@@ -293,6 +299,19 @@ def main(out_dir):
     write_world(os.path.join(out_dir, "train_doors.sdf"), "train_doors", boxes,
                 "Training world with doors: train.sdf's walls and four blocks, a north-south partition with two\n"
                 "     1 m doors, and 12 boxes that the simulator re-places at random on every reset.", plugin)
+
+    # train_doors_near: train_doors with its boxes allowed as near the starts and goals as the test worlds'
+    # obstacles come (EPISODE_CLEARANCE). train_doors keeps them 0.6 m beyond their bounding circles, so a
+    # box face never comes within 1.03 m of a goal (a corner 0.9 m), while half the goals of `cluttered` lie
+    # within 0.8 m of an obstacle; the policies trained there stop short of goals like these, or brush the
+    # obstacle. Here a face may come 0.58 m near, a corner 0.45 m.
+    write_episodes(os.path.join(out_dir, "train_doors_near.episodes.yaml"),
+                   episodes(random.Random(27), doors, count=32, min_dist=3.0),
+                   "32 fixed evaluation episodes of train_doors_near.sdf (boxes placed by the simulator with seed = "
+                   "index).")
+    write_world(os.path.join(out_dir, "train_doors_near.sdf"), "train_doors_near", boxes,
+                "Training world with doors and near boxes: train_doors.sdf, its 12 boxes re-placed on every reset\n"
+                "     as near the starts and goals as the test worlds' obstacles come.", randomizer(clearance=0.15))
 
 
 if __name__ == "__main__":

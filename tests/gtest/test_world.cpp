@@ -212,4 +212,17 @@ TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
   EXPECT_EQ(std::count_if(train_doors.obstacles.begin(), train_doors.obstacles.end(), [](const Obstacle& o) {
               return !o.movable && o.model.rfind("partition", 0) == 0;
             }), 3);
+  // train_doors_near is train_doors with its boxes let nearer the starts and goals: the same obstacles,
+  // a smaller randomizer clearance.
+  const World near = loadWorld(resolveWorldPath("train_doors_near", kWorlds), 0.3);
+  EXPECT_TRUE(near.warnings.empty());
+  EXPECT_EQ(near.episodes.size(), 32u);
+  ASSERT_EQ(near.obstacles.size(), train_doors.obstacles.size());
+  for (std::size_t i = 0; i < near.obstacles.size(); ++i) {
+    EXPECT_EQ(near.obstacles[i].model, train_doors.obstacles[i].model);
+    EXPECT_EQ(near.obstacles[i].movable, train_doors.obstacles[i].movable);
+  }
+  ASSERT_TRUE(near.randomizer.enabled);
+  EXPECT_DOUBLE_EQ(near.randomizer.clearance, 0.15);
+  EXPECT_DOUBLE_EQ(train_doors.randomizer.clearance, 0.6);
 }
