@@ -293,25 +293,20 @@ def main(out_dir):
                         wall("partition_c", 0, 3.5, 0, 10)]
     rng = random.Random(17)
     boxes = scatter(rng, list(doors), 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.5, 1.0), cylinders=0.0)
-    write_episodes(os.path.join(out_dir, "train_doors.episodes.yaml"),
-                   episodes(random.Random(27), doors, count=32, min_dist=3.0),
-                   "32 fixed evaluation episodes of train_doors.sdf (boxes placed by the simulator with seed = index).")
-    write_world(os.path.join(out_dir, "train_doors.sdf"), "train_doors", boxes,
-                "Training world with doors: train.sdf's walls and four blocks, a north-south partition with two\n"
-                "     1 m doors, and 12 boxes that the simulator re-places at random on every reset.", plugin)
-
-    # train_doors_near: train_doors with its boxes allowed as near the starts and goals as the test worlds'
+    # And train_doors_near: train_doors with its boxes allowed as near the starts and goals as the test worlds'
     # obstacles come (EPISODE_CLEARANCE). train_doors keeps them 0.6 m beyond their bounding circles, so a
     # box face never comes within 1.03 m of a goal (a corner 0.9 m), while half the goals of `cluttered` lie
     # within 0.8 m of an obstacle; the policies trained there stop short of goals like these, or brush the
     # obstacle. Here a face may come 0.58 m near, a corner 0.45 m.
-    write_episodes(os.path.join(out_dir, "train_doors_near.episodes.yaml"),
-                   episodes(random.Random(27), doors, count=32, min_dist=3.0),
-                   "32 fixed evaluation episodes of train_doors_near.sdf (boxes placed by the simulator with seed = "
-                   "index).")
-    write_world(os.path.join(out_dir, "train_doors_near.sdf"), "train_doors_near", boxes,
-                "Training world with doors and near boxes: train_doors.sdf, its 12 boxes re-placed on every reset\n"
-                "     as near the starts and goals as the test worlds' obstacles come.", randomizer(clearance=0.15))
+    door_episodes = episodes(random.Random(27), doors, count=32, min_dist=3.0)
+    for name, clearance, comment in (
+            ("train_doors", 0.6, "Training world with doors: train.sdf's walls and four blocks, a north-south "
+             "partition with two\n     1 m doors, and 12 boxes that the simulator re-places at random on every reset."),
+            ("train_doors_near", 0.15, "Training world with doors and near boxes: train_doors.sdf, its 12 boxes "
+             "re-placed on every reset\n     as near the starts and goals as the test worlds' obstacles come.")):
+        write_episodes(os.path.join(out_dir, f"{name}.episodes.yaml"), door_episodes,
+                       f"32 fixed evaluation episodes of {name}.sdf (boxes placed by the simulator with seed = index).")
+        write_world(os.path.join(out_dir, f"{name}.sdf"), name, boxes, comment, randomizer(clearance))
 
 
 if __name__ == "__main__":
