@@ -22,6 +22,7 @@ WALL_T = 0.2         # wall thickness
 WALL_H = 1.0
 ROBOT_RADIUS = 0.3   # same value as the simulator's robot/radius
 EPISODE_CLEARANCE = 0.55  # starts and goals keep this much space to any obstacle
+TRAIN_CLEARANCE = 0.6    # the randomizer keeps a re-placed box this far (beyond its circle and the robot) from them
 RES = 0.05
 
 
@@ -263,7 +264,7 @@ def main(out_dir):
            wall("block_d", -4, -6, -4, -2)]
     rng = random.Random(13)
     boxes = scatter(rng, list(tr), 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.5, 1.0), cylinders=0.0)
-    plugin = randomizer(clearance=0.6)
+    plugin = randomizer(TRAIN_CLEARANCE)
     # Fixed evaluation episodes of the training world: reachable around the fixed walls; the
     # simulator places the boxes clear of start and goal, seeded by the episode's index.
     write_episodes(os.path.join(out_dir, "train.episodes.yaml"), episodes(random.Random(23), tr, count=32, min_dist=3.0),
@@ -300,8 +301,9 @@ def main(out_dir):
     # obstacle. Here a face may come 0.58 m near, a corner 0.45 m.
     door_episodes = episodes(random.Random(27), doors, count=32, min_dist=3.0)
     for name, clearance, comment in (
-            ("train_doors", 0.6, "Training world with doors: train.sdf's walls and four blocks, a north-south "
-             "partition with two\n     1 m doors, and 12 boxes that the simulator re-places at random on every reset."),
+            ("train_doors", TRAIN_CLEARANCE, "Training world with doors: train.sdf's walls and four blocks, a "
+             "north-south partition with two\n     1 m doors, and 12 boxes that the simulator re-places at random on "
+             "every reset."),
             ("train_doors_near", 0.15, "Training world with doors and near boxes: train_doors.sdf, its 12 boxes "
              "re-placed on every reset\n     as near the starts and goals as the test worlds' obstacles come.")):
         write_episodes(os.path.join(out_dir, f"{name}.episodes.yaml"), door_episodes,
