@@ -253,7 +253,10 @@ def collect(policies):
             path = os.path.join(d, "eval_%s.json" % world)
             if os.path.exists(path):
                 with open(path) as f:
-                    bag = json.load(f)["bags"][0]
+                    summary = json.load(f)
+                bag = summary["bags"][0]
+                # Summaries from before evaluations recorded it were evaluated as the run trained.
+                facts["eval_guidance"] = summary.get("guidance") or facts.get("eval_guidance")
                 totals = bag["totals"]
                 episodes = bag.get("episodes") or []
                 if episodes and all("index" in e for e in episodes):
@@ -287,6 +290,7 @@ def collect(policies):
             facts["best_min"] = float(at[-1]["wall_s"]) / 60 if at else math.nan
             facts["hidden"] = cfg.get("hidden")
             facts["world"] = cfg.get("world")
+            facts["config"] = cfg
         runs.append(facts)
     return cells, runs
 
@@ -434,6 +438,76 @@ def validation_text(runs):
     return " or, for some runs, ".join(said) + " (32 episodes per world)"
 
 
+def flatten(cfg, prefix=""):
+    """{"rewards/dense/smooth": 0.5, ...}: a nested config as one level of slash-joined keys."""
+    out = {}
+    for key, value in cfg.items():
+        if isinstance(value, dict):
+            out.update(flatten(value, prefix + key + "/"))
+        else:
+            out[prefix + key] = value
+    return out
+
+
+# What tells one grid's training from another's, in the order the report says it.
+METHOD_KEYS = (("world", "training world `%s`"), ("steps", "%s environment steps"), ("hidden", "hidden layers %s"), ("batch_size", "batch %s"),
+               ("lr", "learning rate %s"), ("env/max_steps", "episodes of at most %s steps"))
+PER_RUN_KEYS = ("algorithm", "reward", "seed")
+
+
+def method_text(runs, shipped_rewards=None):
+    """How the runs were trained, from their config.yaml: the settings they share, the ones they do not, and
+    the reward coefficients that differ from shipped_rewards (config/rewards.yaml's, when given)."""
+    configs = []
+    for f in runs:
+        if f.get("config"):
+            c = flatten(dict({"guidance": "direct"}, **f["config"]))
+            # What the run trained, not the budget its config asked for (a run stopped early, or resumed further).
+            c.update(steps=f["steps"], eval_guidance=f.get("eval_guidance") or c["guidance"])
+            configs.append(c)
+    if not configs:
+        return None
+    keys = sorted({k for c in configs for k in c} - set(PER_RUN_KEYS))
+    shared = {k: configs[0].get(k) for k in keys if all(c.get(k) == configs[0].get(k) for c in configs)}
+
+    def shown(value):
+        if isinstance(value, list):
+            return " × ".join(map(str, value))
+        return "{:,}".format(value) if isinstance(value, int) else value
+
+    said = [text % shown(shared[k]) for k, text in METHOD_KEYS if k in shared]
+    lines = ["%d runs, each with %s." % (len(configs), ", ".join(said))]
+    guides = (shared.get("guidance"), shared.get("eval_guidance"))
+    plan = "a point on the global plan over the mapper's grid (`guidance: path`, README)"
+    if guides == ("direct", "direct"):
+        lines.append("The goal in the state is the true goal, as in the thesis.")
+    elif guides == ("path", "path"):
+        lines.append("The goal in the state is %s, in training and in evaluation; the thesis gives the policy the "
+                     "true goal." % plan)
+    elif guides == ("direct", "path"):
+        lines.append("The runs trained with the true goal in the state, as in the thesis, and were evaluated with "
+                     "%s in its place." % plan)
+    if shipped_rewards is not None:
+        ours = flatten(shipped_rewards, "rewards/")
+        changed = ["`%s` %s (`config/rewards.yaml`: %s)" % (k[len("rewards/"):], shared[k], ours.get(k, "none"))
+                   for k in sorted(shared) if k.startswith("rewards/") and shared[k] != ours.get(k)]
+        some_differ = any(k.startswith("rewards/") and k not in shared for k in keys)
+        lines.append(("Reward coefficients the runs share" if some_differ else "Reward coefficients") +
+                     ": those of `config/rewards.yaml`" +
+                     (" except %s." % ", ".join(changed) if changed else "."))
+    differing = []
+    for k in keys:
+        if k in shared:
+            continue
+        counts = {}
+        for c in configs:
+            counts[str(c.get(k, "none"))] = counts.get(str(c.get(k, "none")), 0) + 1
+        differing.append("`%s` (%s)" % (k, ", ".join("%s in %d" % kv for kv in sorted(counts.items()))))
+    if differing:
+        lines.append("Not the same in every run: %s." % "; ".join(differing))
+    return " ".join(lines)
+
+
 def runs_table(runs):
     lines = ["| Run | Steps | Training wall time (min) | First ≥ 90 % on the training world | Best there | "
              "Evaluated agent from | Picked by | Sparse | Cluttered |", "|---|---|---|---|---|---|---|---|---|"]
@@ -490,12 +564,13 @@ def figures(cells, out_dir):
     return written
 
 
-def report(policies, out_md, notes=None, worlds_dir=None, title=None):
+def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_rewards=None):
     """worlds_dir: where <world>.sdf and <world>.episodes.yaml lie, for the table of goals behind walls
     (left out without it). title: the heading of a report on runs other than the grid's (a pilot), which
-    says nothing of `make results` or of the policy `make demo` runs."""
+    says nothing of `make results` or of the policy `make demo` runs. shipped_rewards: config/rewards.yaml's
+    coefficients, which the runs' own are compared with. The figures go to a folder named as out_md."""
     cells, runs = collect(policies)
-    fig_dir = os.path.join(os.path.dirname(out_md), "results")
+    fig_dir = os.path.splitext(out_md)[0]
     names = figures(cells, fig_dir) if cells else []
     rel = os.path.relpath(fig_dir, os.path.dirname(out_md))
     command = "`rosrun drl_nav experiments report`" if title else \
@@ -527,6 +602,9 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None):
                   "partition; `sparse` has none inside), and on the others. The policy's state holds the goal's "
                   "bearing and 21 sector minima but no memory, so a goal behind a wall asks it to find a door it "
                   "may not see.", "", walls, ""]
+    method = method_text(runs, shipped_rewards)
+    if method:
+        parts += ["## How the runs were trained", "", method, ""]
     parts += ["## Runs", "", runs_table(runs), "",
               "Wall time is the trainer's, summed over resumed sessions, on the 2-core development machine "
               "(evaluations of the training world included). Picked by validation: the evaluated agent is the one of "
@@ -697,6 +775,12 @@ def main(argv=None):
 
         return package_path("worlds")
 
+    def shipped_rewards():
+        from drl_nav.rewards import load_config
+        from drl_nav.train_node import package_path
+
+        return load_config(package_path("config", "rewards.yaml"))
+
     def budget(steps):
         if steps:
             return steps
@@ -717,14 +801,15 @@ def main(argv=None):
             if args.publish:
                 publish(args.runs, args.publish, steps)
             report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"), args.notes or None,
-                   worlds_dir())
+                   worlds_dir(), shipped_rewards=shipped_rewards())
     elif args.command == "evaluate":
         evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
                      only=args.only, guidance=args.guidance)
     elif args.command == "publish":
         publish(args.runs, args.to, budget(args.steps))
     elif args.command == "report":
-        print(report(args.policies, args.out, args.notes or None, worlds_dir(), args.title or None))
+        print(report(args.policies, args.out, args.notes or None, worlds_dir(), args.title or None,
+                     shipped_rewards()))
     return 0
 
 

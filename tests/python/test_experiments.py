@@ -4,6 +4,7 @@ confidence intervals, thesis column, findings and figures from run folders."""
 import csv
 import json
 import os
+import shutil
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -274,6 +275,42 @@ def test_a_pilot_report_keeps_its_title_and_names_no_demo_policy(tmp_path):
     assert "| SAC-Dense | 1 | 64.00 (64) |" in text
 
 
+def test_the_report_says_how_the_runs_were_trained_and_what_differs(tmp_path):
+    pol = tmp_path / "policies"
+    for seed in (0, 1):
+        d = make_run(pol, "sac", "dense", seed, (64, 56), steps=150000)
+        cfg = yaml.safe_load((d / "config.yaml").read_text())
+        cfg.update(world="train_doors_near", guidance="path", rewards={"dense": {"smooth": 0.5, "goal": 200.0}})
+        (d / "config.yaml").write_text(yaml.safe_dump(cfg))
+    shipped = {"dense": {"smooth": 0.05, "goal": 200.0}}
+    text = ex.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped)
+    method = text.split("## How the runs were trained")[1].split("## Runs")[0]
+    assert "2 runs, each with training world `train_doors_near`, 150,000 environment steps, hidden layers " \
+           "128 × 128." in method
+    assert "a point on the global plan" in method and "as in the thesis" not in method
+    assert "except `dense/smooth` 0.5 (`config/rewards.yaml`: 0.05)." in method
+    assert "Not the same" not in method
+    make_run(pol, "td3", "sparse", 0, (50, 20))  # the thesis's way: the true goal, 110,000 steps, no rewards saved
+    method = ex.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped).split(
+        "## How the runs were trained")[1].split("## Runs")[0]
+    assert "3 runs, each with hidden layers 128 × 128. Reward coefficients the runs share:" in method
+    assert "Not the same in every run: " in method and "`guidance` (direct in 1, path in 2);" in method
+    assert "`rewards/dense/smooth` (0.5 in 2, none in 1)" in method
+    assert "`steps` (110000 in 1, 150000 in 2)" in method and "`world` (train in 1, train_doors_near in 2)" in method
+    # A run trained on the true goal and evaluated guided is told apart from one guided in training too.
+    for name in ("sac_dense_s0", "sac_dense_s1"):
+        cfg = yaml.safe_load((pol / name / "config.yaml").read_text())
+        cfg.pop("guidance")
+        (pol / name / "config.yaml").write_text(yaml.safe_dump(cfg))
+    shutil.rmtree(pol / "td3_sparse_s0")
+    summary = json.loads((pol / "sac_dense_s0" / "eval_sparse.json").read_text())
+    for name in ("sac_dense_s0", "sac_dense_s1"):
+        (pol / name / "eval_sparse.json").write_text(json.dumps(dict(summary, guidance="path")))
+    method = ex.report(str(pol), str(tmp_path / "results.md")).split("## How the runs were trained")[1]
+    assert "trained with the true goal in the state, as in the thesis, and were evaluated with a point on the " \
+           "global plan" in method and "Reward coefficients" not in method
+
+
 def test_report_without_runs_says_so(tmp_path):
     (tmp_path / "policies").mkdir()
     text = ex.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
@@ -342,8 +379,10 @@ def test_successes_are_split_by_goals_behind_walls(tmp_path):
 def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
     """docs/results.md is make results' output for policies/ as committed: nothing typed by hand."""
     out = tmp_path / "docs" / "results.md"
+    with open(os.path.join(REPO, "config", "rewards.yaml")) as f:
+        shipped = yaml.safe_load(f)
     text = ex.report(os.path.join(REPO, "policies"), str(out), os.path.join(REPO, "docs", "results_notes.md"),
-                     os.path.join(REPO, "worlds"))
+                     os.path.join(REPO, "worlds"), shipped_rewards=shipped)
     assert "## Goals behind a wall" in text
     with open(os.path.join(REPO, "docs", "results.md")) as f:
         assert f.read() == text, "run make results and commit docs/results.md"
