@@ -450,8 +450,9 @@ def flatten(cfg, prefix=""):
 
 
 # What tells one grid's training from another's, in the order the report says it.
-METHOD_KEYS = (("world", "training world `%s`"), ("steps", "%s environment steps"), ("hidden", "hidden layers %s"), ("batch_size", "batch %s"),
-               ("lr", "learning rate %s"), ("env/max_steps", "episodes of at most %s steps"))
+METHOD_KEYS = (("world", "training world `%s`"), ("steps", "%s environment steps"), ("hidden", "hidden layers %s"),
+               ("batch_size", "batch %s"), ("lr", "learning rate %s"),
+               ("env/max_steps", "episodes of at most %s steps"))
 PER_RUN_KEYS = ("algorithm", "reward", "seed")
 
 
