@@ -25,7 +25,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core
+  LIBRARIES drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core drl_nav_planner_core
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs nav_msgs message_runtime)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${YAMLCPP_INCLUDE_DIRS})
@@ -50,6 +50,11 @@ add_library(drl_nav_mapper_core
   src/mapper_core/map_io.cpp)
 target_include_directories(drl_nav_mapper_core PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(drl_nav_mapper_core drl_nav_geometry ${OCTOMAP_LIBRARIES})
+
+# ROS-free planner core: the global potential's Dijkstra, loaded by drl_nav.planner through ctypes (so
+# SHARED whatever BUILD_SHARED_LIBS says). No fused multiply-add: the weights must round as numpy's do.
+add_library(drl_nav_planner_core SHARED src/planner_core/planner_core.cpp)
+target_compile_options(drl_nav_planner_core PRIVATE -ffp-contract=off)
 
 # The mapper scored against the simulator's ground truth, without ROS.
 add_library(drl_nav_mapper_eval src/mapper_core/evaluation.cpp)
@@ -92,6 +97,8 @@ if(CATKIN_ENABLE_TESTING)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   target_link_libraries(test_mapper_core drl_nav_mapper_eval)
   target_compile_definitions(test_mapper_core PRIVATE DRL_NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catkin_add_gtest(test_planner_core tests/gtest/test_planner.cpp tests/gtest/main.cpp)
+  target_link_libraries(test_planner_core drl_nav_planner_core)
   add_rostest(tests/rostest/sim_lockstep.test)
   add_rostest(tests/rostest/sim_free.test)
   add_rostest(tests/rostest/mapper_lockstep.test)

@@ -81,13 +81,20 @@ class MapReader:
     """The mapper's grid as it stands (nav_msgs/GetMap on dynamic_map, the SLAM map as of the last scan)."""
 
     def __init__(self, map_service="/dynamic_map", timeout=30.0):
-        from nav_msgs.srv import GetMap
+        from nav_msgs.srv import GetMap, GetMapRequest, GetMapResponse
+        from rospy.numpy_msg import numpy_msg
+
+        class NumpyGetMap:
+            """GetMap whose response's cells arrive as one numpy array: rospy's tuple of 160,000 ints took
+            ~10 ms per map to unpack and convert, and the path guide reads the map every second."""
+            _type, _md5sum = GetMap._type, GetMap._md5sum
+            _request_class, _response_class = GetMapRequest, numpy_msg(GetMapResponse)
 
         rospy.wait_for_service(map_service, timeout)
-        self.get_map = rospy.ServiceProxy(map_service, GetMap, persistent=True)
+        self.get_map = rospy.ServiceProxy(map_service, NumpyGetMap, persistent=True)
 
     def grid(self):
-        """(occupancy, rows along y; resolution; origin) of the map."""
+        """(occupancy, rows along y, read-only; resolution; origin) of the map."""
         m = self.get_map().map
         return (np.asarray(m.data, np.int8).reshape(m.info.height, m.info.width), m.info.resolution,
                 (m.info.origin.position.x, m.info.origin.position.y))

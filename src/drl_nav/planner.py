@@ -6,15 +6,64 @@ No ROS here: the grid comes in as a numpy array with its resolution and
 origin, so the planner is tested on hand-made maps. evaluate_node wires it to
 the mapper's dynamic_map service and its pose estimate.
 """
+import ctypes
+import functools
 import math
 from dataclasses import dataclass, fields
 
 import numpy as np
-from scipy import ndimage
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import dijkstra
 
 OCCUPIED = 50  # nav_msgs/OccupancyGrid: 100 occupied, 0 free, -1 unknown
+# Neighbour offsets (row, column), each undirected pair of cells once: the order the C++ core takes lengths in.
+NEIGHBOUR_OFFSETS = ((0, 1), (1, 0), (1, 1), (1, -1))
+PLANNER_CORE = "libdrl_nav_planner_core.so"
+
+
+@functools.lru_cache(maxsize=None)
+def planner_core():
+    """The C++ core (src/planner_core), which catkin builds into devel/lib, on the library path once
+    devel/setup.bash is sourced. scipy's Dijkstra and distance transform took ~140 and ~40 ms for a 20 m map's
+    plan, and the path guide plans every second of every guided episode, in training too."""
+    try:
+        lib = ctypes.CDLL(PLANNER_CORE)
+    except OSError as e:
+        raise OSError("%s: %s (build the workspace with make build, then source catkin_ws/devel/setup.bash)"
+                      % (PLANNER_CORE, e)) from None
+    flags = np.ctypeslib.ndpointer(np.uint8, flags="C_CONTIGUOUS")
+    doubles = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
+    lib.drl_nav_grid_dijkstra.argtypes = [ctypes.c_int, ctypes.c_int, flags, doubles, doubles, ctypes.c_int,
+                                          ctypes.c_int, doubles]
+    lib.drl_nav_grid_dijkstra.restype = ctypes.c_int
+    lib.drl_nav_distance_transform.argtypes = [ctypes.c_int, ctypes.c_int, flags, doubles]
+    lib.drl_nav_distance_transform.restype = ctypes.c_int
+    return lib
+
+
+def distance_transform(occupied):
+    """Each cell's distance (in cells) to the nearest occupied one, as scipy.ndimage.distance_transform_edt(
+    ~occupied) gives it, to the bit; the grid must hold an occupied cell."""
+    occupied = np.ascontiguousarray(occupied, dtype=np.uint8)
+    if occupied.ndim != 2 or occupied.size == 0 or not occupied.any():
+        raise ValueError("need a non-empty 2-D grid with an occupied cell, not shape %s" % (occupied.shape,))
+    out = np.empty(occupied.shape)
+    planner_core().drl_nav_distance_transform(occupied.shape[0], occupied.shape[1], occupied, out)
+    return out
+
+
+def grid_dijkstra(free, cost, resolution, goal_cell):
+    """Least cost-to-goal of each cell of an 8-connected grid: an edge between free neighbours weighs its
+    length times 1 + the mean of their two costs. inf where no free path leads to the goal."""
+    free = np.ascontiguousarray(free, dtype=np.uint8)
+    cost = np.ascontiguousarray(cost, dtype=np.float64)
+    if free.ndim != 2 or cost.shape != free.shape:
+        raise ValueError("free and cost must be 2-D arrays of one shape, not %s and %s" % (free.shape, cost.shape))
+    lengths = np.array([resolution * math.hypot(dr, dc) for dr, dc in NEIGHBOUR_OFFSETS])
+    out = np.empty(free.shape)
+    rows, cols = free.shape
+    if planner_core().drl_nav_grid_dijkstra(rows, cols, free, cost, lengths, int(goal_cell[0]), int(goal_cell[1]),
+                                            out) != 0:
+        raise ValueError("goal cell %s outside the %d x %d grid" % (tuple(goal_cell), rows, cols))
+    return out
 
 
 @dataclass
@@ -104,7 +153,7 @@ class CostMap:
         self.resolution, self.origin, self.params = float(resolution), (float(origin[0]), float(origin[1])), params
         self.occupied = occ >= OCCUPIED
         if self.occupied.any():
-            self.distance = ndimage.distance_transform_edt(~self.occupied) * self.resolution
+            self.distance = distance_transform(self.occupied) * self.resolution
         else:
             self.distance = np.full(occ.shape, np.inf)
 
@@ -165,7 +214,7 @@ class Potential:
         for radius in (p.lethal_radius, p.footprint_radius + 0.02):
             free = (clearance >= radius) | near
             free[g] = True
-            self.values = self._dijkstra(free, cost, g)
+            self.values = grid_dijkstra(free, cost, res, g)
             self.radius = radius
             self.reachable_from_robot = math.isfinite(self.value_at(robot))
             if self.reachable_from_robot:
@@ -175,23 +224,6 @@ class Potential:
         r = int((xy[1] - self.y0) / self.res)
         c = int((xy[0] - self.x0) / self.res)
         return min(max(r, 0), self.shape[0] - 1), min(max(c, 0), self.shape[1] - 1)
-
-    def _dijkstra(self, free, cost, goal_cell):
-        rows, cols = self.shape
-        index = np.arange(rows * cols).reshape(rows, cols)
-        src, dst, weight = [], [], []
-        for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):  # each undirected neighbour pair once
-            a = (slice(0, rows - dr), slice(max(0, -dc), cols - max(0, dc)))
-            b = (slice(dr, rows), slice(max(0, dc), cols + min(0, dc)))
-            both = free[a] & free[b]
-            length = self.res * math.hypot(dr, dc)
-            src.append(index[a][both])
-            dst.append(index[b][both])
-            weight.append(length * (1.0 + 0.5 * (cost[a][both] + cost[b][both])))
-        src, dst, weight = np.concatenate(src), np.concatenate(dst), np.concatenate(weight)
-        graph = coo_matrix((weight, (src, dst)), shape=(rows * cols, rows * cols)).tocsr()
-        dist = dijkstra(graph, directed=False, indices=index[goal_cell])
-        return dist.reshape(rows, cols)
 
     def path(self, start, max_cells=2000):
         """Cell centres from start down the potential to the goal (steepest descent over the 8

@@ -7,8 +7,10 @@ import math
 import numpy as np
 import pytest
 
+from drl_nav import planner
 from drl_nav.actions import from_velocity, to_velocity
-from drl_nav.planner import ClassicalPlanner, CostMap, PathGuide, PlannerParams, Potential, body_clearance
+from drl_nav.planner import ClassicalPlanner, CostMap, PathGuide, PlannerParams, Potential, body_clearance, \
+    distance_transform, grid_dijkstra
 
 RES = 0.05
 
@@ -188,3 +190,71 @@ def test_the_guided_relative_goal_turns_the_heading_by_the_corner_and_keeps_it_i
     open_room = np.zeros((200, 200), np.int8)
     guide.begin(pose, 6.0, 0.1)  # a new episode plans anew, here on an empty map
     assert guide.relative_goal(pose, 6.0, 0.1, lambda: (open_room, RES, (0.0, 0.0))) == (6.0, 0.1)
+
+
+def scipy_potential(free, cost, res, goal_cell):
+    """The potential as scipy's Dijkstra gave it before the C++ core: the runs trained until then planned so."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    rows, cols = free.shape
+    index = np.arange(rows * cols).reshape(rows, cols)
+    src, dst, weight = [], [], []
+    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        a = (slice(0, rows - dr), slice(max(0, -dc), cols - max(0, dc)))
+        b = (slice(dr, rows), slice(max(0, dc), cols + min(0, dc)))
+        both = free[a] & free[b]
+        src.append(index[a][both])
+        dst.append(index[b][both])
+        weight.append(res * math.hypot(dr, dc) * (1.0 + 0.5 * (cost[a][both] + cost[b][both])))
+    graph = coo_matrix((np.concatenate(weight), (np.concatenate(src), np.concatenate(dst))),
+                       shape=(rows * cols, rows * cols)).tocsr()
+    return dijkstra(graph, directed=False, indices=index[goal_cell]).reshape(rows, cols)
+
+
+def test_the_core_dijkstra_gives_scipys_potential_to_the_bit():
+    """Guided runs trained before and after the core must have seen the same plans: not close, equal."""
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        rows, cols = (int(n) for n in rng.integers(1, 50, 2))
+        free = rng.random((rows, cols)) < rng.uniform(0.3, 1.0)
+        cost = rng.random((rows, cols)) * float(rng.choice([0.0, 1.0, 9.0]))
+        if rng.random() < 0.5:
+            cost = np.round(cost, 1)  # equal costs make equal-length paths, whose sums may round apart
+        goal = (int(rng.integers(rows)), int(rng.integers(cols)))
+        free[goal] |= rng.random() < 0.8
+        res = float(rng.choice([0.05, 0.1, 0.3]))
+        assert np.array_equal(grid_dijkstra(free, cost, res, goal), scipy_potential(free, cost, res, goal))
+
+
+def test_a_plan_through_the_room_is_the_same_with_scipys_dijkstra(monkeypatch):
+    costmap = CostMap(room(extra=[(2, 2, 3, 3), (6, 7, 6.5, 8)]), RES, (0.0, 0.0), PlannerParams())
+    core = Potential(costmap, (8.0, 8.0), (1.0, 1.0))
+    monkeypatch.setattr(planner, "grid_dijkstra", scipy_potential)
+    reference = Potential(costmap, (8.0, 8.0), (1.0, 1.0))
+    assert np.isfinite(core.values).sum() > 5000
+    assert np.array_equal(core.values, reference.values)
+    assert np.array_equal(core.path((1.0, 1.0)), reference.path((1.0, 1.0)))
+
+
+def test_the_core_distance_transform_gives_scipys_to_the_bit():
+    from scipy import ndimage
+
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        rows, cols = (int(n) for n in rng.integers(1, 60, 2))
+        occupied = rng.random((rows, cols)) < float(rng.choice([0.002, 0.05, 0.5, 0.95]))
+        occupied[int(rng.integers(rows)), int(rng.integers(cols))] = True
+        assert np.array_equal(distance_transform(occupied), ndimage.distance_transform_edt(~occupied))
+    occupied = room() >= 50
+    assert np.array_equal(distance_transform(occupied), ndimage.distance_transform_edt(~occupied))
+    with pytest.raises(ValueError, match="occupied cell"):
+        distance_transform(np.zeros((3, 3), bool))
+
+
+def test_the_core_dijkstra_refuses_a_goal_off_the_grid_and_mismatched_arrays():
+    free, cost = np.ones((3, 4), bool), np.zeros((3, 4))
+    with pytest.raises(ValueError, match=r"goal cell \(3, 0\) outside the 3 x 4 grid"):
+        grid_dijkstra(free, cost, 0.1, (3, 0))
+    with pytest.raises(ValueError, match="one shape"):
+        grid_dijkstra(free, np.zeros((4, 3)), 0.1, (0, 0))
