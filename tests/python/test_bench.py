@@ -16,6 +16,6 @@ def test_bench_prints_one_json_line_with_the_contract_keys(tmp_path):
     for key in KEYS:
         assert figures[key] > 0, key
     assert figures["clouds_received"] > 0
-    assert figures["train_env_steps_per_s"] > 0
+    assert figures["train_env_steps_per_s"] > 0 and figures["plan_ms"] > 0
     assert set(figures["updates_per_s"]) == {"sac", "td3", "ddpg"}
     assert figures["step_latency_ms_p99"] >= figures["step_latency_ms_mean"] * 0.5
