@@ -24,7 +24,7 @@ import yaml
 from drl_nav import rosenv
 from drl_nav.bag_eval import write_json
 from drl_nav.compare import METRICS, fmt, seed_statistics
-from drl_nav.metrics import mean_ci95
+from drl_nav.metrics import difference_ci95, mean_ci95
 
 ALGORITHMS = ("sac", "td3", "ddpg")
 REWARDS = ("sparse", "slam", "dense")
@@ -330,6 +330,24 @@ def world_table(rows, world):
     return "\n".join(lines)
 
 
+def grids_table(cells, other, names, world):
+    """Successes per combination in two grids beside the thesis's, and the difference of their means."""
+    lines = ["| Algorithm | Thesis | `%s/` | `%s/` | Difference (95 %% CI) |" % names, "|---|---|---|---|---|"]
+    order = [label(a, r) for a in ALGORITHMS for r in reversed(REWARDS)] + ["A*+DWA"]
+    for lab in order:
+        sides = [grid.get((lab, world)) or {} for grid in (cells, other)]
+        if not any(sides):
+            continue
+        goals = [[runs[s]["goal"] for s in sorted(runs)] for runs in sides]
+        shown = ["%s (%s)" % (fmt(*mean_ci95(g)), ", ".join(map(str, g))) if g else "—" for g in goals]
+        diff, half = difference_ci95(*goals)
+        thesis = THESIS[world].get(lab)
+        lines.append("| %s | %s | %s | %s | %s |" % (
+            lab, "%d/64" % thesis if thesis is not None else "—", shown[0], shown[1],
+            "—" if math.isnan(diff) else ("%+.2f" % diff) + ("" if math.isnan(half) else " ± %.2f" % half)))
+    return "\n".join(lines)
+
+
 def outcomes_table(cells):
     """How the episodes end, mean over seeds: a policy that times out (circles, creeps) fails otherwise than
     one that collides, and the success tables cannot tell them apart."""
@@ -565,11 +583,12 @@ def figures(cells, out_dir):
     return written
 
 
-def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_rewards=None):
+def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_rewards=None, compare=None):
     """worlds_dir: where <world>.sdf and <world>.episodes.yaml lie, for the table of goals behind walls
     (left out without it). title: the heading of a report on runs other than the grid's (a pilot), which
     says nothing of `make results` or of the policy `make demo` runs. shipped_rewards: config/rewards.yaml's
-    coefficients, which the runs' own are compared with. The figures go to a folder named as out_md."""
+    coefficients, which the runs' own are compared with. compare: another policies folder (a grid trained
+    otherwise), whose successes are set beside these. The figures go to a folder named as out_md."""
     cells, runs = collect(policies)
     fig_dir = os.path.splitext(out_md)[0]
     names = figures(cells, fig_dir) if cells else []
@@ -589,6 +608,16 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
         rows = rows_for(cells, world)
         parts += ["## %s world (thesis Table %s)" % (world.capitalize(), table), ""]
         parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
+    if compare:
+        other, _ = collect(compare)
+        names = tuple(os.path.basename(os.path.normpath(d)) for d in (policies, compare))
+        parts += ["## Beside the grid in `%s/`" % names[1], "",
+                  "Successful episodes of 64, mean over seeds ± 95 %% CI (per seed in brackets), here and in the runs "
+                  "of `%s/`, trained otherwise (its own report says how). The difference is this grid's mean minus "
+                  "that one's, with a 95 %% interval from Welch's t (unequal variances): where it excludes 0, the "
+                  "grids differ at the 5 %% level." % names[1], ""]
+        for world in WORLDS:
+            parts += ["**%s**" % world.capitalize(), "", grids_table(cells, other, names, world), ""]
     if cells:
         parts += ["## How the episodes end", "", "Episodes of 64 per world, mean over seeds.", "",
                   outcomes_table(cells), ""]
@@ -767,6 +796,7 @@ def main(argv=None):
     p.add_argument("--worlds", default="", help="folder of the worlds' .sdf and .episodes.yaml; "
                    "default: the package's worlds/")
     p.add_argument("--title", default="", help="heading of a report on runs beside the grid (a pilot)")
+    p.add_argument("--compare", default="", help="another policies folder whose successes are set beside these")
     args = ap.parse_args(argv)
 
     def worlds_dir():
@@ -810,7 +840,7 @@ def main(argv=None):
         publish(args.runs, args.to, budget(args.steps))
     elif args.command == "report":
         print(report(args.policies, args.out, args.notes or None, worlds_dir(), args.title or None,
-                     shipped_rewards()))
+                     shipped_rewards(), args.compare or None))
     return 0
 
 

@@ -39,3 +39,22 @@ def mean_ci95(values):
     t = {2: 12.706, 3: 4.303, 4: 3.182, 5: 2.776, 6: 2.571, 7: 2.447, 8: 2.365, 9: 2.306, 10: 2.262}
     q = t.get(len(x), 1.96 if len(x) > 30 else 2.1)
     return float(x.mean()), float(q * x.std(ddof=1) / math.sqrt(len(x)))
+
+
+def difference_ci95(a, b):
+    """mean(a) - mean(b) and the half-width of its 95 % confidence interval (Welch's t, unequal variances):
+    two grids' seeds compared. The half-width is nan with fewer than two values on a side, and 0 when
+    neither side varies."""
+    x, y = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    if len(x) == 0 or len(y) == 0:
+        return math.nan, math.nan
+    diff = float(x.mean() - y.mean())
+    if len(x) < 2 or len(y) < 2:
+        return diff, math.nan
+    vx, vy = x.var(ddof=1) / len(x), y.var(ddof=1) / len(y)
+    if vx + vy == 0:
+        return diff, 0.0
+    from scipy.stats import t
+
+    df = (vx + vy) ** 2 / (vx ** 2 / (len(x) - 1) + vy ** 2 / (len(y) - 1))
+    return diff, float(t.ppf(0.975, df) * math.sqrt(vx + vy))

@@ -311,6 +311,23 @@ def test_the_report_says_how_the_runs_were_trained_and_what_differs(tmp_path):
            "global plan" in method and "Reward coefficients" not in method
 
 
+def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
+    for seed, (ours, theirs) in enumerate([((64, 59), (61, 56)), ((63, 57), (62, 47)), ((64, 54), (61, 31))]):
+        make_run(tmp_path / "policies", "sac", "dense", seed, ours)
+        make_run(tmp_path / "policies_thesis_method", "sac", "dense", seed, theirs)
+    make_run(tmp_path / "policies_thesis_method", "td3", "slam", 0, (47, 14))
+    text = ex.report(str(tmp_path / "policies"), str(tmp_path / "results.md"),
+                     compare=str(tmp_path / "policies_thesis_method"))
+    beside = text.split("## Beside the grid in `policies_thesis_method/`")[1].split("## How the episodes end")[0]
+    sparse, cluttered = beside.split("**Sparse**")[1].split("**Cluttered**")
+    assert "| Algorithm | Thesis | `policies/` | `policies_thesis_method/` | Difference (95 % CI) |" in sparse
+    # Equal spreads, n = 3 on both sides: Welch's t has 4 degrees of freedom (2.776), se = sqrt(2/9).
+    assert "| SAC-Dense | 64/64 | 63.67 ± 1.43 (64, 63, 64) | 61.33 ± 1.43 (61, 62, 61) | +2.33 ± 1.31 |" in sparse
+    assert "| TD3-Slam | 63/64 | — | 47.00 (47) | — |" in sparse
+    assert "| SAC-Dense | 56/64 | 56.67 ± 6.25 (59, 57, 54) | 44.67 ± 31.46 (56, 47, 31) | +12.00 ± 29.9" in cluttered
+    assert "## Beside" not in ex.report(str(tmp_path / "policies"), str(tmp_path / "alone.md"))
+
+
 def test_report_without_runs_says_so(tmp_path):
     (tmp_path / "policies").mkdir()
     text = ex.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))

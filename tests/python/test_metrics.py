@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from drl_nav.metrics import episode_metrics, jerk, mean_ci95
+from drl_nav.metrics import difference_ci95, episode_metrics, jerk, mean_ci95
 
 DT = 0.1
 
@@ -46,3 +46,14 @@ def test_confidence_interval():
     m, h = mean_ci95([1.0, 2.0, 3.0])
     assert m == 2.0 and h == pytest.approx(4.303 * 1.0 / math.sqrt(3))
     assert math.isnan(mean_ci95([5.0])[1])
+
+
+def test_the_difference_of_two_grids_means_has_welchs_interval():
+    # Equal spreads and sizes: Welch's degrees of freedom are 2 (n - 1) = 4, t = 2.776, se = sqrt(2 * (1/3) / 3).
+    d, h = difference_ci95([64, 63, 64], [61, 62, 61])
+    assert d == pytest.approx(7 / 3) and h == pytest.approx(2.7764 * math.sqrt(2 / 9), rel=1e-4)
+    # One tight side: the degrees of freedom fall towards the other side's n - 1 = 2 (t = 4.303).
+    d, h = difference_ci95([59, 57, 54], [60, 60, 60])
+    assert d == pytest.approx(-3.3333, rel=1e-4) and h > 4.0 * math.sqrt(np.var([59, 57, 54], ddof=1) / 3)
+    assert difference_ci95([64, 64], [64, 64, 64]) == (0.0, 0.0)
+    assert math.isnan(difference_ci95([64], [60, 61])[1]) and math.isnan(difference_ci95([], [1, 2])[0])
