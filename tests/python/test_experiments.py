@@ -324,7 +324,8 @@ def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
     # Equal spreads, n = 3 on both sides: Welch's t has 4 degrees of freedom (2.776), se = sqrt(2/9).
     assert "| SAC-Dense | 64/64 | 63.67 ± 1.43 (64, 63, 64) | 61.33 ± 1.43 (61, 62, 61) | +2.33 ± 1.31 |" in sparse
     assert "| TD3-Slam | 63/64 | — | 47.00 (47) | — |" in sparse
-    assert "| SAC-Dense | 56/64 | 56.67 ± 6.25 (59, 57, 54) | 44.67 ± 31.46 (56, 47, 31) | +12.00 ± 29.9" in cluttered
+    assert "| SAC-Dense | 56/64 | 56.67 ± 6.25 (59, 57, 54) | 44.67 ± 31.46 (56, 47, 31) | +12.00 ± 29.9" \
+        in cluttered
     assert "## Beside" not in ex.report(str(tmp_path / "policies"), str(tmp_path / "alone.md"))
 
 
