@@ -6,7 +6,9 @@
        roslaunch drl_nav validate.launch run_dir:=runs/experiments/sac_dense_s0 world:=validation_open
      (rosrun drl_nav experiments evaluate runs both). Each writes <run_dir>/validation/<world>.csv; the one
      that completes the worlds pools their episodes and writes <run_dir>/validation.csv and
-     <run_dir>/selected.pt, which evaluate.launch then evaluates. -->
+     <run_dir>/selected.pt, which evaluate.launch then evaluates. Run again, a world judges only the agents it
+     has not judged over as many episodes (by checkpoint digest), so an interrupted validation goes on where it
+     stopped (<run_dir>/validation/<world>.partial.csv); delete <run_dir>/validation to judge all anew. -->
 <launch>
   <arg name="run_dir"/>
   <arg name="world" default="validation"/>  <!-- the world this launch judges the agents in -->

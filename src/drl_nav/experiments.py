@@ -162,13 +162,15 @@ def evaluate(run_dir, world, episodes=64, guidance=""):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def validate(run_dir):
+def validate(run_dir, fresh=False):
     """Picks the run's policy on the validation worlds (validate.launch, once per world): writes selected.pt,
-    validation.csv."""
+    validation.csv. An interrupted validation goes on where it stopped (validate.launch keeps the agents each
+    world judged); fresh judges every agent anew."""
     from drl_nav.validate_node import DEFAULT_WORLDS, remove_pick
 
     remove_pick(run_dir)  # a failed validation must not leave the last pick standing
-    shutil.rmtree(os.path.join(run_dir, "validation"), ignore_errors=True)
+    if fresh:
+        shutil.rmtree(os.path.join(run_dir, "validation"), ignore_errors=True)
     with open(os.path.join(run_dir, "validate.log"), "w") as out:
         for world in DEFAULT_WORLDS:
             start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir), "world:=" + world,
@@ -200,7 +202,7 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
                 log("%s keeps no evaluation agents (trained before they were kept): its best.pt is evaluated" % name)
             else:
                 log("validate %s" % name)
-                chosen = validate(run_dir)
+                chosen = validate(run_dir, fresh=force)
                 log("%s: the agent at %s steps (%.0f %% on the validation worlds)" % (
                     name, chosen["total_steps"], 100 * float(chosen["eval/success_rate"])))
                 for world in worlds:  # a new pick makes the old test-world numbers stale

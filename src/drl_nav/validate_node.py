@@ -64,21 +64,43 @@ def atomic_csv(path, fields, rows):
     os.replace(tmp, path)
 
 
-def write_world_results(run_dir, world, rows):
+def partial_results_path(run_dir, world):
+    """The rows of a world's run so far: what an interrupted run leaves for the next to go on from."""
+    return os.path.join(run_dir, "validation", world + ".partial.csv")
+
+
+def write_world_results(run_dir, world, rows, partial=False):
     """rows: one per candidate, with its evaluation, episodes and checkpoint digest."""
     os.makedirs(os.path.join(run_dir, "validation"), exist_ok=True)
-    atomic_csv(world_results_path(run_dir, world), WORLD_FIELDS, rows)
+    atomic_csv((partial_results_path if partial else world_results_path)(run_dir, world), WORLD_FIELDS, rows)
+    if not partial and os.path.exists(partial_results_path(run_dir, world)):
+        os.remove(partial_results_path(run_dir, world))
 
 
-def read_world_results(run_dir, world):
-    """The world's rows (numbers parsed), or None if it has not been run."""
-    path = world_results_path(run_dir, world)
+def read_rows(path):
     if not os.path.exists(path):
         return None
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     return [dict({k: float(r[k]) for k in RATES}, total_steps=int(r["total_steps"]), episodes=int(r["episodes"]),
                  checkpoint=r["checkpoint"]) for r in rows]
+
+
+def read_world_results(run_dir, world):
+    """The world's rows (numbers parsed), or None if it has not been run to the end."""
+    return read_rows(world_results_path(run_dir, world))
+
+
+def judged_before(run_dir, world, episodes):
+    """{(steps, checkpoint digest): row} of the agents this world has judged already over `episodes` episodes,
+    in a finished or an interrupted run: the deterministic policy on the seeded episodes scores the same
+    again, so a validation cut short (a session's end) goes on where it stopped."""
+    out = {}
+    for path in (world_results_path(run_dir, world), partial_results_path(run_dir, world)):
+        for r in read_rows(path) or []:
+            if r["episodes"] == episodes:
+                out[(r["total_steps"], r["checkpoint"])] = r
+    return out
 
 
 def combine(found, per_world):
@@ -169,19 +191,26 @@ def main():
     remove_pick(run_dir)
     name = os.path.basename(run_dir.rstrip("/"))
     rows, agents = [], []
+    n_episodes = episodes or env.eval_episodes
+    before = judged_before(run_dir, world, n_episodes)
     for steps, path in found:
-        try:
-            agent = load_agent(path)
-        except CheckpointError as e:
-            rospy.logfatal("validator: %s", e)
-            return 2
-        result = evaluate(env, agent, episodes or None)
         agents.append((steps, path, digest(path)))
-        rows.append(dict({k: v for k, v in result.items() if k != "episodes"}, total_steps=steps,
-                         episodes=len(result["episodes"]), checkpoint=agents[-1][2]))
-        rospy.loginfo("validator: %s at %d steps: %.0f%% goals, %.0f%% collisions on %d episodes of %s", name, steps,
-                      100 * result["eval/success_rate"], 100 * result["eval/collision_rate"], rows[-1]["episodes"],
-                      world)
+        row = before.get((steps, agents[-1][2]))
+        reused = row is not None
+        if not reused:
+            try:
+                agent = load_agent(path)
+            except CheckpointError as e:
+                rospy.logfatal("validator: %s", e)
+                return 2
+            result = evaluate(env, agent, n_episodes)
+            row = dict({k: v for k, v in result.items() if k != "episodes"}, total_steps=steps,
+                       episodes=len(result["episodes"]), checkpoint=agents[-1][2])
+        rows.append(row)
+        write_world_results(run_dir, world, rows, partial=True)
+        rospy.loginfo("validator: %s at %d steps: %.0f%% goals, %.0f%% collisions on %d episodes of %s%s", name,
+                      steps, 100 * row["eval/success_rate"], 100 * row["eval/collision_rate"], row["episodes"],
+                      world, " (judged before)" if reused else "")
     write_world_results(run_dir, world, rows)
     per_world = {w: rows if w == world else read_world_results(run_dir, w) for w in worlds}
     missing = [w for w, r in per_world.items() if r is None]

@@ -117,6 +117,12 @@ def test_the_validation_world_picks_among_the_kept_agents(tmp_path):
     p = validate("validation_open")
     assert "validation/validation.csv judged other agents" in p.stdout + p.stderr, p.stdout[-3000:]
     assert not (run / "selected.pt").exists()
+    # Run again, a world judges only the agents it has not judged: the retrained one.
+    p = validate("validation")
+    assert "run at 60000 steps: 100% goals, 0% collisions on 2 episodes of validation (judged before)" in p.stdout
+    retrained = [line for line in p.stdout.splitlines() if "run at 70000 steps:" in line]
+    assert retrained and not any("judged before" in line for line in retrained), p.stdout[-3000:]
+    assert (run / "selected.pt").exists() and not (run / "validation" / "validation.partial.csv").exists()
 
 
 def test_validation_without_kept_agents_says_where_it_looked(tmp_path):
@@ -124,3 +130,17 @@ def test_validation_without_kept_agents_says_where_it_looked(tmp_path):
     p = subprocess.run(["roslaunch", "-p", str(port), "drl_nav", "validate.launch", "run_dir:=%s" % tmp_path],
                        env=rosenv.loopback_env(port), capture_output=True, text=True, timeout=300)
     assert "no agents kept at or after 50000 steps in %s/evals" % tmp_path in p.stdout + p.stderr
+
+
+def test_an_interrupted_validation_keeps_the_agents_it_judged_over_as_many_episodes(tmp_path):
+    from drl_nav import validate_node as vn
+
+    row = {"total_steps": 60000, "eval/success_rate": 0.5, "eval/collision_rate": 0.25, "eval/mean_return": 1 / 3,
+           "eval/mean_steps": 123.0, "episodes": 32, "checkpoint": "abc"}
+    vn.write_world_results(str(tmp_path), "validation", [row, dict(row, total_steps=70000, episodes=2)], partial=True)
+    kept = vn.judged_before(str(tmp_path), "validation", 32)
+    assert list(kept) == [(60000, "abc")] and kept[(60000, "abc")] == row  # floats round-trip exactly
+    assert vn.read_world_results(str(tmp_path), "validation") is None  # a partial run is no result
+    vn.write_world_results(str(tmp_path), "validation", [row])
+    assert not os.path.exists(vn.partial_results_path(str(tmp_path), "validation"))
+    assert vn.read_world_results(str(tmp_path), "validation") == [row]
