@@ -58,7 +58,13 @@ def read_csv(path):
 
 
 def read_evals(run_dir):
-    return read_csv(os.path.join(run_dir, "evals.csv"))
+    """evals.csv, one row per evaluation. A run killed after the evaluation that followed a checkpoint redoes it
+    on resume (the checkpoint came first): the same agent, the same scores, a second row; the last one stands."""
+    rows = {}
+    for r in read_csv(os.path.join(run_dir, "evals.csv")):
+        rows.pop(r["total_steps"], None)
+        rows[r["total_steps"]] = r
+    return list(rows.values())
 
 
 def validation_pick(run_dir):

@@ -91,6 +91,15 @@ def test_publish_copies_the_small_files_of_finished_runs_only(tmp_path):
     assert "best.pt" in os.listdir(dest / "sac_dense_s1") and "selected.pt" not in os.listdir(dest / "sac_dense_s1")
 
 
+def test_an_evaluation_redone_after_a_resume_counts_once(tmp_path):
+    d = make_run(tmp_path, "sac", "dense", 0, (64, 56))
+    with open(d / "evals.csv", "a", newline="") as f:
+        csv.writer(f).writerow([110000, 1400.0, 0.95])  # the final evaluation again, with the resumed wall time
+    _, runs = ex.collect(str(tmp_path))
+    assert [r["total_steps"] for r in ex.read_evals(str(d))] == ["55000", "110000"]
+    assert runs[0]["wall_min"] == pytest.approx(1400.0 / 60)
+
+
 def test_a_run_stopped_before_its_budget_reports_the_steps_it_trained(tmp_path):
     d = make_run(tmp_path, "sac", "dense", 0, (61, 58), steps=70000, picked=(70000, 0.97))
     config = yaml.safe_load((d / "config.yaml").read_text())
