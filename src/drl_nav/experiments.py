@@ -239,6 +239,60 @@ def publish(runs, dest, min_steps):
         log("published %s -> %s" % (name, out))
 
 
+def validation_state(run_dir):
+    """Where a run's validation stands, in words: the pick, or the agents each world has judged so far."""
+    from drl_nav.validate_node import DEFAULT_WORLDS, candidates, partial_results_path, read_rows, \
+        world_results_path
+
+    picked = validation_pick(run_dir)
+    if picked and os.path.exists(os.path.join(run_dir, "selected.pt")):
+        return "picked %dk (%.0f %%)" % (int(picked["total_steps"]) // 1000, 100 * float(picked["eval/success_rate"]))
+    n = len(candidates(run_dir, 50000))
+    done = []
+    for world in DEFAULT_WORLDS:
+        rows = read_rows(world_results_path(run_dir, world))
+        if rows is None:
+            rows = read_rows(partial_results_path(run_dir, world))
+        if rows is not None:
+            done.append("%s %d/%d" % (world, len(rows), n))
+    return ", ".join(done) or "not started"
+
+
+def status(runs, algorithms, rewards, seeds, steps):
+    """A table of the grid's runs: steps trained, validation, the test worlds' goals; and a count of each."""
+    lines = ["| Run | Trained | Validation | Sparse | Cluttered |", "|---|---|---|---|---|"]
+    names = [run_name(a, r, s) for s in seeds for a in algorithms for r in rewards] + [BASELINE]
+    counts = {"trained": 0, "validated": 0, "evaluated": 0}
+    for name in names:
+        run_dir = os.path.join(runs, name)
+        goals = []
+        for world in WORLDS:
+            path = os.path.join(run_dir, "eval_%s.json" % world)
+            if os.path.exists(path):
+                with open(path) as f:
+                    t = json.load(f)["bags"][0]["totals"]
+                goals.append("%d/%d" % (t["goal"], t["episodes"]))
+            else:
+                goals.append("—")
+        counts["evaluated"] += all(g != "—" for g in goals)
+        if name == BASELINE:
+            lines.append("| %s | — | — | %s | %s |" % (name, *goals))
+            continue
+        done = trained_steps(run_dir)
+        # Between evaluations, the episodes log tells how far a training has got.
+        episodes = read_csv(os.path.join(run_dir, "episodes.csv"))
+        so_far = max(done, int(episodes[-1]["total_steps"])) if episodes else done
+        counts["trained"] += done >= steps
+        state = validation_state(run_dir) if done >= steps else "—"
+        counts["validated"] += state.startswith("picked")
+        lines.append("| %s | %s | %s | %s | %s |" % (name, "%d/%d" % (so_far, steps) if so_far else "not started",
+                                                    state, *goals))
+    lines += ["", "%d of %d runs trained to %d steps, %d validated, %d of %d (baseline included) evaluated on both "
+              "test worlds." % (counts["trained"], len(names) - 1, steps, counts["validated"], counts["evaluated"],
+                                len(names))]
+    return "\n".join(lines)
+
+
 # ---------------------------------------------------------------- the report
 
 def collect(policies):
@@ -793,6 +847,12 @@ def main(argv=None):
     p.add_argument("--guidance", choices=("direct", "path"), default="",
                    help="path: each policy's goal moved onto the global plan on the mapper's grid; "
                    "default: as each run was trained")
+    p = sub.add_parser("status", help="where each run of a grid stands: training, validation, test worlds")
+    p.add_argument("--runs", default=os.path.join(os.getcwd(), "runs", "experiments"))
+    p.add_argument("--algorithms", nargs="+", default=list(ALGORITHMS), choices=ALGORITHMS)
+    p.add_argument("--rewards", nargs="+", default=list(REWARDS), choices=REWARDS)
+    p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
+    p.add_argument("--steps", type=int, default=0, help="the grid's budget; 0: config/train.yaml's")
     p = sub.add_parser("publish", help="copy finished runs' small files into the policies folder")
     p.add_argument("--runs", default=os.path.join(os.getcwd(), "runs", "experiments"))
     p.add_argument("--to", required=True)
@@ -844,6 +904,8 @@ def main(argv=None):
     elif args.command == "evaluate":
         evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
                      only=args.only, guidance=args.guidance)
+    elif args.command == "status":
+        print(status(args.runs, args.algorithms, args.rewards, args.seeds, budget(args.steps)))
     elif args.command == "publish":
         publish(args.runs, args.to, budget(args.steps))
     elif args.command == "report":

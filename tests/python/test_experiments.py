@@ -338,13 +338,39 @@ def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
     assert "## Beside" not in ex.report(str(tmp_path / "policies"), str(tmp_path / "alone.md"))
 
 
+def test_status_tells_how_far_each_run_has_got(tmp_path):
+    from drl_nav import validate_node as vn
+
+    make_run(tmp_path, "sac", "dense", 0, (64, 59), picked=(110000, 0.97))
+    half = make_run(tmp_path, "td3", "dense", 0, (0, 0))
+    for world in ex.WORLDS:
+        os.remove(half / ("eval_%s.json" % world))
+    (half / "evals").mkdir()
+    for steps in (50000, 60000, 70000):
+        (half / "evals" / ("%07d.pt" % steps)).write_bytes(b"x")
+    row = {"total_steps": 50000, "eval/success_rate": 0.5, "eval/collision_rate": 0.0, "eval/mean_return": 1.0,
+           "eval/mean_steps": 100.0, "episodes": 32, "checkpoint": "abc"}
+    vn.write_world_results(str(half), "validation", [row, dict(row, total_steps=60000), dict(row, total_steps=70000)])
+    vn.write_world_results(str(half), "validation_open", [row], partial=True)
+    early = tmp_path / "ddpg_dense_s0"
+    early.mkdir()
+    (early / "episodes.csv").write_text("episode,total_steps\n0,120\n1,2345\n")
+    text = ex.status(str(tmp_path), ["sac", "td3", "ddpg"], ["dense"], [0], 110000)
+    assert "| sac_dense_s0 | 110000/110000 | picked 110k (97 %) | 64/64 | 59/64 |" in text
+    assert "| td3_dense_s0 | 110000/110000 | validation 3/3, validation_open 1/3 | — | — |" in text
+    assert "| ddpg_dense_s0 | 2345/110000 | — | — | — |" in text
+    assert "| astar_dwa | — | — | — | — |" in text
+    assert text.endswith("2 of 3 runs trained to 110000 steps, 1 validated, 1 of 4 (baseline included) evaluated on "
+                         "both test worlds.")
+
+
 def test_report_without_runs_says_so(tmp_path):
     (tmp_path / "policies").mkdir()
     text = ex.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
     assert text.count("No evaluations yet.") == 2
 
 
-@pytest.mark.parametrize("name", ["train", "evaluate", "publish", "report", "all"])
+@pytest.mark.parametrize("name", ["train", "evaluate", "status", "publish", "report", "all"])
 def test_every_subcommand_has_help(name, capsys):
     with pytest.raises(SystemExit) as e:
         ex.main([name, "--help"])
