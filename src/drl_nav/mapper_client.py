@@ -85,8 +85,9 @@ class MapReader:
         from rospy.numpy_msg import numpy_msg
 
         class NumpyGetMap:
-            """GetMap whose response's cells arrive as one numpy array: rospy's tuple of 160,000 ints took
-            ~10 ms per map to unpack and convert, and the path guide reads the map every second."""
+            """GetMap whose response's cells arrive as one numpy array: rospy's tuple of one int per cell
+            (160,000 for a 20 m map) took ~10 ms to unpack and convert, and the path guide reads the map every
+            second, the baseline every step."""
             _type, _md5sum = GetMap._type, GetMap._md5sum
             _request_class, _response_class = GetMapRequest, numpy_msg(GetMapResponse)
 
