@@ -366,10 +366,13 @@ def best_run(runs, lab="SAC-Dense"):
     return max(done, key=lambda r: (sum(r[w]["goal"] for w in WORLDS), r["sparse"]["goal"], -r["seed"]))["name"]
 
 
+# The tables' rows: each algorithm with its rewards dense first, then the baseline.
+LABEL_ORDER = [label(a, r) for a in ALGORITHMS for r in reversed(REWARDS)] + ["A*+DWA"]
+
+
 def rows_for(cells, world, keys=None):
-    order = [label(a, r) for a in ALGORITHMS for r in reversed(REWARDS)] + ["A*+DWA"]
     rows = []
-    for lab in order:
+    for lab in LABEL_ORDER:
         runs = cells.get((lab, world))
         if not runs:
             continue
@@ -395,8 +398,7 @@ def world_table(rows, world):
 def grids_table(cells, other, names, world):
     """Successes per combination in two grids beside the thesis's, and the difference of their means."""
     lines = ["| Algorithm | Thesis | `%s/` | `%s/` | Difference (95 %% CI) |" % names, "|---|---|---|---|---|"]
-    order = [label(a, r) for a in ALGORITHMS for r in reversed(REWARDS)] + ["A*+DWA"]
-    for lab in order:
+    for lab in LABEL_ORDER:
         sides = [grid.get((lab, world)) or {} for grid in (cells, other)]
         if not any(sides):
             continue
