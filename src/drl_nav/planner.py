@@ -36,6 +36,15 @@ def planner_core():
     lib.drl_nav_grid_dijkstra.restype = ctypes.c_int
     lib.drl_nav_distance_transform.argtypes = [ctypes.c_int, ctypes.c_int, flags, doubles]
     lib.drl_nav_distance_transform.restype = ctypes.c_int
+    lib.drl_nav_dijkstra_new.argtypes = lib.drl_nav_grid_dijkstra.argtypes
+    lib.drl_nav_dijkstra_new.restype = ctypes.c_void_p
+    lib.drl_nav_dijkstra_settle.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
+    lib.drl_nav_dijkstra_settle.restype = ctypes.c_int
+    lib.drl_nav_dijkstra_delete.argtypes = [ctypes.c_void_p]
+    lib.drl_nav_dijkstra_delete.restype = None
+    lib.drl_nav_descend.argtypes = [ctypes.c_int, ctypes.c_int, doubles, ctypes.c_int, ctypes.c_int, ctypes.c_int,
+                                    ctypes.c_int, ctypes.c_int, np.ctypeslib.ndpointer(np.intc, flags="C_CONTIGUOUS")]
+    lib.drl_nav_descend.restype = ctypes.c_int
     return lib
 
 
@@ -50,20 +59,60 @@ def distance_transform(occupied):
     return out
 
 
-def grid_dijkstra(free, cost, resolution, goal_cell):
-    """Least cost-to-goal of each cell of an 8-connected grid: an edge between free neighbours weighs its
-    length times 1 + the mean of their two costs. inf where no free path leads to the goal."""
+def _dijkstra_arguments(free, cost, resolution, goal_cell):
     free = np.ascontiguousarray(free, dtype=np.uint8)
     cost = np.ascontiguousarray(cost, dtype=np.float64)
     if free.ndim != 2 or cost.shape != free.shape:
         raise ValueError("free and cost must be 2-D arrays of one shape, not %s and %s" % (free.shape, cost.shape))
-    lengths = np.array([resolution * math.hypot(dr, dc) for dr, dc in NEIGHBOUR_OFFSETS])
-    out = np.empty(free.shape)
     rows, cols = free.shape
-    if planner_core().drl_nav_grid_dijkstra(rows, cols, free, cost, lengths, int(goal_cell[0]), int(goal_cell[1]),
-                                            out) != 0:
+    if not (0 <= goal_cell[0] < rows and 0 <= goal_cell[1] < cols):
         raise ValueError("goal cell %s outside the %d x %d grid" % (tuple(goal_cell), rows, cols))
+    lengths = np.array([resolution * math.hypot(dr, dc) for dr, dc in NEIGHBOUR_OFFSETS])
+    return rows, cols, free, cost, lengths, int(goal_cell[0]), int(goal_cell[1])
+
+
+def grid_dijkstra(free, cost, resolution, goal_cell):
+    """Least cost-to-goal of each cell of an 8-connected grid: an edge between free neighbours weighs its
+    length times 1 + the mean of their two costs. inf where no free path leads to the goal."""
+    args = _dijkstra_arguments(free, cost, resolution, goal_cell)
+    out = np.empty(args[2].shape)
+    planner_core().drl_nav_grid_dijkstra(*args, out)
     return out
+
+
+class LazyDijkstra:
+    """grid_dijkstra's search, settled only as far as settle() asks. values holds the final cost-to-goal of
+    every settled cell and, elsewhere, inf or an upper bound larger than any settled value."""
+
+    def __init__(self, free, cost, resolution, goal_cell):
+        args = _dijkstra_arguments(free, cost, resolution, goal_cell)
+        self.values = np.empty(args[2].shape)
+        self._lib = planner_core()
+        self._search = self._lib.drl_nav_dijkstra_new(*args, self.values)
+
+    def settle(self, row, col):
+        """Makes (row, col)'s value final, and that of every cell no farther from the goal."""
+        if self._lib.drl_nav_dijkstra_settle(self._search, int(row), int(col)) != 0:
+            raise ValueError("cell (%d, %d) outside the %d x %d grid" % ((row, col) + self.values.shape))
+
+    def __del__(self):
+        if getattr(self, "_search", None):
+            self._lib.drl_nav_dijkstra_delete(self._search)
+            self._search = None
+
+
+def descend(values, start_cell, goal_cell, max_steps):
+    """The cells (row, col) of steepest descent on values from start_cell over the 8 neighbours, to goal_cell or
+    to a cell no neighbour improves on, at most max_steps moves; none where start_cell's value is not finite."""
+    values = np.ascontiguousarray(values, dtype=np.float64)
+    cells = np.empty((max_steps + 1, 2), np.intc)
+    n = planner_core().drl_nav_descend(values.shape[0], values.shape[1], values, int(start_cell[0]),
+                                       int(start_cell[1]), int(goal_cell[0]), int(goal_cell[1]), int(max_steps),
+                                       cells)
+    if n < 0:
+        raise ValueError("start %s or goal %s outside the %d x %d grid" % ((tuple(start_cell), tuple(goal_cell)) +
+                                                                         values.shape))
+    return cells[:n]
 
 
 @dataclass
@@ -124,11 +173,17 @@ class PlannerParams:
         return (-self.chassis_behind + self.chassis_length / 4, -self.chassis_behind - self.chassis_length / 4)
 
 
-def lookup(grid, x0, y0, res, x, y):
-    """grid's values at the points (rows along y from y0, columns along x from x0); inf off the grid."""
+def cells_of(shape, x0, y0, res, x, y):
+    """Row and column of each point in a grid of shape (rows along y from y0, columns along x from x0), and
+    whether it lies inside."""
     row = np.floor((np.asarray(y) - y0) / res).astype(int)
     col = np.floor((np.asarray(x) - x0) / res).astype(int)
-    inside = (row >= 0) & (row < grid.shape[0]) & (col >= 0) & (col < grid.shape[1])
+    return row, col, (row >= 0) & (row < shape[0]) & (col >= 0) & (col < shape[1])
+
+
+def lookup(grid, x0, y0, res, x, y):
+    """grid's values at the points (rows along y from y0, columns along x from x0); inf off the grid."""
+    row, col, inside = cells_of(grid.shape, x0, y0, res, x, y)
     out = np.full(np.shape(row), np.inf)
     out[inside] = grid[row[inside], col[inside]]
     return out
@@ -181,9 +236,12 @@ class CostMap:
 
 class Potential:
     """Cost-to-goal (m, inflated) of each cell of a coarse grid that covers the
-    map, the robot and the goal; Dijkstra from the goal over 8-connected cells."""
+    map, the robot and the goal; Dijkstra from the goal over 8-connected cells.
+    lazy: the search settles only the cells that at() and path() ask for (and
+    those nearer the goal), so values is final only there; the answers are
+    the same to the bit."""
 
-    def __init__(self, costmap, goal, robot, margin=3.0):
+    def __init__(self, costmap, goal, robot, margin=3.0, lazy=False):
         p = costmap.params
         res = p.plan_resolution
         h, w = costmap.distance.shape
@@ -214,7 +272,8 @@ class Potential:
         for radius in (p.lethal_radius, p.footprint_radius + 0.02):
             free = (clearance >= radius) | near
             free[g] = True
-            self.values = grid_dijkstra(free, cost, res, g)
+            self._search = LazyDijkstra(free, cost, res, g) if lazy else None
+            self.values = self._search.values if lazy else grid_dijkstra(free, cost, res, g)
             self.radius = radius
             self.reachable_from_robot = math.isfinite(self.value_at(robot))
             if self.reachable_from_robot:
@@ -229,27 +288,18 @@ class Potential:
         """Cell centres from start down the potential to the goal (steepest descent over the 8
         neighbours): the global plan, empty where start is cut off."""
         r, c = self._cell(start)
-        if not math.isfinite(self.values[r, c]):
-            return np.zeros((0, 2))
-        rows, cols = self.shape
-        cells = [(r, c)]
-        goal = self._cell(self.goal)
-        for _ in range(max_cells):
-            if (r, c) == goal:
-                break
-            r0, r1, c0, c1 = max(r - 1, 0), min(r + 2, rows), max(c - 1, 0), min(c + 2, cols)
-            window = self.values[r0:r1, c0:c1]
-            k = int(np.argmin(window))
-            nr, nc = r0 + k // window.shape[1], c0 + k % window.shape[1]
-            if window.flat[k] >= self.values[r, c]:
-                break
-            r, c = nr, nc
-            cells.append((r, c))
-        cells = np.array(cells, float)
+        if self._search is not None:
+            # Every cell down from the start is then final, and every other one larger than the start's.
+            self._search.settle(r, c)
+        cells = descend(self.values, (r, c), self._cell(self.goal), max_cells).astype(float)
         return np.stack([self.x0 + self.res * (cells[:, 1] + 0.5), self.y0 + self.res * (cells[:, 0] + 0.5)], axis=1)
 
     def at(self, x, y):
         """Cost-to-goal at the points; inf where blocked or unreachable."""
+        if self._search is not None:
+            row, col, inside = cells_of(self.shape, self.x0, self.y0, self.res, x, y)
+            for r, c in zip(row[inside], col[inside]):
+                self._search.settle(r, c)
         return lookup(self.values, self.x0, self.y0, self.res, x, y)
 
     def value_at(self, xy):
@@ -364,6 +414,10 @@ class Replanning:
     """A global plan to a goal in the map frame, made anew every replan_every steps and at once
     when the robot's cell is cut off: what the classical baseline and the path guide share."""
 
+    # The path guide reads the potential only along the path down from the robot; the baseline's controller
+    # reads it all around the robot, so its search had better settle the whole grid at once.
+    lazy_potential = False
+
     def __init__(self, params=None):
         self.params = params or PlannerParams()
         self.reset(None)
@@ -376,7 +430,7 @@ class Replanning:
         if self.potential is None or self.since_plan >= self.params.replan_every or \
                 not math.isfinite(self.potential.value_at(pose)):
             self.costmap = CostMap(*grid(), self.params)
-            self.potential = Potential(self.costmap, self.goal, pose)
+            self.potential = Potential(self.costmap, self.goal, pose, lazy=self.lazy_potential)
             self.since_plan, self.plans = 0, self.plans + 1
         self.since_plan += 1
 
@@ -440,6 +494,8 @@ class PathGuide(Replanning):
     the last point of the plan in the robot's line of sight, gives the bearing, and the distance
     is the way to the goal through it. While the goal itself is in sight, as it is in the open
     and in unmapped space, the goal stays what it is."""
+
+    lazy_potential = True
 
     def begin(self, pose, distance, heading_error):
         self.reset(goal_in_map(pose, distance, heading_error))

@@ -5,51 +5,116 @@
 #include <cstddef>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <queue>
 #include <utility>
 #include <vector>
 
-int drl_nav_grid_dijkstra(int rows, int cols, const unsigned char* free_cells, const double* cost,
-                          const double* lengths, int goal_row, int goal_col, double* distance) {
-  if (rows <= 0 || cols <= 0 || goal_row < 0 || goal_row >= rows || goal_col < 0 || goal_col >= cols) return -1;
-  const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
-  const double inf = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) distance[i] = inf;
-  // All eight neighbours: each offset of the header's four, and its opposite with the same length.
-  const int dr[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-  const int dc[8] = {1, 0, 1, -1, -1, 0, -1, 1};
-  const double step[8] = {lengths[0], lengths[1], lengths[2], lengths[3],
-                          lengths[0], lengths[1], lengths[2], lengths[3]};
-
-  // A final distance is the least of dist[u] + w(u, v) over the neighbours u: the same doubles whatever order
-  // equal keys leave the heap in, so the result matches scipy's Dijkstra to the bit.
+// A final distance is the least of dist[u] + w(u, v) over the neighbours u: the same doubles whatever order
+// equal keys leave the heap in, so the result matches scipy's Dijkstra to the bit, and a search stopped early
+// holds those same doubles wherever it has settled.
+struct drl_nav_dijkstra {
   using Entry = std::pair<double, std::size_t>;
+  int rows = 0, cols = 0;
+  std::vector<unsigned char> free_cells, done;
+  std::vector<double> cost;
+  double step[8] = {};
+  double* distance = nullptr;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  const std::size_t goal = static_cast<std::size_t>(goal_row) * cols + goal_col;
-  distance[goal] = 0.0;
-  open.emplace(0.0, goal);
-  std::vector<unsigned char> done(n, 0);
-  while (!open.empty()) {
-    const auto [d, u] = open.top();
-    open.pop();
-    if (done[u]) continue;
-    done[u] = 1;
-    if (!free_cells[u]) continue;  // a goal on an occupied cell reaches nothing
-    const int r = static_cast<int>(u / cols), c = static_cast<int>(u % cols);
-    for (int k = 0; k < 8; ++k) {
-      const int nr = r + dr[k], nc = c + dc[k];
-      if (nr < 0 || nr >= rows || nc < 0 || nc >= cols) continue;
-      const std::size_t v = static_cast<std::size_t>(nr) * cols + nc;
-      if (done[v] || !free_cells[v]) continue;
-      const double weight = step[k] * (1.0 + 0.5 * (cost[u] + cost[v]));
-      const double candidate = d + weight;
-      if (candidate < distance[v]) {
-        distance[v] = candidate;
-        open.emplace(candidate, v);
+
+  // Settles cells in order of distance until stop() holds before the next one, or none is left.
+  template <typename Stop>
+  void run(Stop stop) {
+    // All eight neighbours: each offset of the header's four, and its opposite with the same length.
+    static const int dr[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+    static const int dc[8] = {1, 0, 1, -1, -1, 0, -1, 1};
+    while (!open.empty() && !stop(open.top().first)) {
+      const auto [d, u] = open.top();
+      open.pop();
+      if (done[u]) continue;
+      done[u] = 1;
+      if (!free_cells[u]) continue;  // a goal on an occupied cell reaches nothing
+      const int r = static_cast<int>(u / cols), c = static_cast<int>(u % cols);
+      for (int k = 0; k < 8; ++k) {
+        const int nr = r + dr[k], nc = c + dc[k];
+        if (nr < 0 || nr >= rows || nc < 0 || nc >= cols) continue;
+        const std::size_t v = static_cast<std::size_t>(nr) * cols + nc;
+        if (done[v] || !free_cells[v]) continue;
+        const double weight = step[k] * (1.0 + 0.5 * (cost[u] + cost[v]));
+        const double candidate = d + weight;
+        if (candidate < distance[v]) {
+          distance[v] = candidate;
+          open.emplace(candidate, v);
+        }
       }
     }
   }
+};
+
+drl_nav_dijkstra* drl_nav_dijkstra_new(int rows, int cols, const unsigned char* free_cells, const double* cost,
+                                       const double* lengths, int goal_row, int goal_col, double* distance) {
+  if (rows <= 0 || cols <= 0 || goal_row < 0 || goal_row >= rows || goal_col < 0 || goal_col >= cols) return nullptr;
+  const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  auto* search = new drl_nav_dijkstra;
+  search->rows = rows;
+  search->cols = cols;
+  search->free_cells.assign(free_cells, free_cells + n);
+  search->cost.assign(cost, cost + n);
+  search->done.assign(n, 0);
+  for (int k = 0; k < 8; ++k) search->step[k] = lengths[k % 4];
+  search->distance = distance;
+  std::fill(distance, distance + n, std::numeric_limits<double>::infinity());
+  const std::size_t goal = static_cast<std::size_t>(goal_row) * cols + goal_col;
+  distance[goal] = 0.0;
+  search->open.emplace(0.0, goal);
+  return search;
+}
+
+int drl_nav_dijkstra_settle(drl_nav_dijkstra* search, int row, int col) {
+  if (row < 0 || row >= search->rows || col < 0 || col >= search->cols) return -1;
+  const std::size_t target = static_cast<std::size_t>(row) * search->cols + col;
+  // Keys leave the heap in order: once the target is settled, every cell whose final distance is no larger has
+  // left it, or waits in it with that distance as its key, which settling would not change.
+  search->run([&](double next) { return search->done[target] && next > search->distance[target]; });
   return 0;
+}
+
+void drl_nav_dijkstra_delete(drl_nav_dijkstra* search) { delete search; }
+
+int drl_nav_grid_dijkstra(int rows, int cols, const unsigned char* free_cells, const double* cost,
+                          const double* lengths, int goal_row, int goal_col, double* distance) {
+  std::unique_ptr<drl_nav_dijkstra> search(
+      drl_nav_dijkstra_new(rows, cols, free_cells, cost, lengths, goal_row, goal_col, distance));
+  if (!search) return -1;
+  search->run([](double) { return false; });
+  return 0;
+}
+
+int drl_nav_descend(int rows, int cols, const double* distance, int row, int col, int goal_row, int goal_col,
+                    int max_steps, int* cells) {
+  if (row < 0 || row >= rows || col < 0 || col >= cols || goal_row < 0 || goal_row >= rows || goal_col < 0 ||
+      goal_col >= cols)
+    return -1;
+  const auto at = [&](int r, int c) { return distance[static_cast<std::size_t>(r) * cols + c]; };
+  if (!std::isfinite(at(row, col))) return 0;
+  int count = 0;
+  cells[2 * count] = row;
+  cells[2 * count + 1] = col;
+  ++count;
+  for (int moves = 0; moves < max_steps && !(row == goal_row && col == goal_col); ++moves) {
+    int best_r = -1, best_c = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int r = std::max(row - 1, 0); r < std::min(row + 2, rows); ++r)
+      for (int c = std::max(col - 1, 0); c < std::min(col + 2, cols); ++c)
+        if (best_r < 0 || at(r, c) < best) best = at(r, c), best_r = r, best_c = c;
+    if (best >= at(row, col)) break;
+    row = best_r;
+    col = best_c;
+    cells[2 * count] = row;
+    cells[2 * count + 1] = col;
+    ++count;
+  }
+  return count;
 }
 
 namespace {

@@ -1,4 +1,4 @@
-// The planner core's Dijkstra on grids whose distances are known by hand.
+// The planner core's Dijkstra and descent on grids whose distances are known by hand.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -68,6 +68,45 @@ TEST(GridDijkstra, AGoalOnAnOccupiedCellReachesNothingAndABadGoalIsRefused) {
   EXPECT_EQ(-1, drl_nav_grid_dijkstra(2, 2, free_cells.data(), cost.data(), kLengths, 2, 0, untouched.data()));
   EXPECT_EQ(-1, drl_nav_grid_dijkstra(0, 2, free_cells.data(), cost.data(), kLengths, 0, 0, untouched.data()));
   EXPECT_DOUBLE_EQ(untouched[0], -1.0);
+}
+
+TEST(LazyDijkstra, SettlesUpToTheAskedCellWithTheFullSearchsValues) {
+  // One row of 6 open cells, goal at 0: distances 0..5. Settling cell 2 leaves cells 4 and 5 unsettled.
+  const int cols = 6;
+  std::vector<unsigned char> free_cells(cols, 1);
+  std::vector<double> cost(cols, 0.0), d(cols, -1.0);
+  drl_nav_dijkstra* search =
+      drl_nav_dijkstra_new(1, cols, free_cells.data(), cost.data(), kLengths, 0, 0, d.data());
+  ASSERT_NE(nullptr, search);
+  EXPECT_TRUE(std::isinf(d[3]));
+  ASSERT_EQ(0, drl_nav_dijkstra_settle(search, 0, 2));
+  for (int c = 0; c <= 2; ++c) EXPECT_DOUBLE_EQ(d[c], c);
+  EXPECT_DOUBLE_EQ(d[3], 3.0);  // pushed by cell 2: an upper bound, here already the distance
+  EXPECT_TRUE(std::isinf(d[5]));
+  ASSERT_EQ(0, drl_nav_dijkstra_settle(search, 0, 5));
+  const auto full = plan(1, cols, free_cells, cost, 0, 0);
+  for (int c = 0; c < cols; ++c) EXPECT_EQ(d[c], full[c]);
+  EXPECT_EQ(-1, drl_nav_dijkstra_settle(search, 1, 0));
+  drl_nav_dijkstra_delete(search);
+  EXPECT_EQ(nullptr, drl_nav_dijkstra_new(1, cols, free_cells.data(), cost.data(), kLengths, 0, cols, d.data()));
+}
+
+TEST(Descend, FollowsTheSteepestNeighbourToTheGoalAndStopsWhereNoneImproves) {
+  // Distances from the goal at (0, 0) on an open 3 x 3 grid; the descent from (2, 2) goes diagonally.
+  const int n = 3;
+  std::vector<unsigned char> free_cells(n * n, 1);
+  std::vector<double> cost(n * n, 0.0);
+  auto d = plan(n, n, free_cells, cost, 0, 0);
+  std::vector<int> cells(2 * 10, -1);
+  ASSERT_EQ(3, drl_nav_descend(n, n, d.data(), 2, 2, 0, 0, 9, cells.data()));
+  const int expected[6] = {2, 2, 1, 1, 0, 0};
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(expected[i], cells[i]);
+  EXPECT_EQ(2, drl_nav_descend(n, n, d.data(), 2, 2, 0, 0, 1, cells.data()));  // max_steps moves at most
+  d[1 * n + 1] = d[2 * n + 2] = d[1 * n + 2] = d[2 * n + 1] = 5.0;          // a plateau: no neighbour improves
+  EXPECT_EQ(1, drl_nav_descend(n, n, d.data(), 2, 2, 0, 0, 9, cells.data()));
+  d[2 * n + 2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(0, drl_nav_descend(n, n, d.data(), 2, 2, 0, 0, 9, cells.data()));
+  EXPECT_EQ(-1, drl_nav_descend(n, n, d.data(), 3, 0, 0, 0, 9, cells.data()));
 }
 
 }  // namespace

@@ -9,8 +9,8 @@ import pytest
 
 from drl_nav import planner
 from drl_nav.actions import from_velocity, to_velocity
-from drl_nav.planner import ClassicalPlanner, CostMap, PathGuide, PlannerParams, Potential, body_clearance, \
-    distance_transform, grid_dijkstra
+from drl_nav.planner import ClassicalPlanner, CostMap, LazyDijkstra, PathGuide, PlannerParams, Potential, \
+    body_clearance, descend, distance_transform, grid_dijkstra
 
 RES = 0.05
 
@@ -216,15 +216,93 @@ def test_the_core_dijkstra_gives_scipys_potential_to_the_bit():
     """Guided runs trained before and after the core must have seen the same plans: not close, equal."""
     rng = np.random.default_rng(7)
     for _ in range(200):
-        rows, cols = (int(n) for n in rng.integers(1, 50, 2))
-        free = rng.random((rows, cols)) < rng.uniform(0.3, 1.0)
-        cost = rng.random((rows, cols)) * float(rng.choice([0.0, 1.0, 9.0]))
-        if rng.random() < 0.5:
-            cost = np.round(cost, 1)  # equal costs make equal-length paths, whose sums may round apart
-        goal = (int(rng.integers(rows)), int(rng.integers(cols)))
-        free[goal] |= rng.random() < 0.8
-        res = float(rng.choice([0.05, 0.1, 0.3]))
+        free, cost, res, goal = random_search_grid(rng)
         assert np.array_equal(grid_dijkstra(free, cost, res, goal), scipy_potential(free, cost, res, goal))
+
+
+def random_search_grid(rng):
+    rows, cols = (int(n) for n in rng.integers(1, 50, 2))
+    free = rng.random((rows, cols)) < rng.uniform(0.3, 1.0)
+    cost = rng.random((rows, cols)) * float(rng.choice([0.0, 1.0, 9.0]))
+    if rng.random() < 0.5:
+        cost = np.round(cost, 1)  # equal costs make equal-length paths, whose sums may round apart
+    goal = (int(rng.integers(rows)), int(rng.integers(cols)))
+    free[goal] |= rng.random() < 0.8
+    return free, cost, float(rng.choice([0.05, 0.1, 0.3])), goal
+
+
+def test_a_lazy_search_holds_the_full_searchs_values_wherever_it_has_settled():
+    """The path guide's search stops early; what it has settled must be what the full one gives, to the bit,
+    and every other cell must stay above it so that a descent never steps onto one."""
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        free, cost, res, goal = random_search_grid(rng)
+        full = grid_dijkstra(free, cost, res, goal)
+        lazy = LazyDijkstra(free, cost, res, goal)
+        for _ in range(3):
+            cell = (int(rng.integers(free.shape[0])), int(rng.integers(free.shape[1])))
+            lazy.settle(*cell)
+            near = full <= full[cell]
+            assert np.array_equal(lazy.values[near], full[near])
+            assert (lazy.values[~near] > full[cell]).all()
+            assert (lazy.values >= full).all()
+    with pytest.raises(ValueError, match=r"cell \(5, 0\) outside the 5 x 5 grid"):
+        LazyDijkstra(np.ones((5, 5), bool), np.zeros((5, 5)), 0.1, (0, 0)).settle(5, 0)
+
+
+def python_descent(values, start, goal, max_steps):
+    """Potential.path's steepest descent as numpy did it before the C++ core."""
+    r, c = start
+    if not math.isfinite(values[r, c]):
+        return np.zeros((0, 2), int)
+    rows, cols = values.shape
+    cells = [(r, c)]
+    for _ in range(max_steps):
+        if (r, c) == goal:
+            break
+        r0, r1, c0, c1 = max(r - 1, 0), min(r + 2, rows), max(c - 1, 0), min(c + 2, cols)
+        window = values[r0:r1, c0:c1]
+        k = int(np.argmin(window))
+        if window.flat[k] >= values[r, c]:
+            break
+        r, c = r0 + k // window.shape[1], c0 + k % window.shape[1]
+        cells.append((r, c))
+    return np.array(cells)
+
+
+def test_the_core_descent_is_numpys_step_for_step():
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        free, cost, res, goal = random_search_grid(rng)
+        values = grid_dijkstra(free, cost, res, goal)
+        if rng.random() < 0.3:
+            values = np.round(values, 0)  # plateaus and ties: the first least neighbour wins
+        start = (int(rng.integers(free.shape[0])), int(rng.integers(free.shape[1])))
+        steps = int(rng.choice([1, 5, 2000]))
+        assert np.array_equal(descend(values, start, goal, steps), python_descent(values, start, goal, steps))
+    with pytest.raises(ValueError, match="outside the 2 x 2 grid"):
+        descend(np.zeros((2, 2)), (0, 2), (0, 0), 5)
+
+
+def test_the_path_guide_steers_alike_with_the_lazy_and_the_full_search():
+    """The guide's answers along a drive through the room's door, lazy search against full, to the bit."""
+    class FullSearchGuide(PathGuide):
+        lazy_potential = False
+
+    grid = room(extra=[(2, 2, 3, 3), (6, 7, 6.5, 8)])
+    lazy, full = PathGuide(), FullSearchGuide()
+    rng = np.random.default_rng(2)
+    for start, goal in (((1.0, 1.0), (8.0, 8.0)), ((8.5, 2.0), (1.5, 8.5)), ((5.0, 3.0), (5.0, 4.5))):
+        lazy.reset(goal)
+        full.reset(goal)
+        for t in np.linspace(0.0, 1.0, 40):
+            # Along the straight line (into the wall, where the plans are cut off and made anew) with jitter.
+            x, y = np.add(start, t * np.subtract(goal, start)) + rng.normal(0.0, 0.3, 2)
+            pose = (float(x), float(y), float(rng.uniform(-math.pi, math.pi)))
+            ours = lazy.guide(pose, lambda: (grid, RES, (0.0, 0.0)))
+            assert ours == full.guide(pose, lambda: (grid, RES, (0.0, 0.0)))
+            assert np.array_equal(lazy.potential.path(pose), full.potential.path(pose))
+        assert lazy.plans == full.plans > 4
 
 
 def test_a_plan_through_the_room_is_the_same_with_scipys_dijkstra(monkeypatch):
