@@ -262,8 +262,10 @@ class Potential:
         # The robot may stand closer to a wall than the plan would pass (it squeezed by, or the
         # map grew next to it), and the goal may too: cells near either, outside obstacles, stay
         # open so that the potential around them is finite and leads out.
-        near = (np.hypot(X - robot[0], Y - robot[1]) <= p.lethal_radius + 0.2) | \
-               (np.hypot(X - goal[0], Y - goal[1]) <= p.goal_tolerance)
+        near = np.zeros(self.shape, bool)
+        for centre, radius in ((robot, p.lethal_radius + 0.2), (goal, p.goal_tolerance)):
+            around = self._window(centre, radius)
+            near[around] |= np.hypot(X[around] - centre[0], Y[around] - centre[1]) <= radius
         near &= clearance > 0.5 * p.footprint_radius
         g = self._cell(goal)
         self.goal = (float(goal[0]), float(goal[1]))
@@ -278,6 +280,13 @@ class Potential:
             self.reachable_from_robot = math.isfinite(self.value_at(robot))
             if self.reachable_from_robot:
                 break
+
+    def _window(self, centre, radius):
+        """Slices of the grid that hold every cell whose centre lies within radius of centre."""
+        def span(c0, origin, n):
+            return slice(min(max(math.floor((c0 - radius - origin) / self.res) - 1, 0), n),
+                         min(max(math.ceil((c0 + radius - origin) / self.res) + 1, 0), n))
+        return span(centre[1], self.y0, self.shape[0]), span(centre[0], self.x0, self.shape[1])
 
     def _cell(self, xy):
         r = int((xy[1] - self.y0) / self.res)
@@ -303,7 +312,15 @@ class Potential:
         return lookup(self.values, self.x0, self.y0, self.res, x, y)
 
     def value_at(self, xy):
-        return float(self.at(np.array([xy[0]]), np.array([xy[1]]))[0])
+        """at() of one point, which the path guide asks at every step: in plain floats, the same ones."""
+        if not (math.isfinite(xy[0]) and math.isfinite(xy[1])):
+            return math.inf
+        row, col = math.floor((xy[1] - self.y0) / self.res), math.floor((xy[0] - self.x0) / self.res)
+        if not (0 <= row < self.shape[0] and 0 <= col < self.shape[1]):
+            return math.inf
+        if self._search is not None:
+            self._search.settle(row, col)
+        return float(self.values[row, col])
 
     def estimate(self, x, y):
         """Cost-to-goal where the robot has a path; else, with no path in the map as it stands,

@@ -305,6 +305,17 @@ def test_the_path_guide_steers_alike_with_the_lazy_and_the_full_search():
         assert lazy.plans == full.plans > 4
 
 
+def test_one_points_value_is_at_s_for_any_point_lazy_or_not():
+    costmap = CostMap(room(extra=[(2, 2, 3, 3)]), RES, (0.0, 0.0), PlannerParams())
+    rng = np.random.default_rng(4)
+    for lazy in (False, True):
+        pot = Potential(costmap, (8.0, 8.0), (1.0, 1.0), lazy=lazy)
+        points = rng.uniform(-4.0, 14.0, (300, 2))  # the grid spans -3..13 m: some fall off it
+        for x, y in [*points, (np.nan, 5.0), (5.0, np.inf)]:
+            with np.errstate(invalid="ignore"):  # numpy's cast of nan and inf to a cell index
+                assert pot.value_at((x, y)) == pot.at(np.array([x]), np.array([y]))[0]
+
+
 def test_a_plan_through_the_room_is_the_same_with_scipys_dijkstra(monkeypatch):
     costmap = CostMap(room(extra=[(2, 2, 3, 3), (6, 7, 6.5, 8)]), RES, (0.0, 0.0), PlannerParams())
     core = Potential(costmap, (8.0, 8.0), (1.0, 1.0))
