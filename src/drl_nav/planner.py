@@ -228,6 +228,17 @@ class CostMap:
         """Distance (m) from the points to the nearest occupied cell; inf off the grid."""
         return lookup(self.distance, self.origin[0], self.origin[1], self.resolution, x, y)
 
+    def clearance_on_grid(self, cx, cy):
+        """clearance() at every point of the grid cx x cy (rows along cy), the same values: each row and column
+        is found once, not once per point."""
+        rows = np.floor((np.asarray(cy) - self.origin[1]) / self.resolution).astype(int)
+        cols = np.floor((np.asarray(cx) - self.origin[0]) / self.resolution).astype(int)
+        rows_inside = (rows >= 0) & (rows < self.distance.shape[0])
+        cols_inside = (cols >= 0) & (cols < self.distance.shape[1])
+        out = np.full((len(cy), len(cx)), np.inf)
+        out[np.ix_(rows_inside, cols_inside)] = self.distance[np.ix_(rows[rows_inside], cols[cols_inside])]
+        return out
+
     def inflation_cost(self, clearance):
         p = self.params
         c = np.clip((p.inflation_radius - clearance) / (p.inflation_radius - p.lethal_radius), 0.0, None)
@@ -257,7 +268,7 @@ class Potential:
         X, Y = np.meshgrid(cx, cy)
         # A coarse cell's clearance: the least of the map cells under it, its centre sampled
         # with a half-cell allowance so pooling never hides a wall.
-        clearance = costmap.clearance(X, Y) - 0.5 * res
+        clearance = costmap.clearance_on_grid(cx, cy) - 0.5 * res
         cost = costmap.inflation_cost(clearance) * p.inflation_weight
         # The robot may stand closer to a wall than the plan would pass (it squeezed by, or the
         # map grew next to it), and the goal may too: cells near either, outside obstacles, stay

@@ -305,6 +305,18 @@ def test_the_path_guide_steers_alike_with_the_lazy_and_the_full_search():
         assert lazy.plans == full.plans > 4
 
 
+def test_the_clearance_on_a_grid_of_points_is_that_of_each_point():
+    rng = np.random.default_rng(9)
+    for origin in ((0.0, 0.0), (-3.27, 1.5)):
+        costmap = CostMap(room(extra=[(2, 2, 3, 3)]), RES, origin, PlannerParams())
+        cx = origin[0] + rng.uniform(-1.0, 11.0) + 0.1 * (np.arange(130) + 0.5)  # runs off the map's far edge
+        cy = origin[1] - 2.0 + 0.1 * (np.arange(90) + 0.5)                       # starts before its near one
+        X, Y = np.meshgrid(cx, cy)
+        on_grid = costmap.clearance_on_grid(cx, cy)
+        assert np.array_equal(on_grid, costmap.clearance(X, Y))
+        assert np.isinf(on_grid).any() and np.isfinite(on_grid).any()
+
+
 def test_one_points_value_is_at_s_for_any_point_lazy_or_not():
     costmap = CostMap(room(extra=[(2, 2, 3, 3)]), RES, (0.0, 0.0), PlannerParams())
     rng = np.random.default_rng(4)
