@@ -429,6 +429,20 @@ def test_successes_are_split_by_goals_behind_walls(tmp_path):
     assert ex.behind_walls_table(cells, {"sparse": (set(), 4)}) is None
 
 
+def test_the_guided_rewards_are_the_shipped_ones_but_for_the_smoothness_weight():
+    """config/rewards_guided.yaml is the second grid's, and pilots/doors_guided/rewards.yaml, which the grid's
+    first runs were started with, says the same."""
+    def load(*path):
+        with open(os.path.join(REPO, *path)) as f:
+            return yaml.safe_load(f)
+
+    shipped, guided = load("config", "rewards.yaml"), load("config", "rewards_guided.yaml")
+    assert guided == load("pilots", "doors_guided", "rewards.yaml")
+    assert (shipped["dense"]["smooth"], guided["dense"]["smooth"]) == (0.05, 0.5)
+    guided["dense"]["smooth"] = shipped["dense"]["smooth"]
+    assert guided == shipped
+
+
 def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
     """docs/results.md is make results' output for policies/ as committed: nothing typed by hand."""
     out = tmp_path / "docs" / "results.md"
