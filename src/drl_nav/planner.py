@@ -81,8 +81,8 @@ def grid_dijkstra(free, cost, resolution, goal_cell):
 
 
 class LazyDijkstra:
-    """grid_dijkstra's search, settled only as far as settle() asks. values holds the final cost-to-goal of
-    every settled cell and, elsewhere, inf or an upper bound larger than any settled value."""
+    """grid_dijkstra's search, settled only as far as settle() asks. values holds grid_dijkstra's cost-to-goal
+    of every cell no farther from the goal than an asked one, and elsewhere inf or an upper bound of it."""
 
     def __init__(self, free, cost, resolution, goal_cell):
         args = _dijkstra_arguments(free, cost, resolution, goal_cell)
