@@ -1,6 +1,8 @@
 #include "drl_nav/mapper/ndt.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace drl_nav {
 
@@ -39,10 +41,52 @@ const NdtMap::Cell* NdtMap::ready(int cx, int cy) const {
   return &c;
 }
 
+// The map does not change during a match, and the iterations and 3 x 3 neighbourhoods ask for the same few
+// hundred cells again and again: each is looked up in the hash map once, into a table over the cells around
+// the scan at the initial pose. A cell outside it (the pose moved far) is looked up each time, as before.
+class NdtMap::CellTable {
+ public:
+  // An empty box (x1 < x0) makes every lookup a plain one.
+  CellTable(const NdtMap& map, int x0, int y0, int x1, int y1)
+      : map_(map), x0_(x0), y0_(y0), w_(std::max(x1 - x0 + 1, 0)), h_(std::max(y1 - y0 + 1, 0)),
+        cells_(static_cast<std::size_t>(w_) * h_, nullptr), known_(cells_.size(), 0) {}
+  const Cell* get(int cx, int cy) {
+    const int ix = cx - x0_, iy = cy - y0_;
+    if (ix < 0 || iy < 0 || ix >= w_ || iy >= h_) return map_.ready(cx, cy);
+    const std::size_t i = static_cast<std::size_t>(iy) * w_ + ix;
+    if (!known_[i]) cells_[i] = map_.ready(cx, cy), known_[i] = 1;
+    return cells_[i];
+  }
+
+ private:
+  const NdtMap& map_;
+  int x0_, y0_, w_, h_;
+  std::vector<const Cell*> cells_;
+  std::vector<unsigned char> known_;
+};
+
 Pose2D NdtMap::match(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& initial,
                      int* used) const {
   Pose2D est = initial;
   int matched = 0;
+  // The table spans the scan at the initial pose, its neighbourhoods, and a metre of correction.
+  const int margin = 2 + static_cast<int>(std::ceil(1.0 / config_.resolution));
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  {
+    const double c = std::cos(est.yaw), s = std::sin(est.yaw);
+    for (std::size_t i = 0; i < px.size(); ++i) {
+      const double wx = est.x + c * px[i] - s * py[i], wy = est.y + s * px[i] + c * py[i];
+      if (!std::isfinite(wx) || !std::isfinite(wy)) continue;
+      const int cx = static_cast<int>(std::floor(wx / config_.resolution));
+      const int cy = static_cast<int>(std::floor(wy / config_.resolution));
+      if (x1 < x0) x0 = x1 = cx, y0 = y1 = cy;
+      x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
+    }
+  }
+  // Returns scattered over a huge area (a table not worth its memory) keep the plain lookups.
+  const bool tabled = x1 >= x0 && (static_cast<double>(x1 - x0 + 2 * margin) * (y1 - y0 + 2 * margin) < 1e5);
+  CellTable table = tabled ? CellTable(*this, x0 - margin, y0 - margin, x1 + margin, y1 + margin)
+                           : CellTable(*this, 0, 0, -1, -1);
   for (int it = 0; it < config_.iterations; ++it) {
     const double c = std::cos(est.yaw), s = std::sin(est.yaw);
     double H[6] = {0, 0, 0, 0, 0, 0}, g[3] = {0, 0, 0};
@@ -57,7 +101,7 @@ Pose2D NdtMap::match(const std::vector<double>& px, const std::vector<double>& p
       // The cell of the point and its neighbours: smooths the score across cell borders.
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          const Cell* cell = ready(cx + dx, cy + dy);
+          const Cell* cell = table.get(cx + dx, cy + dy);
           if (!cell) continue;
           const double qx = wx - cell->mx, qy = wy - cell->my;
           const double m = qx * (cell->ixx * qx + cell->ixy * qy) + qy * (cell->ixy * qx + cell->iyy * qy);

@@ -152,6 +152,26 @@ TEST(Ndt, MatchRecoversADisplacedPose) {
   EXPECT_GT(used, 300);
 }
 
+TEST(Ndt, AScanSpreadTooWideForTheCellTableMatchesTheSame) {
+  // A far return with no distribution of its own adds nothing to the match, but spreads the scan over
+  // 300 m, past what the per-match cell table covers: the plain lookups must give the same pose.
+  NdtMap map(NdtConfig{});
+  std::vector<double> px, py;
+  for (double t = -2.0; t <= 2.0; t += 0.02) {
+    map.add(3.0, t), px.push_back(3.0), py.push_back(t);
+    map.add(t + 1.0, 2.5), px.push_back(t + 1.0), py.push_back(2.5);
+  }
+  int used = 0, used_wide = 0;
+  const Pose2D start{0.06, -0.05, 0.05};
+  const Pose2D est = map.match(px, py, start, &used);
+  px.push_back(300.0), py.push_back(300.0);
+  const Pose2D wide = map.match(px, py, start, &used_wide);
+  EXPECT_EQ(est.x, wide.x);
+  EXPECT_EQ(est.y, wide.y);
+  EXPECT_EQ(est.yaw, wide.yaw);
+  EXPECT_EQ(used, used_wide);
+}
+
 TEST(MapIo, SavesMapSaverFilesAndRefusesUnwritablePaths) {
   Grid g(small());
   g.integrate(0.0, 0.0, {1.5}, {0.0}, {1});

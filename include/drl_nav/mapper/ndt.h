@@ -41,6 +41,7 @@ class NdtMap {
   };
   static std::int64_t key(int cx, int cy) { return (static_cast<std::int64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy); }
   const Cell* ready(int cx, int cy) const;
+  class CellTable;  // ready()'s answers, kept for one match (ndt.cpp)
 
   NdtConfig config_;
   std::unordered_map<std::int64_t, Cell> cells_;
