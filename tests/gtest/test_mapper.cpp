@@ -136,14 +136,21 @@ TEST(Mapper, AnOdometryJumpStartsANewMap) {
   EXPECT_DOUBLE_EQ(m.pose().x, -5.0);
 }
 
-TEST(Ndt, MatchRecoversADisplacedPose) {
-  // An L of walls seen from the origin; the matcher starts 8 cm and 3 degrees off.
-  NdtMap map(NdtConfig{});
-  std::vector<double> px, py;
+namespace {
+// An L of walls seen from the origin: into the map, and as the scan (px, py) in the base frame.
+void lOfWalls(NdtMap& map, std::vector<double>& px, std::vector<double>& py) {
   for (double t = -2.0; t <= 2.0; t += 0.02) {
     map.add(3.0, t), px.push_back(3.0), py.push_back(t);
     map.add(t + 1.0, 2.5), px.push_back(t + 1.0), py.push_back(2.5);
   }
+}
+}  // namespace
+
+TEST(Ndt, MatchRecoversADisplacedPose) {
+  // The matcher starts 8 cm and 3 degrees off.
+  NdtMap map(NdtConfig{});
+  std::vector<double> px, py;
+  lOfWalls(map, px, py);
   int used = 0;
   const Pose2D est = map.match(px, py, Pose2D{0.06, -0.05, 0.05}, &used);
   EXPECT_NEAR(est.x, 0.0, 0.005);
@@ -157,10 +164,7 @@ TEST(Ndt, AScanSpreadTooWideForTheCellTableMatchesTheSame) {
   // 300 m, past what the per-match cell table covers: the plain lookups must give the same pose.
   NdtMap map(NdtConfig{});
   std::vector<double> px, py;
-  for (double t = -2.0; t <= 2.0; t += 0.02) {
-    map.add(3.0, t), px.push_back(3.0), py.push_back(t);
-    map.add(t + 1.0, 2.5), px.push_back(t + 1.0), py.push_back(2.5);
-  }
+  lOfWalls(map, px, py);
   int used = 0, used_wide = 0;
   const Pose2D start{0.06, -0.05, 0.05};
   const Pose2D est = map.match(px, py, start, &used);
