@@ -242,7 +242,7 @@ def publish(runs, dest, min_steps):
 def validation_state(run_dir):
     """Where a run's validation stands, in words: the pick, or the agents each world has judged so far."""
     from drl_nav.validate_node import DEFAULT_WORLDS, candidates, partial_results_path, read_rows, \
-        world_results_path
+        read_world_results
 
     picked = validation_pick(run_dir)
     if picked and os.path.exists(os.path.join(run_dir, "selected.pt")):
@@ -250,7 +250,7 @@ def validation_state(run_dir):
     n = len(candidates(run_dir, 50000))
     done = []
     for world in DEFAULT_WORLDS:
-        rows = read_rows(world_results_path(run_dir, world))
+        rows = read_world_results(run_dir, world)
         if rows is None:
             rows = read_rows(partial_results_path(run_dir, world))
         if rows is not None:
