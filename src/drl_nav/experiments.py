@@ -674,14 +674,14 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
         parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
     if compare:
         other, _ = collect(compare)
-        names = tuple(os.path.basename(os.path.normpath(d)) for d in (policies, compare))
-        parts += ["## Beside the grid in `%s/`" % names[1], "",
+        folders = tuple(os.path.basename(os.path.normpath(d)) for d in (policies, compare))
+        parts += ["## Beside the grid in `%s/`" % folders[1], "",
                   "Successful episodes of 64, mean over seeds ± 95 %% CI (per seed in brackets), here and in the runs "
                   "of `%s/`, trained otherwise (its own report says how). The difference is this grid's mean minus "
                   "that one's, with a 95 %% interval from Welch's t (unequal variances): where it excludes 0, the "
-                  "grids differ at the 5 %% level." % names[1], ""]
+                  "grids differ at the 5 %% level." % folders[1], ""]
         for world in WORLDS:
-            parts += ["**%s**" % world.capitalize(), "", grids_table(cells, other, names, world), ""]
+            parts += ["**%s**" % world.capitalize(), "", grids_table(cells, other, folders, world), ""]
     if cells:
         parts += ["## How the episodes end", "", "Episodes of 64 per world, mean over seeds.", "",
                   outcomes_table(cells), ""]

@@ -335,6 +335,10 @@ def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
     assert "| TD3-Slam | 63/64 | — | 47.00 (47) | — |" in sparse
     assert "| SAC-Dense | 56/64 | 56.67 ± 6.25 (59, 57, 54) | 44.67 ± 31.46 (56, 47, 31) | +12.00 ± 29.9" \
         in cluttered
+    # The figures are this grid's, whatever the folder beside is called.
+    figures = text.split("## Figures")[1].split("## What the numbers say")[0]
+    assert "![results_success_rate.png](results/results_success_rate.png)" in figures
+    assert "policies_thesis_method" not in figures
     assert "## Beside" not in ex.report(str(tmp_path / "policies"), str(tmp_path / "alone.md"))
 
 
