@@ -672,9 +672,11 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
         rows = rows_for(cells, world)
         parts += ["## %s world (thesis Table %s)" % (world.capitalize(), table), ""]
         parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
+    compared = None
     if compare:
         other, _ = collect(compare)
         folders = tuple(os.path.basename(os.path.normpath(d)) for d in (policies, compare))
+        compared = (folders[1], other)
         parts += ["## Beside the grid in `%s/`" % folders[1], "",
                   "Successful episodes of 64, mean over seeds ± 95 %% CI (per seed in brackets), here and in the runs "
                   "of `%s/`, trained otherwise (its own report says how). The difference is this grid's mean minus "
@@ -708,7 +710,7 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
               % validation_text(runs), ""]
     if names:
         parts += ["## Figures", ""] + ["![%s](%s/%s)" % (n, rel, n) for n in names] + [""]
-    parts += findings(cells)
+    parts += findings(cells, compared)
     demo = best_run(runs) if not title else None
     if demo:
         parts += ["- `make demo` and `evaluate.launch` use %s, the SAC-Dense seed with the most goals over both "
@@ -724,8 +726,9 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
     return text
 
 
-def findings(cells):
-    """Statements checked against the numbers, so that they stay true when the runs change."""
+def findings(cells, compared=None):
+    """Statements checked against the numbers, so that they stay true when the runs change. compared: (folder
+    name, cells) of a grid trained otherwise, which each world's combinations are held against."""
     out = ["## What the numbers say", ""]
     for world, goal in (("sparse", 64), ("cluttered", 56)):
         runs = cells.get(("SAC-Dense", world))
@@ -758,6 +761,8 @@ def findings(cells):
                                "holds" if lin["label"] == ang["label"] == "SAC-Dense" else "does not hold"))
             out += against_thesis(rows, world)
             out += reward_ranking(rows, world)
+        if compared:
+            out += against_grid(cells, *compared, world)
         base = [r for r in rows_for(cells, world) if r["label"] == "A*+DWA"]
         if base:
             b = base[0]
@@ -787,6 +792,25 @@ def reward_ranking(rows, world):
         return []
     return ["  - Rewards by mean successes: %s. The dense reward has the most successes (alone or tied) for %d of "
             "%d algorithms here, for %d in the thesis." % ("; ".join(parts), leads, len(parts), thesis_leads)]
+
+
+def against_grid(cells, folder, other, world):
+    """Each combination both grids hold, by the difference of their mean successes, and where Welch's interval
+    of that difference excludes 0: with three seeds a side, only large differences do."""
+    higher, lower, same, apart = [], [], [], []
+    for lab in LABEL_ORDER:
+        if lab == "A*+DWA" or not cells.get((lab, world)) or not other.get((lab, world)):
+            continue
+        diff, half = difference_ci95(*[[t["goal"] for t in grid[(lab, world)].values()] for grid in (cells, other)])
+        (higher if diff > 0 else lower if diff < 0 else same).append("%s %+.1f" % (lab, diff))
+        if not math.isnan(half) and abs(diff) > half:
+            apart.append("%s (%+.1f ± %.1f)" % (lab, diff, half))
+    if not higher and not lower and not same:
+        return []
+    listed = ["%s in %d%s" % (word, len(labs), " (%s)" % ", ".join(labs) if labs else "")
+              for word, labs in (("more", higher), ("fewer", lower), ("as many", same))]
+    return ["- %s, against `%s/` (difference of mean successes): %s; the difference's 95 %% interval excludes 0 "
+            "for %s." % (world.capitalize(), folder, ", ".join(listed), ", ".join(apart) or "none")]
 
 
 def against_thesis(rows, world):
@@ -832,6 +856,15 @@ def main(argv=None):
         p.add_argument("--rewards-file", default="", help="reward coefficients for new runs; "
                        "default: config/rewards.yaml")
 
+    def report_options(p):
+        p.add_argument("--notes", default="")
+        p.add_argument("--worlds", default="", help="folder of the worlds' .sdf and .episodes.yaml; "
+                       "default: the package's worlds/")
+        p.add_argument("--title", default="", help="heading of a report on runs other than the shipped grid's "
+                       "(the thesis-method grid, a pilot)")
+        p.add_argument("--compare", default="", help="another policies folder whose successes are set beside "
+                       "these")
+
     for name, text in (("train", "train missing or unfinished runs (resuming checkpoints)"),
                        ("all", "train, evaluate, publish to --publish and write the report")):
         p = sub.add_parser(name, help=text)
@@ -839,7 +872,7 @@ def main(argv=None):
         if name == "all":
             p.add_argument("--publish", default="")
             p.add_argument("--out", default="")
-            p.add_argument("--notes", default="")
+            report_options(p)
     p = sub.add_parser("evaluate", help="evaluate finished runs and the baseline on both worlds")
     p.add_argument("--runs", default=os.path.join(os.getcwd(), "runs", "experiments"))
     p.add_argument("--steps", type=int, default=0, help="a run is finished at this many steps; 0: config's")
@@ -862,11 +895,7 @@ def main(argv=None):
     p = sub.add_parser("report", help="write results.md from a policies folder")
     p.add_argument("--policies", required=True)
     p.add_argument("--out", required=True)
-    p.add_argument("--notes", default="")
-    p.add_argument("--worlds", default="", help="folder of the worlds' .sdf and .episodes.yaml; "
-                   "default: the package's worlds/")
-    p.add_argument("--title", default="", help="heading of a report on runs beside the grid (a pilot)")
-    p.add_argument("--compare", default="", help="another policies folder whose successes are set beside these")
+    report_options(p)
     args = ap.parse_args(argv)
 
     def worlds_dir():
@@ -902,7 +931,7 @@ def main(argv=None):
             if args.publish:
                 publish(args.runs, args.publish, steps)
             report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"), args.notes or None,
-                   worlds_dir(), shipped_rewards=shipped_rewards())
+                   worlds_dir(), args.title or None, shipped_rewards(), args.compare or None)
     elif args.command == "evaluate":
         evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
                      only=args.only, guidance=args.guidance)

@@ -335,6 +335,12 @@ def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
     assert "| TD3-Slam | 63/64 | — | 47.00 (47) | — |" in sparse
     assert "| SAC-Dense | 56/64 | 56.67 ± 6.25 (59, 57, 54) | 44.67 ± 31.46 (56, 47, 31) | +12.00 ± 29.9" \
         in cluttered
+    said = text.split("## What the numbers say")[1]
+    assert "- Sparse, against `policies_thesis_method/` (difference of mean successes): more in 1 (SAC-Dense +2.3), " \
+           "fewer in 0, as many in 0; the difference's 95 % interval excludes 0 for SAC-Dense (+2.3 ± 1.3)." in said
+    # +12 ± 29.9 in cluttered; TD3-Slam, in one grid only, is left out.
+    assert "- Cluttered, against `policies_thesis_method/` (difference of mean successes): more in 1 (SAC-Dense " \
+           "+12.0), fewer in 0, as many in 0; the difference's 95 % interval excludes 0 for none." in said
     # The figures are this grid's, whatever the folder beside is called.
     figures = text.split("## Figures")[1].split("## What the numbers say")[0]
     assert "![results_success_rate.png](results/results_success_rate.png)" in figures
