@@ -101,37 +101,86 @@ def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="dire
     return args + ["run_dir:=" + run_dir] + (["rewards:=" + os.path.abspath(rewards_file)] if rewards_file else [])
 
 
-def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidance="direct", rewards_file=""):
+def start_evaluation(runs, name, steps, out):
+    """`experiments evaluate` of one run (or the baseline) in a process of its own, output to `out`."""
+    return subprocess.Popen(["rosrun", "drl_nav", "experiments", "evaluate", "--runs", runs, "--only", name,
+                             "--steps", str(steps)], stdout=out, stderr=subprocess.STDOUT)
+
+
+def evaluated(run_dir):
+    """Whether a run (or the baseline) has both test worlds' evaluations, and its validation pick where it
+    kept agents to pick from."""
+    needed = ["eval_%s.json" % w for w in WORLDS]
+    if os.path.isdir(os.path.join(run_dir, "evals")):
+        needed.append("selected.pt")
+    return all(os.path.exists(os.path.join(run_dir, f)) for f in needed)
+
+
+def goals_line(run_dir):
+    """'sparse 64/64, cluttered 59/64' from a run's evaluations."""
+    parts = []
+    for world in WORLDS:
+        with open(os.path.join(run_dir, "eval_%s.json" % world)) as f:
+            t = json.load(f)["bags"][0]["totals"]
+        parts.append("%s %d/%d" % (world, t["goal"], t["episodes"]))
+    return ", ".join(parts)
+
+
+def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidance="direct", rewards_file="",
+          evaluate_finished=False, launch_training=start_launch, launch_evaluation=start_evaluation):
     """Trains every missing or unfinished run; `jobs` at a time. guidance and rewards_file (train.launch's
-    guidance and rewards) apply to every run alike."""
+    guidance and rewards) apply to every run alike. evaluate_finished: each run trained to the budget is
+    validated and tested as soon as its training ends, and the baseline too, one at a time beside the trainings
+    and `jobs` at a time once none is left to train, so that a grid's evaluations need not wait for its last
+    training. Returns the runs left unfinished (their training or evaluation stopped short)."""
     # SAC-dense first, all its seeds: the goals are stated for it and make demo ships it.
-    todo = sorted(((a, r, s) for s in seeds for a in algorithms for r in rewards
-                   if trained_steps(os.path.join(runs, run_name(a, r, s))) < steps),
+    grid = sorted(((a, r, s) for s in seeds for a in algorithms for r in rewards),
                   key=lambda x: ((x[0], x[1]) != ("sac", "dense"), x[2]))
-    log("%d of %d runs to train (%d steps each) in %s" % (
-        len(todo), len(algorithms) * len(rewards) * len(seeds), steps, runs))
+    todo = [x for x in grid if trained_steps(os.path.join(runs, run_name(*x))) < steps]
+    log("%d of %d runs to train (%d steps each) in %s" % (len(todo), len(grid), steps, runs))
     os.makedirs(runs, exist_ok=True)
-    running, failed = [], []
-    while todo or running:
+    to_evaluate = [n for n in [BASELINE] + [run_name(*x) for x in grid if x not in todo]
+                   if not evaluated(os.path.join(runs, n))] if evaluate_finished else []
+    running, evaluating, failed = [], [], []
+    while todo or running or to_evaluate or evaluating:
         while todo and len(running) < jobs:
             a, r, s = todo.pop(0)
-            run_dir = os.path.abspath(os.path.join(runs, run_name(a, r, s)))
+            name = run_name(a, r, s)
+            run_dir = os.path.abspath(os.path.join(runs, name))
             args = train_command(run_dir, a, r, s, steps, world, guidance, rewards_file)
-            log("train %s (%s)" % (run_name(a, r, s), "resume" if "resume:=" + run_dir in args else "new"))
+            log("train %s (%s)" % (name, "resume" if "resume:=" + run_dir in args else "new"))
             logfile = open(run_dir + ".train.log", "a")
-            proc = start_launch(args, logfile)
-            running.append((proc, logfile, run_dir))
+            running.append((launch_training(args, logfile), logfile, name))
+        # A validation loads the machine about as one more guided training does.
+        while to_evaluate and len(evaluating) < (1 if todo or running else jobs):
+            name = to_evaluate.pop(0)
+            log("evaluate %s" % name)
+            logfile = open(os.path.join(os.path.abspath(runs), name + ".evaluate.log"), "a")
+            evaluating.append((launch_evaluation(os.path.abspath(runs), name, steps, logfile), logfile, name))
         time.sleep(5)
         for item in list(running):
-            proc, logfile, run_dir = item
+            proc, logfile, name = item
             if proc.poll() is None:
                 continue
             running.remove(item)
             logfile.close()
-            done = trained_steps(run_dir)
-            log("%s: exit %d, %d/%d steps" % (os.path.basename(run_dir), proc.returncode, done, steps))
+            done = trained_steps(os.path.join(runs, name))
+            log("%s: exit %d, %d/%d steps" % (name, proc.returncode, done, steps))
             if done < steps:
-                failed.append(os.path.basename(run_dir))
+                failed.append(name)
+            elif evaluate_finished:
+                to_evaluate.append(name)
+        for item in list(evaluating):
+            proc, logfile, name = item
+            if proc.poll() is None:
+                continue
+            evaluating.remove(item)
+            logfile.close()
+            if proc.returncode == 0 and evaluated(os.path.join(runs, name)):
+                log("%s evaluated: %s" % (name, goals_line(os.path.join(runs, name))))
+            else:
+                log("%s: evaluation exit %d (%s)" % (name, proc.returncode, logfile.name))
+                failed.append(name)
     return failed
 
 
@@ -866,7 +915,8 @@ def main(argv=None):
                        "these")
 
     for name, text in (("train", "train missing or unfinished runs (resuming checkpoints)"),
-                       ("all", "train, evaluate, publish to --publish and write the report")):
+                       ("all", "train, evaluating each run once trained; publish to --publish and write the "
+                        "report")):
         p = sub.add_parser(name, help=text)
         grid(p)
         if name == "all":
@@ -922,7 +972,7 @@ def main(argv=None):
     if args.command in ("train", "all"):
         steps = budget(args.steps)
         failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, args.world, args.jobs,
-                       args.guidance, args.rewards_file)
+                       args.guidance, args.rewards_file, evaluate_finished=args.command == "all")
         if failed:
             log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))
             return 1

@@ -16,9 +16,10 @@ REPO = os.path.join(os.path.dirname(__file__), "..", "..")
 
 
 def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=110000, wall=(600.0, 1500.0),
-             success=(0.5, 0.95), picked=None, validation_worlds=()):
+             success=(0.5, 0.95), picked=None, validation_worlds=(), evaluations=True):
     """picked: (steps, validation success) of the agent validate.launch picked; None: no validation.
-    validation_worlds: the worlds whose per-world success columns validation.csv has (none: the one-world pick)."""
+    validation_worlds: the worlds whose per-world success columns validation.csv has (none: the one-world pick).
+    evaluations: whether the test worlds' evaluations are written too."""
     d = root / ex.run_name(algorithm, reward, seed)
     d.mkdir(parents=True)
     (d / "config.yaml").write_text(yaml.safe_dump({"algorithm": algorithm, "reward": reward, "seed": seed,
@@ -39,13 +40,20 @@ def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=11000
                 rate = picked[1] if at == picked[0] else 0.1
                 w.writerow([at, rate] + [rate] * len(validation_worlds) + [int(at == picked[0])])
     (d / "buffer.npz").write_bytes(b"big")
+    if evaluations:
+        write_evaluations(d, goals, jerk)
+    return d
+
+
+def write_evaluations(d, goals, jerk=(3.0, 80.0)):
+    """eval_<world>.json of each test world, as experiments.evaluate writes them, with goals[i] of 64 goals."""
+    d.mkdir(parents=True, exist_ok=True)
     for world, goal in zip(ex.WORLDS, goals):
         totals = {"episodes": 64, "goal": goal, "collision": 64 - goal, "timeout": 0, "success_rate": goal / 64,
                   "mean_steps": 150.0, "mean_path_length": 12.0, "mean_time": 15.0, "mean_linear_jerk": jerk[0],
                   "mean_angular_jerk": jerk[1], "mean_reward": 250.0}
         (d / ("eval_%s.json" % world)).write_text(json.dumps({"bags": [{"bag": "b", "episodes": [],
                                                                         "totals": totals}]}))
-    return d
 
 
 def test_finished_runs_are_skipped_and_unfinished_ones_resume(tmp_path):
@@ -74,6 +82,65 @@ def test_a_guided_grid_passes_its_guidance_always_and_its_rewards_to_new_runs_on
     # The trainer refuses a resume in another world or guidance; the coefficients come from the run's config.yaml.
     assert "guidance:=path" in args and "resume:=" + str(half) in args
     assert not any(a.startswith("rewards:=") for a in args)
+
+
+class FakeProcess:
+    """Ends at its `polls`-th poll, when `finish` leaves on disk what the real process would have."""
+
+    def __init__(self, polls, finish, exit_code=0):
+        self.polls, self.finish, self.exit_code, self.returncode = polls, finish, exit_code, None
+
+    def poll(self):
+        self.polls -= 1
+        if self.returncode is None and self.polls <= 0:
+            self.finish()
+            self.returncode = self.exit_code
+        return self.returncode
+
+
+def test_a_grid_evaluates_each_run_once_trained_one_beside_the_trainings(tmp_path, monkeypatch):
+    monkeypatch.setattr(ex.time, "sleep", lambda s: None)
+    runs = tmp_path / "runs"
+    make_run(runs, "sac", "dense", 0, (64, 56), evaluations=False)  # trained before, never evaluated
+    events, polls = [], {"sac_dense_s1": 2, "td3_dense_s0": 6, "td3_dense_s1": 9}
+
+    def launch_training(args, out):
+        name = os.path.basename(next(a for a in args if a.startswith("run_dir:="))[len("run_dir:="):])
+        events.append(("train", name))
+
+        def finish():
+            algorithm, reward, seed = name.split("_")
+            make_run(runs, algorithm, reward, int(seed[1:]), (60, 50), evaluations=False)
+            events.append(("trained", name))
+        return FakeProcess(polls[name], finish)
+
+    def launch_evaluation(runs_dir, name, steps, out):
+        assert (runs_dir, steps) == (str(runs), 110000)
+        events.append(("evaluate", name))
+
+        def finish():
+            write_evaluations(runs / name, (63, 55))
+            (runs / name / "selected.pt").write_bytes(b"x")
+            events.append(("evaluated", name))
+        return FakeProcess(3, finish, exit_code=1 if name == "td3_dense_s1" else 0)
+
+    failed = ex.train(str(runs), ["sac", "td3"], ["dense"], [0, 1], 110000, jobs=2, evaluate_finished=True,
+                      launch_training=launch_training, launch_evaluation=launch_evaluation)
+    assert [e[1] for e in events if e[0] == "train"] == ["sac_dense_s1", "td3_dense_s0", "td3_dense_s1"]
+    # The baseline and what was trained before are evaluated from the start; each run once its training ends.
+    assert [e[1] for e in events if e[0] == "evaluate"] == ["astar_dwa", "sac_dense_s0", "sac_dense_s1",
+                                                            "td3_dense_s0", "td3_dense_s1"]
+    for name in polls:
+        assert events.index(("trained", name)) < events.index(("evaluate", name))
+    # One evaluation at a time while anything trains; two (jobs) at once after.
+    in_flight, training, widest = 0, 0, {True: 0, False: 0}
+    for kind, _ in events:
+        training += {"train": 1, "trained": -1}.get(kind, 0)
+        in_flight += {"evaluate": 1, "evaluated": -1}.get(kind, 0)
+        widest[training > 0] = max(widest[training > 0], in_flight)
+    assert widest == {True: 1, False: 2}
+    # td3_dense_s1's evaluation left its files but exited non-zero: it is the one reported unfinished.
+    assert failed == ["td3_dense_s1"]
 
 
 def test_publish_copies_the_small_files_of_finished_runs_only(tmp_path):
