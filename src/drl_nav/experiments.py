@@ -126,6 +126,15 @@ def goals_line(run_dir):
     return ", ".join(parts)
 
 
+def reap(jobs):
+    """The (process, log file, name) entries of jobs whose process has ended, taken out of jobs, logs closed."""
+    ended = [job for job in jobs if job[0].poll() is not None]
+    for job in ended:
+        jobs.remove(job)
+        job[1].close()
+    return ended
+
+
 def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidance="direct", rewards_file="",
           evaluate_finished=False, launch_training=start_launch, launch_evaluation=start_evaluation):
     """Trains every missing or unfinished run; `jobs` at a time. guidance and rewards_file (train.launch's
@@ -158,24 +167,14 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
             logfile = open(os.path.join(os.path.abspath(runs), name + ".evaluate.log"), "a")
             evaluating.append((launch_evaluation(os.path.abspath(runs), name, steps, logfile), logfile, name))
         time.sleep(5)
-        for item in list(running):
-            proc, logfile, name = item
-            if proc.poll() is None:
-                continue
-            running.remove(item)
-            logfile.close()
+        for proc, _, name in reap(running):
             done = trained_steps(os.path.join(runs, name))
             log("%s: exit %d, %d/%d steps" % (name, proc.returncode, done, steps))
             if done < steps:
                 failed.append(name)
             elif evaluate_finished:
                 to_evaluate.append(name)
-        for item in list(evaluating):
-            proc, logfile, name = item
-            if proc.poll() is None:
-                continue
-            evaluating.remove(item)
-            logfile.close()
+        for proc, logfile, name in reap(evaluating):
             if proc.returncode == 0 and evaluated(os.path.join(runs, name)):
                 log("%s evaluated: %s" % (name, goals_line(os.path.join(runs, name))))
             else:
