@@ -77,6 +77,17 @@ def trained_steps(run_dir):
     return max((int(r["total_steps"]) for r in rows), default=0)
 
 
+def steps_so_far(run_dir):
+    """Steps a run has trained: between its evaluations, the episodes log tells how far it has got."""
+    episodes = read_csv(os.path.join(run_dir, "episodes.csv"))
+    done = trained_steps(run_dir)
+    return max(done, int(episodes[-1]["total_steps"])) if episodes else done
+
+
+def duration(seconds):
+    return "%d h %02d min" % divmod(int(round(seconds / 60)), 60) if seconds >= 3600 else "%d min" % round(seconds / 60)
+
+
 def log(msg):
     print("[experiments %s] %s" % (time.strftime("%H:%M:%S"), msg), flush=True)
 
@@ -126,6 +137,22 @@ def goals_line(run_dir):
     return ", ".join(parts)
 
 
+PROGRESS_EVERY_S = 600
+
+
+def progress(mark, done, total, training, evaluating, waiting):
+    """Logs how far the grid's training has got, its rate since mark = (monotonic time, steps then) and when it
+    would end at that rate, and the evaluations under way and waiting; returns the new mark."""
+    now = time.monotonic()
+    # A resumed run takes up after its checkpoint, behind the episodes log it left: the sum may go back.
+    rate = max(0.0, (done - mark[1]) / (now - mark[0]))
+    eta = ", so it ends in about %s" % duration((total - done) / rate) if rate > 0 and done < total else ""
+    log("grid: %d of %d steps trained (%.0f %%); %.1f steps/s over the last %s in %d training%s%s; evaluations: "
+        "%d running, %d waiting" % (done, total, 100.0 * done / total, rate, duration(now - mark[0]), training,
+                                    "" if training == 1 else "s", eta, evaluating, waiting))
+    return now, done
+
+
 def reap(jobs):
     """The (process, log file, name) entries of jobs whose process has ended, taken out of jobs, logs closed."""
     ended = [job for job in jobs if job[0].poll() is not None]
@@ -151,6 +178,11 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
     to_evaluate = [n for n in [BASELINE] + [run_name(*x) for x in grid if x not in todo]
                    if not evaluated(os.path.join(runs, n))] if evaluate_finished else []
     running, evaluating, failed = [], [], []
+
+    def grid_steps():
+        return sum(min(steps, steps_so_far(os.path.join(runs, run_name(*x)))) for x in grid)
+
+    mark = (time.monotonic(), grid_steps())
     while todo or running or to_evaluate or evaluating:
         while todo and len(running) < jobs:
             a, r, s = todo.pop(0)
@@ -167,6 +199,9 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
             logfile = open(os.path.join(os.path.abspath(runs), name + ".evaluate.log"), "a")
             evaluating.append((launch_evaluation(os.path.abspath(runs), name, steps, logfile), logfile, name))
         time.sleep(5)
+        if time.monotonic() - mark[0] >= PROGRESS_EVERY_S:
+            mark = progress(mark, grid_steps(), len(grid) * steps, len(running), len(evaluating),
+                            len(to_evaluate))
         for proc, _, name in reap(running):
             done = trained_steps(os.path.join(runs, name))
             log("%s: exit %d, %d/%d steps" % (name, proc.returncode, done, steps))
@@ -326,10 +361,7 @@ def status(runs, algorithms, rewards, seeds, steps):
         if name == BASELINE:
             lines.append("| %s | — | — | %s | %s |" % (name, *goals))
             continue
-        done = trained_steps(run_dir)
-        # Between evaluations, the episodes log tells how far a training has got.
-        episodes = read_csv(os.path.join(run_dir, "episodes.csv"))
-        so_far = max(done, int(episodes[-1]["total_steps"])) if episodes else done
+        done, so_far = trained_steps(run_dir), steps_so_far(run_dir)
         counts["trained"] += done >= steps
         state = validation_state(run_dir) if done >= steps else "—"
         counts["validated"] += state.startswith("picked")

@@ -143,6 +143,18 @@ def test_a_grid_evaluates_each_run_once_trained_one_beside_the_trainings(tmp_pat
     assert failed == ["td3_dense_s1"]
 
 
+def test_the_grid_logs_its_progress_and_when_its_training_would_end(monkeypatch, capsys):
+    monkeypatch.setattr(ex.time, "monotonic", lambda: 4200.0)
+    assert ex.progress((3600.0, 1000000), 1043200, 4050000, 3, 1, 4) == (4200.0, 1043200)
+    # 3,006,800 steps left at 72 steps/s: 41,761 s.
+    assert "grid: 1043200 of 4050000 steps trained (26 %); 72.0 steps/s over the last 10 min in 3 trainings, so " \
+           "it ends in about 11 h 36 min; evaluations: 1 running, 4 waiting" in capsys.readouterr().out
+    # A run resumed from its checkpoint drops the episodes it had logged after it: no rate, no end.
+    ex.progress((3600.0, 1050000), 1043200, 4050000, 1, 0, 0)
+    assert "1043200 of 4050000 steps trained (26 %); 0.0 steps/s over the last 10 min in 1 training; " \
+           "evaluations: 0 running, 0 waiting" in capsys.readouterr().out
+
+
 def test_publish_copies_the_small_files_of_finished_runs_only(tmp_path):
     runs, dest = tmp_path / "runs", tmp_path / "policies"
     make_run(runs, "sac", "dense", 0, (64, 50), picked=(55000, 0.9))
