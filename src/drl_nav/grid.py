@@ -1,0 +1,56 @@
+"""The experiment grid's names and what its run directories hold, which the grid's driver
+(drl_nav.experiments) and its report (drl_nav.results) both read."""
+import csv
+import os
+
+ALGORITHMS = ("sac", "td3", "ddpg")
+REWARDS = ("sparse", "slam", "dense")
+WORLDS = ("sparse", "cluttered")
+BASELINE = "astar_dwa"
+
+# Thesis Tables 4.2 and 4.3: successful episodes of 64, one run each. Table 4.2 prints DDPG-Sparse
+# as "53/6"; its 82.81 % is 53/64.
+THESIS = {
+    "sparse": {"SAC-Dense": 64, "SAC-Slam": 63, "SAC-Sparse": 63, "TD3-Slam": 63, "TD3-Sparse": 63,
+               "TD3-Dense": 58, "DDPG-Dense": 55, "DDPG-Slam": 22, "DDPG-Sparse": 53},
+    "cluttered": {"SAC-Dense": 56, "SAC-Slam": 48, "SAC-Sparse": 55, "TD3-Slam": 46, "TD3-Sparse": 40,
+                  "TD3-Dense": 30, "DDPG-Dense": 10, "DDPG-Slam": 29, "DDPG-Sparse": 50},
+}
+
+
+def run_name(algorithm, reward, seed):
+    return "%s_%s_s%d" % (algorithm, reward, seed)
+
+
+def label(algorithm, reward):
+    return "%s-%s" % (algorithm.upper(), reward.capitalize())
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def read_evals(run_dir):
+    """evals.csv, one row per evaluation. A run killed after the evaluation that followed a checkpoint redoes it
+    on resume (the checkpoint came first): the same agent, the same scores, a second row; the last one stands."""
+    rows = {}
+    for r in read_csv(os.path.join(run_dir, "evals.csv")):
+        rows.pop(r["total_steps"], None)
+        rows[r["total_steps"]] = r
+    return list(rows.values())
+
+
+def validation_pick(run_dir):
+    """The row of validation.csv that validate.launch selected, or None."""
+    return next((r for r in read_csv(os.path.join(run_dir, "validation.csv")) if r.get("selected") == "1"), None)
+
+
+def trained_steps(run_dir):
+    rows = read_evals(run_dir)
+    return max((int(r["total_steps"]) for r in rows), default=0)
+
+
+LABEL_ORDER = [label(a, r) for a in ALGORITHMS for r in reversed(REWARDS)] + ["A*+DWA"]

@@ -1,0 +1,304 @@
+"""The report from run folders: its tables, confidence intervals, thesis column, findings, the grid beside,
+goals behind walls and figures; and that the committed report is what the committed runs give."""
+import csv
+import json
+import os
+import shutil
+import xml.etree.ElementTree as ET
+
+import pytest
+import yaml
+
+from drl_nav import grid, results
+from grid_runs import make_run
+
+REPO = os.path.join(os.path.dirname(__file__), "..", "..")
+
+
+def test_an_evaluation_redone_after_a_resume_counts_once(tmp_path):
+    d = make_run(tmp_path, "sac", "dense", 0, (64, 56))
+    with open(d / "evals.csv", "a", newline="") as f:
+        csv.writer(f).writerow([110000, 1400.0, 0.95])  # the final evaluation again, with the resumed wall time
+    _, runs = results.collect(str(tmp_path))
+    assert [r["total_steps"] for r in grid.read_evals(str(d))] == ["55000", "110000"]
+    assert runs[0]["wall_min"] == pytest.approx(1400.0 / 60)
+
+
+def test_a_run_stopped_before_its_budget_reports_the_steps_it_trained(tmp_path):
+    d = make_run(tmp_path, "sac", "dense", 0, (61, 58), steps=70000, picked=(70000, 0.97))
+    config = yaml.safe_load((d / "config.yaml").read_text())
+    (d / "config.yaml").write_text(yaml.safe_dump(dict(config, steps=110000)))  # Ctrl-C at 70,000 of 110,000
+    table = results.runs_table(results.collect(str(tmp_path))[1])
+    assert "| sac_dense_s0 | 70000 |" in table
+
+
+def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path):
+    pol = tmp_path / "policies"
+    for seed, goals in enumerate([(64, 58), (64, 56), (63, 57)]):
+        make_run(pol, "sac", "dense", seed, goals, jerk=(2.0, 60.0))
+    make_run(pol, "td3", "sparse", 0, (50, 20), jerk=(5.0, 150.0), success=(0.2, 0.6), picked=(55000, 0.8))
+    base = pol / grid.BASELINE
+    base.mkdir()
+    for world, goal in zip(grid.WORLDS, (64, 62)):
+        totals = {"episodes": 64, "goal": goal, "success_rate": goal / 64, "mean_steps": 120.0,
+                  "mean_path_length": 11.0, "mean_time": 12.0, "mean_linear_jerk": 1.0, "mean_angular_jerk": 9.0,
+                  "mean_reward": 300.0}
+        (base / ("eval_%s.json" % world)).write_text(json.dumps({"bags": [{"totals": totals}]}))
+    notes = tmp_path / "notes.md"
+    notes.write_text("## Notes\nhand-written\n")
+    out = tmp_path / "docs" / "results.md"
+    text = results.report(str(pol), str(out), str(notes))
+    assert out.read_text() == text
+    sparse = text.split("## Sparse world")[1].split("## Cluttered world")[0]
+    cluttered = text.split("## Cluttered world")[1].split("## Runs")[0]
+    # 64, 64, 63: mean 63.67, t(2) = 4.303, sd 0.577 -> half-width 1.43
+    assert "| SAC-Dense | 3 | 63.67 ± 1.43 (64, 64, 63) |" in sparse and "| 64/64 |" in sparse
+    assert "| TD3-Sparse | 1 | 50.00 (50) |" in sparse and "| 63/64 |" in sparse
+    assert "| A*+DWA | 1 | 62.00 (62) |" in cluttered
+    assert sparse.index("SAC-Dense") < sparse.index("TD3-Sparse") < sparse.index("A*+DWA")
+    endings = text.split("## How the episodes end")[1].split("## Runs")[0]
+    assert "| SAC-Dense | 63.7 / 0.3 / 0.0 | 57.0 / 7.0 / 0.0 |" in endings
+    assert "| A*+DWA | — | — |" in endings  # its summaries here lack the outcome counts
+    assert "| sac_dense_s1 | 110000 | 25.0 | 25.0 min (110k steps) | 95 % | 25.0 min (110k steps) | training world " \
+           "| 64/64 | 56/64 |" in text
+    assert "| td3_sparse_s0 | 110000 | 25.0 | never | 60 % | 10.0 min (55k steps) | validation (80 %) |" in text
+    assert "SAC-Dense, sparse: 63.7/64 in the mean over 3 seeds (thesis 64/64): the goal is **not** met" in text
+    assert "SAC-Dense, cluttered: 57.0/64 in the mean over 3 seeds (thesis 56/64): the goal is met" in text
+    sparse_findings = text.split("- Sparse: highest success SAC-Dense")[1].split("- Sparse, classical")[0]
+    assert sparse_findings.count("SAC-Dense is the smoothest holds.") == 2
+    # 63.67 ± 1.43 holds 64; 57.0 ± 2.5 (58, 56, 57) holds 56 too; TD3-Sparse's single run makes no interval.
+    assert "at or above it in 0 of 2; below in 2 (SAC-Dense 63.7 vs 64, TD3-Sparse 50.0 vs 63)." in sparse_findings
+    assert "outside our 95 % interval (our mean differs from it at the 5 % level) for none; inside it (no evidence " \
+           "of a difference) for SAC-Dense (63.7 ± 1.4 vs 64)." in sparse_findings
+    cluttered_findings = text.split("- Cluttered: highest success")[1].split("- Cluttered, classical")[0]
+    assert "at or above it in 1 of 2 (SAC-Dense 57.0 vs 56); below in 1 (TD3-Sparse 20.0 vs 40)." in cluttered_findings
+    assert text.rstrip().endswith("hand-written")
+    for key, _, _ in results.METRICS:
+        assert (tmp_path / "docs" / "results" / ("results_%s.png" % key)).stat().st_size > 1000
+        assert "(results/results_%s.png)" % key in text
+
+
+def test_a_thesis_figure_outside_our_interval_is_named_as_a_difference():
+    rows = [{"label": "SAC-Dense", "goal": (61.33, 1.43)}, {"label": "TD3-Dense", "goal": (61.0, float("nan"))},
+            {"label": "A*+DWA", "goal": (64.0, float("nan"))}]
+    lines = results.against_thesis(rows, "sparse")
+    assert lines[0].endswith("at or above it in 1 of 2 (TD3-Dense 61.0 vs 58); below in 1 (SAC-Dense 61.3 vs 64).")
+    assert "5 % level) for SAC-Dense (61.3 ± 1.4 vs 64); inside it (no evidence of a difference) for none." in lines[1]
+    assert results.against_thesis(rows[1:], "sparse")[1:] == []  # single runs make no interval
+    assert results.against_thesis(rows[2:], "sparse") == []
+
+
+def test_rewards_are_ranked_per_algorithm_beside_the_thesis():
+    nan = float("nan")
+    rows = [{"label": "SAC-Dense", "goal": (50.0, nan)}, {"label": "SAC-Slam", "goal": (50.0, nan)},
+            {"label": "SAC-Sparse", "goal": (10.0, nan)}, {"label": "TD3-Dense", "goal": (20.0, nan)},
+            {"label": "TD3-Slam", "goal": (30.0, nan)}, {"label": "TD3-Sparse", "goal": (40.0, nan)},
+            {"label": "DDPG-Dense", "goal": (60.0, nan)}]  # DDPG lacks two rewards: left out
+    (line,) = results.reward_ranking(rows, "sparse")
+    assert "SAC Slam 50.0, Dense 50.0, Sparse 10.0 (thesis Dense 64, Sparse 63, Slam 63)" in line
+    assert "TD3 Sparse 40.0, Slam 30.0, Dense 20.0 (thesis Sparse 63, Slam 63, Dense 58)" in line
+    assert "DDPG" not in line
+    # SAC's dense ties with its SLAM reward and counts; the thesis's dense leads for SAC only (sparse world).
+    assert line.endswith("for 1 of 2 algorithms here, for 1 in the thesis.")
+    assert results.reward_ranking(rows[:2], "sparse") == []
+
+
+def test_the_evaluated_agent_is_dated_by_the_validation_pick_or_the_trainers_rule(tmp_path):
+    make_run(tmp_path, "sac", "dense", 0, (64, 50), success=(0.97, 0.9))
+    make_run(tmp_path, "sac", "dense", 1, (64, 50), success=(0.95, 0.95))  # a tie: the later one is kept
+    make_run(tmp_path, "sac", "dense", 2, (64, 50), success=(0.5, 0.95), picked=(55000, 0.9))
+    _, runs = results.collect(str(tmp_path))
+    assert [(r["best_steps"], r["best_min"], r["picked_by"]) for r in runs] == [
+        (55000, 10.0, "training world"), (110000, 25.0, "training world"), (55000, 10.0, "validation")]
+
+
+def test_the_report_says_which_worlds_picked(tmp_path):
+    one = tmp_path / "one"
+    make_run(one, "sac", "dense", 0, (64, 58), picked=(55000, 0.9))
+    assert "best success on the 32 episodes of the `validation` world (`validate.launch`)" in \
+        results.report(str(one), str(tmp_path / "one.md"))
+    two = tmp_path / "two"
+    make_run(two, "sac", "dense", 0, (64, 58), picked=(55000, 0.9), validation_worlds=("validation", "validation_open"))
+    text = results.report(str(two), str(tmp_path / "two.md"))
+    assert "best success on the `validation` and `validation_open` worlds, pooled (32 episodes per world) " \
+           "(`validate.launch`)" in text
+    assert "| validation (90 %) |" in text
+
+
+def test_smoothness_is_judged_among_the_policies_that_reach_their_goals(tmp_path):
+    pol = tmp_path / "policies"
+    make_run(pol, "sac", "dense", 0, (64, 58), jerk=(2.0, 60.0))
+    make_run(pol, "td3", "sparse", 0, (50, 40), jerk=(5.0, 150.0))
+    make_run(pol, "ddpg", "sparse", 0, (5, 0), jerk=(1.0, 20.0))  # turns on the spot, seldom arrives
+    text = results.report(str(pol), str(tmp_path / "results.md"))
+    sparse = text.split("- Sparse: highest success SAC-Dense")[1].split("- Cluttered")[0]
+    assert "among all learned combinations (3): lowest linear DDPG-Sparse" in sparse
+    assert "smoothest does not hold." in sparse
+    assert "among those with ≥ 50 % success (2): lowest linear SAC-Dense (2.00 m/s³), lowest angular SAC-Dense " \
+           "(60.0 rad/s³): the thesis's claim that SAC-Dense is the smoothest holds." in sparse
+
+
+def test_the_demo_ships_the_best_sac_dense_run(tmp_path):
+    pol = tmp_path / "policies"
+    make_run(pol, "sac", "dense", 0, (62, 50))
+    make_run(pol, "sac", "dense", 1, (64, 48))
+    make_run(pol, "sac", "dense", 2, (63, 49))  # ties seed 1 over both worlds, fewer in sparse
+    make_run(pol, "td3", "dense", 0, (64, 60))
+    _, runs = results.collect(str(pol))
+    assert results.best_run(runs) == "sac_dense_s1"
+    assert results.best_run(runs, "DDPG-Dense") is None
+    # The committed policies and the launch file's default agree.
+    _, committed = results.collect(os.path.join(REPO, "policies"))
+    default = ET.parse(os.path.join(REPO, "launch", "evaluate.launch")).find("arg[@name='policy']").get("default")
+    assert default == "$(find drl_nav)/policies/" + results.best_run(committed)
+
+
+def test_one_combination_makes_no_claim_about_the_smoothest(tmp_path):
+    make_run(tmp_path / "policies", "sac", "dense", 0, (64, 58))
+    text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
+    assert "Sparse: one learned combination evaluated so far" in text and "smoothest" not in text
+
+
+def test_a_pilot_report_keeps_its_title_and_names_no_demo_policy(tmp_path):
+    make_run(tmp_path / "pilot", "sac", "dense", 1, (64, 48))
+    grid = results.report(str(tmp_path / "pilot"), str(tmp_path / "grid.md"))
+    assert "`make demo` and `evaluate.launch` use sac_dense_s1" in grid and "Generated by `make results`" in grid
+    text = results.report(str(tmp_path / "pilot"), str(tmp_path / "pilot.md"), title="Pilot: smoother dense reward")
+    assert text.startswith("# Pilot: smoother dense reward\n")
+    assert "make demo" not in text and "make results" not in text
+    assert "Generated by `rosrun drl_nav experiments report` from the committed run directories in `pilot/`" in text
+    assert "| SAC-Dense | 1 | 64.00 (64) |" in text
+
+
+def test_the_report_says_how_the_runs_were_trained_and_what_differs(tmp_path):
+    pol = tmp_path / "policies"
+    for seed in (0, 1):
+        d = make_run(pol, "sac", "dense", seed, (64, 56), steps=150000)
+        cfg = yaml.safe_load((d / "config.yaml").read_text())
+        cfg.update(world="train_doors_near", guidance="path", rewards={"dense": {"smooth": 0.5, "goal": 200.0}})
+        (d / "config.yaml").write_text(yaml.safe_dump(cfg))
+    shipped = {"dense": {"smooth": 0.05, "goal": 200.0}}
+    text = results.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped)
+    method = text.split("## How the runs were trained")[1].split("## Runs")[0]
+    assert "2 runs, each with training world `train_doors_near`, 150,000 environment steps, hidden layers " \
+           "128 × 128." in method
+    assert "a point on the global plan" in method and "as in the thesis" not in method
+    assert "except `dense/smooth` 0.5 (`config/rewards.yaml`: 0.05)." in method
+    assert "Not the same" not in method
+    make_run(pol, "td3", "sparse", 0, (50, 20))  # the thesis's way: the true goal, 110,000 steps, no rewards saved
+    method = results.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped).split(
+        "## How the runs were trained")[1].split("## Runs")[0]
+    assert "3 runs, each with hidden layers 128 × 128. Reward coefficients the runs share:" in method
+    assert "Not the same in every run: " in method and "`guidance` (direct in 1, path in 2);" in method
+    assert "`rewards/dense/smooth` (0.5 in 2, none in 1)" in method
+    assert "`steps` (110000 in 1, 150000 in 2)" in method and "`world` (train in 1, train_doors_near in 2)" in method
+    # A run trained on the true goal and evaluated guided is told apart from one guided in training too.
+    for name in ("sac_dense_s0", "sac_dense_s1"):
+        cfg = yaml.safe_load((pol / name / "config.yaml").read_text())
+        cfg.pop("guidance")
+        (pol / name / "config.yaml").write_text(yaml.safe_dump(cfg))
+    shutil.rmtree(pol / "td3_sparse_s0")
+    summary = json.loads((pol / "sac_dense_s0" / "eval_sparse.json").read_text())
+    for name in ("sac_dense_s0", "sac_dense_s1"):
+        (pol / name / "eval_sparse.json").write_text(json.dumps(dict(summary, guidance="path")))
+    method = results.report(str(pol), str(tmp_path / "results.md")).split("## How the runs were trained")[1]
+    assert "trained with the true goal in the state, as in the thesis, and were evaluated with a point on the " \
+           "global plan" in method and "Reward coefficients" not in method
+
+
+def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
+    for seed, (ours, theirs) in enumerate([((64, 59), (61, 56)), ((63, 57), (62, 47)), ((64, 54), (61, 31))]):
+        make_run(tmp_path / "policies", "sac", "dense", seed, ours)
+        make_run(tmp_path / "policies_thesis_method", "sac", "dense", seed, theirs)
+    make_run(tmp_path / "policies_thesis_method", "td3", "slam", 0, (47, 14))
+    text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"),
+                     compare=str(tmp_path / "policies_thesis_method"))
+    beside = text.split("## Beside the grid in `policies_thesis_method/`")[1].split("## How the episodes end")[0]
+    sparse, cluttered = beside.split("**Sparse**")[1].split("**Cluttered**")
+    assert "| Algorithm | Thesis | `policies/` | `policies_thesis_method/` | Difference (95 % CI) |" in sparse
+    # Equal spreads, n = 3 on both sides: Welch's t has 4 degrees of freedom (2.776), se = sqrt(2/9).
+    assert "| SAC-Dense | 64/64 | 63.67 ± 1.43 (64, 63, 64) | 61.33 ± 1.43 (61, 62, 61) | +2.33 ± 1.31 |" in sparse
+    assert "| TD3-Slam | 63/64 | — | 47.00 (47) | — |" in sparse
+    assert "| SAC-Dense | 56/64 | 56.67 ± 6.25 (59, 57, 54) | 44.67 ± 31.46 (56, 47, 31) | +12.00 ± 29.9" \
+        in cluttered
+    said = text.split("## What the numbers say")[1]
+    assert "- Sparse, against `policies_thesis_method/` (difference of mean successes): more in 1 (SAC-Dense +2.3), " \
+           "fewer in 0, as many in 0; the difference's 95 % interval excludes 0 for SAC-Dense (+2.3 ± 1.3)." in said
+    # +12 ± 29.9 in cluttered; TD3-Slam, in one grid only, is left out.
+    assert "- Cluttered, against `policies_thesis_method/` (difference of mean successes): more in 1 (SAC-Dense " \
+           "+12.0), fewer in 0, as many in 0; the difference's 95 % interval excludes 0 for none." in said
+    # The figures are this grid's, whatever the folder beside is called.
+    figures = text.split("## Figures")[1].split("## What the numbers say")[0]
+    assert "![results_success_rate.png](results/results_success_rate.png)" in figures
+    assert "policies_thesis_method" not in figures
+    assert "## Beside" not in results.report(str(tmp_path / "policies"), str(tmp_path / "alone.md"))
+
+
+def test_report_without_runs_says_so(tmp_path):
+    (tmp_path / "policies").mkdir()
+    text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
+    assert text.count("No evaluations yet.") == 2
+
+
+def write_walled_world(tmp_path, episodes):
+    """A 4.5 m wall along y = 0 from x = -5 to -0.5 and one from 0.5 to 5 (a 1 m door at x = 0), a 1 m
+    block at (3, 3), and a 10 m wall along x = 6 (a box turned by 90 degrees)."""
+    def box(name, x, y, yaw, sx):
+        return ("<model name='%s'><pose>%g %g 0 0 0 %g</pose><link name='l'><collision name='c'><geometry>"
+                "<box><size>%g 0.2 1</size></box></geometry></collision></link></model>" % (name, x, y, yaw, sx))
+
+    sdf = tmp_path / "w.sdf"
+    sdf.write_text("<sdf version='1.6'><world name='w'>%s</world></sdf>" % "".join(
+        [box("west", -2.75, 0, 0, 4.5), box("east", 2.75, 0, 0, 4.5), box("block", 3, 3, 0, 1.0),
+         box("outer", 6, 0, 1.5708, 10.0)]))
+    eps = tmp_path / "w.episodes.yaml"
+    eps.write_text(yaml.safe_dump([{"start": list(s), "goal": list(g)} for s, g in episodes]))
+    return str(sdf), str(eps)
+
+
+def test_a_goal_is_behind_a_wall_when_the_straight_line_crosses_one(tmp_path):
+    sdf, eps = write_walled_world(tmp_path, [
+        ([-3, -2, 0], [-3, 2]),     # straight through the west wall
+        ([0, -2, 0], [0, 2]),       # through the door
+        ([2, 2, 0], [4, 4]),        # through the 1 m block only: not a wall
+        ([-3, -2, 0], [-3, -0.2]),  # ends 0.1 m short of the wall
+        ([-6, 0, 0], [-5.05, 0]),   # along the wall's axis, stopping short of its end
+        ([-6, 0, 0], [-4.9, 0]),    # along its axis, into its end
+        ([5, -3, 0], [7, -3]),      # through the turned outer wall
+        ([1, -1, 0], [5.5, 1]),     # diagonally across the east wall
+    ])
+    blocked, n = results.goals_behind_walls(sdf, eps)
+    assert n == 8 and blocked == {0, 5, 6, 7}
+    assert results.goals_behind_walls(sdf, eps, min_wall=20.0) == (set(), 8)
+
+
+def test_successes_are_split_by_goals_behind_walls(tmp_path):
+    pol = tmp_path / "policies"
+    for seed, goals in enumerate([[0, 1, 2, 3], [1, 3]]):
+        d = make_run(pol, "sac", "dense", seed, (4, len(goals)))
+        summary = json.loads((d / "eval_cluttered.json").read_text())
+        summary["bags"][0]["episodes"] = [{"index": i, "outcome": "goal" if i in goals else "timeout"}
+                                          for i in range(4)]
+        (d / "eval_cluttered.json").write_text(json.dumps(summary))
+    make_run(pol, "td3", "dense", 0, (4, 2))  # its summaries keep no episodes
+    cells, _ = results.collect(str(pol))
+    table = results.behind_walls_table(cells, {"sparse": (set(), 4), "cluttered": ({0, 2}, 4)})
+    lines = table.splitlines()
+    assert lines[0] == "| Algorithm | Cluttered: goal behind a wall (of 2) | Cluttered: the others (of 2) |"
+    assert "| SAC-Dense | 1.0 (2, 0) | 2.0 (2, 2) |" in lines
+    assert "| TD3-Dense | — | — |" in lines
+    assert lines[-1] == "Cluttered: 1 of 1 learned combinations reach a smaller share of the goals behind a wall " \
+        "than of the others."
+    assert results.behind_walls_table(cells, {"sparse": (set(), 4)}) is None
+
+
+def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
+    """docs/results.md is make results' output for policies/ as committed: nothing typed by hand."""
+    out = tmp_path / "docs" / "results.md"
+    with open(os.path.join(REPO, "config", "rewards.yaml")) as f:
+        shipped = yaml.safe_load(f)
+    text = results.report(os.path.join(REPO, "policies"), str(out), os.path.join(REPO, "docs", "results_notes.md"),
+                     os.path.join(REPO, "worlds"), shipped_rewards=shipped)
+    assert "## Goals behind a wall" in text
+    with open(os.path.join(REPO, "docs", "results.md")) as f:
+        assert f.read() == text, "run make results and commit docs/results.md"
