@@ -77,14 +77,14 @@ def evaluated(run_dir):
     return all(os.path.exists(os.path.join(run_dir, f)) for f in needed)
 
 
-def goals_line(run_dir):
-    """'sparse 64/64, cluttered 59/64' from a run's evaluations."""
-    parts = []
-    for world in WORLDS:
-        with open(os.path.join(run_dir, "eval_%s.json" % world)) as f:
-            t = json.load(f)["bags"][0]["totals"]
-        parts.append("%s %d/%d" % (world, t["goal"], t["episodes"]))
-    return ", ".join(parts)
+def goals(run_dir, world):
+    """'59/64' from a run's evaluation on a test world, or None before it."""
+    path = os.path.join(run_dir, "eval_%s.json" % world)
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        t = json.load(f)["bags"][0]["totals"]
+    return "%d/%d" % (t["goal"], t["episodes"])
 
 
 PROGRESS_EVERY_S = 600
@@ -122,6 +122,7 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
     # SAC-dense first, all its seeds: the goals are stated for it and make demo ships it.
     grid = sorted(((a, r, s) for s in seeds for a in algorithms for r in rewards),
                   key=lambda x: ((x[0], x[1]) != ("sac", "dense"), x[2]))
+    runs = os.path.abspath(runs)
     todo = [x for x in grid if trained_steps(os.path.join(runs, run_name(*x))) < steps]
     log("%d of %d runs to train (%d steps each) in %s" % (len(todo), len(grid), steps, runs))
     os.makedirs(runs, exist_ok=True)
@@ -137,7 +138,7 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
         while todo and len(running) < jobs:
             a, r, s = todo.pop(0)
             name = run_name(a, r, s)
-            run_dir = os.path.abspath(os.path.join(runs, name))
+            run_dir = os.path.join(runs, name)
             args = train_command(run_dir, a, r, s, steps, world, guidance, rewards_file)
             log("train %s (%s)" % (name, "resume" if "resume:=" + run_dir in args else "new"))
             logfile = open(run_dir + ".train.log", "a")
@@ -146,8 +147,8 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
         while to_evaluate and len(evaluating) < (1 if todo or running else jobs):
             name = to_evaluate.pop(0)
             log("evaluate %s" % name)
-            logfile = open(os.path.join(os.path.abspath(runs), name + ".evaluate.log"), "a")
-            evaluating.append((launch_evaluation(os.path.abspath(runs), name, steps, logfile), logfile, name))
+            logfile = open(os.path.join(runs, name + ".evaluate.log"), "a")
+            evaluating.append((launch_evaluation(runs, name, steps, logfile), logfile, name))
         time.sleep(5)
         if time.monotonic() - mark[0] >= PROGRESS_EVERY_S:
             mark = progress(mark, grid_steps(), len(grid) * steps, len(running), len(evaluating),
@@ -161,7 +162,8 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
                 to_evaluate.append(name)
         for proc, logfile, name in reap(evaluating):
             if proc.returncode == 0 and evaluated(os.path.join(runs, name)):
-                log("%s evaluated: %s" % (name, goals_line(os.path.join(runs, name))))
+                log("%s evaluated: %s" % (name, ", ".join("%s %s" % (w, goals(os.path.join(runs, name), w))
+                                                          for w in WORLDS)))
             else:
                 log("%s: evaluation exit %d (%s)" % (name, proc.returncode, logfile.name))
                 failed.append(name)
@@ -298,25 +300,17 @@ def status(runs, algorithms, rewards, seeds, steps):
     counts = {"trained": 0, "validated": 0, "evaluated": 0}
     for name in names:
         run_dir = os.path.join(runs, name)
-        goals = []
-        for world in WORLDS:
-            path = os.path.join(run_dir, "eval_%s.json" % world)
-            if os.path.exists(path):
-                with open(path) as f:
-                    t = json.load(f)["bags"][0]["totals"]
-                goals.append("%d/%d" % (t["goal"], t["episodes"]))
-            else:
-                goals.append("—")
-        counts["evaluated"] += all(g != "—" for g in goals)
+        got = [goals(run_dir, world) or "—" for world in WORLDS]
+        counts["evaluated"] += all(g != "—" for g in got)
         if name == BASELINE:
-            lines.append("| %s | — | — | %s | %s |" % (name, *goals))
+            lines.append("| %s | — | — | %s | %s |" % (name, *got))
             continue
         done, so_far = trained_steps(run_dir), steps_so_far(run_dir)
         counts["trained"] += done >= steps
         state = validation_state(run_dir) if done >= steps else "—"
         counts["validated"] += state.startswith("picked")
         lines.append("| %s | %s | %s | %s | %s |" % (name, "%d/%d" % (so_far, steps) if so_far else "not started",
-                                                    state, *goals))
+                                                    state, *got))
     lines += ["", "%d of %d runs trained to %d steps, %d validated, %d of %d (baseline included) evaluated on both "
               "test worlds." % (counts["trained"], len(names) - 1, steps, counts["validated"], counts["evaluated"],
                                 len(names))]

@@ -109,16 +109,21 @@ def world_table(rows, world):
     return "\n".join(lines)
 
 
+def grid_differences(cells, other, world):
+    """(label, per-seed successes here, there, difference of the means, half-width of its Welch 95 % interval)
+    of each combination either grid holds in world; nan where a side has too few seeds."""
+    for lab in LABEL_ORDER:
+        sides = [grid.get((lab, world)) or {} for grid in (cells, other)]
+        if any(sides):
+            goals = [[runs[s]["goal"] for s in sorted(runs)] for runs in sides]
+            yield (lab, *goals, *difference_ci95(*goals))
+
+
 def grids_table(cells, other, names, world):
     """Successes per combination in two grids beside the thesis's, and the difference of their means."""
     lines = ["| Algorithm | Thesis | `%s/` | `%s/` | Difference (95 %% CI) |" % names, "|---|---|---|---|---|"]
-    for lab in LABEL_ORDER:
-        sides = [grid.get((lab, world)) or {} for grid in (cells, other)]
-        if not any(sides):
-            continue
-        goals = [[runs[s]["goal"] for s in sorted(runs)] for runs in sides]
-        shown = ["%s (%s)" % (fmt(*mean_ci95(g)), ", ".join(map(str, g))) if g else "—" for g in goals]
-        diff, half = difference_ci95(*goals)
+    for lab, here, there, diff, half in grid_differences(cells, other, world):
+        shown = ["%s (%s)" % (fmt(*mean_ci95(g)), ", ".join(map(str, g))) if g else "—" for g in (here, there)]
         thesis = THESIS[world].get(lab)
         lines.append("| %s | %s | %s | %s | %s |" % (
             lab, "%d/64" % thesis if thesis is not None else "—", shown[0], shown[1],
@@ -512,10 +517,9 @@ def against_grid(cells, folder, other, world):
     """Each combination both grids hold, by the difference of their mean successes, and where Welch's interval
     of that difference excludes 0: with three seeds a side, only large differences do."""
     higher, lower, same, apart = [], [], [], []
-    for lab in LABEL_ORDER:
-        if lab == "A*+DWA" or not cells.get((lab, world)) or not other.get((lab, world)):
+    for lab, here, there, diff, half in grid_differences(cells, other, world):
+        if lab == "A*+DWA" or not here or not there:
             continue
-        diff, half = difference_ci95(*[[t["goal"] for t in grid[(lab, world)].values()] for grid in (cells, other)])
         (higher if diff > 0 else lower if diff < 0 else same).append("%s %+.1f" % (lab, diff))
         if not math.isnan(half) and abs(diff) > half:
             apart.append("%s (%+.1f ± %.1f)" % (lab, diff, half))
