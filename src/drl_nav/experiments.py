@@ -116,9 +116,10 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
           evaluate_finished=False, launch_training=start_launch, launch_evaluation=start_evaluation):
     """Trains every missing or unfinished run; `jobs` at a time. guidance and rewards_file (train.launch's
     guidance and rewards) apply to every run alike. evaluate_finished: each run trained to the budget is
-    validated and tested as soon as its training ends, and the baseline too, one at a time beside the trainings
-    and `jobs` at a time once none is left to train, so that a grid's evaluations need not wait for its last
-    training. Returns the runs left unfinished (their training or evaluation stopped short)."""
+    validated and tested as soon as its training ends, and the baseline too, one at a time beside `jobs`
+    trainings, one more for each training fewer, and `jobs` at a time once none is left to train, so that a
+    grid's evaluations need not wait for its last training. Returns the runs left unfinished (their training or
+    evaluation stopped short)."""
     # SAC-dense first, all its seeds: the goals are stated for it and make demo ships it.
     grid = sorted(((a, r, s) for s in seeds for a in algorithms for r in rewards),
                   key=lambda x: ((x[0], x[1]) != ("sac", "dense"), x[2]))
@@ -143,8 +144,9 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
             log("train %s (%s)" % (name, "resume" if "resume:=" + run_dir in args else "new"))
             logfile = open(run_dir + ".train.log", "a")
             running.append((launch_training(args, logfile), logfile, name))
-        # A validation loads the machine about as one more guided training does.
-        while to_evaluate and len(evaluating) < (1 if todo or running else jobs):
+        # A validation loads the machine about as one more guided training does: jobs + 1 of them at once while
+        # anything trains, so that each training which ends with none left to start frees a slot for one more.
+        while to_evaluate and len(evaluating) < min(jobs, jobs + 1 - len(running)):
             name = to_evaluate.pop(0)
             log("evaluate %s" % name)
             logfile = open(os.path.join(runs, name + ".evaluate.log"), "a")

@@ -53,7 +53,7 @@ class FakeProcess:
         return self.returncode
 
 
-def test_a_grid_evaluates_each_run_once_trained_one_beside_the_trainings(tmp_path, monkeypatch):
+def test_a_grid_evaluates_each_run_once_trained_more_as_fewer_train(tmp_path, monkeypatch):
     monkeypatch.setattr(ex.time, "sleep", lambda s: None)
     runs = tmp_path / "runs"
     make_run(runs, "sac", "dense", 0, (64, 56), evaluations=False)  # trained before, never evaluated
@@ -87,13 +87,13 @@ def test_a_grid_evaluates_each_run_once_trained_one_beside_the_trainings(tmp_pat
                                                             "td3_dense_s0", "td3_dense_s1"]
     for name in polls:
         assert events.index(("trained", name)) < events.index(("evaluate", name))
-    # One evaluation at a time while anything trains; two (jobs) at once after.
-    in_flight, training, widest = 0, 0, {True: 0, False: 0}
+    # One evaluation beside two (jobs) trainings, two (jobs) beside the last one; after it only td3_dense_s1 is left.
+    in_flight, training, widest = 0, 0, {0: 0, 1: 0, 2: 0}
     for kind, _ in events:
         training += {"train": 1, "trained": -1}.get(kind, 0)
         in_flight += {"evaluate": 1, "evaluated": -1}.get(kind, 0)
-        widest[training > 0] = max(widest[training > 0], in_flight)
-    assert widest == {True: 1, False: 2}
+        widest[training] = max(widest[training], in_flight)
+    assert widest == {0: 1, 1: 2, 2: 1}
     # td3_dense_s1's evaluation left its files but exited non-zero: it is the one reported unfinished.
     assert failed == ["td3_dense_s1"]
 
