@@ -266,6 +266,13 @@ def publish(runs, dest, min_steps):
         src = os.path.join(runs, name)
         if not os.path.isdir(src) or (name != BASELINE and trained_steps(src) < min_steps):
             continue
+        # Mid-grid, a trained run may wait for its validation: its best.pt is not the agent its report will judge.
+        untested = [w for w in WORLDS if not os.path.exists(os.path.join(src, "eval_%s.json" % w))]
+        unpicked = os.path.isdir(os.path.join(src, "evals")) and not os.path.exists(os.path.join(src, "selected.pt"))
+        if untested or unpicked:
+            log("not published: %s (%s)" % (name, "not validated" if unpicked else
+                                             "not evaluated on " + ", ".join(untested)))
+            continue
         out = os.path.join(dest, name)
         os.makedirs(out, exist_ok=True)
         # The evaluated agent only: selected.pt, or best.pt for a run that predates validation.

@@ -110,7 +110,7 @@ def test_the_grid_logs_its_progress_and_when_its_training_would_end(monkeypatch,
            "evaluations: 0 running, 0 waiting" in capsys.readouterr().out
 
 
-def test_publish_copies_the_small_files_of_finished_runs_only(tmp_path):
+def test_publish_copies_the_small_files_of_finished_evaluated_runs_only(tmp_path, capsys):
     runs, dest = tmp_path / "runs", tmp_path / "policies"
     make_run(runs, "sac", "dense", 0, (64, 50), picked=(55000, 0.9))
     make_run(runs, "td3", "slam", 0, (60, 40), steps=20000)
@@ -123,6 +123,14 @@ def test_publish_copies_the_small_files_of_finished_runs_only(tmp_path):
     make_run(runs, "sac", "dense", 1, (64, 50))  # trained before validation: its best.pt is the policy
     ex.publish(str(runs), str(dest), 110000)
     assert "best.pt" in os.listdir(dest / "sac_dense_s1") and "selected.pt" not in os.listdir(dest / "sac_dense_s1")
+    # Mid-grid: one run trained but waiting for its validation, one validated but not yet on the test worlds.
+    (make_run(runs, "ddpg", "dense", 0, (0, 0), evaluations=False) / "evals").mkdir()
+    make_run(runs, "ddpg", "slam", 0, (0, 0), picked=(55000, 0.5), evaluations=False)
+    ex.publish(str(runs), str(dest), 110000)
+    assert sorted(os.listdir(dest)) == ["sac_dense_s0", "sac_dense_s1"]
+    out = capsys.readouterr().out
+    assert "not published: ddpg_dense_s0 (not validated)" in out
+    assert "not published: ddpg_slam_s0 (not evaluated on sparse, cluttered)" in out
 
 
 def test_validation_picks_success_then_fewer_collisions_then_the_later_agent():
