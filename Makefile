@@ -22,7 +22,7 @@ APT_PACKAGES := \
   python3-numpy python3-scipy python3-yaml python3-pytest python3-matplotlib python3-torch \
   rviz xvfb xauth imagemagick libgl1-mesa-dri python3-visualization-msgs
 
-.PHONY: all deps build test demo demo-sim bench results retrain clean
+.PHONY: all deps build test demo demo-sim bench results retrain retrain-thesis-method clean
 
 all: build
 
@@ -57,19 +57,34 @@ demo-sim: build
 bench: build
 	$(SETUP) && rosrun drl_nav bench
 
-# docs/results.md and its figures from the committed runs in policies/ (no training).
+# The two reports and their figures from the committed runs (no training): docs/results.md for the shipped grid
+# in policies/, beside the thesis-method grid, and docs/results_thesis_method.md for that one.
+THESIS_METHOD_TITLE := Results by the thesis's method: nine algorithm × reward combinations and a classical baseline
 results: build
 	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/policies --out $(CURDIR)/docs/results.md \
-	  --notes $(CURDIR)/docs/results_notes.md
+	  --notes $(CURDIR)/docs/results_notes.md --compare $(CURDIR)/policies_thesis_method
+	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/policies_thesis_method \
+	  --out $(CURDIR)/docs/results_thesis_method.md --notes $(CURDIR)/docs/results_thesis_method_notes.md \
+	  --title "$(THESIS_METHOD_TITLE)"
 
-# The whole grid from scratch: 9 combinations x 3 seeds at config/train.yaml's budget
-# (25 min a run alone on this 2-core machine, 45-60 min two at a time: about 12 hours in all),
-# resumable: run it again after an interruption. Each finished
-# run is evaluated and copied into policies/, then docs/results.md is rewritten.
+# The shipped grid from scratch: 9 combinations x 3 seeds, path guidance, the train_doors_near world,
+# config/rewards_guided.yaml, 150,000 steps, three at a time (1.4-2.7 hours a run beside two others and the
+# validations: about 20 hours in all on this 2-core machine), resumable: run it again after an interruption.
+# Each finished run is validated, evaluated and copied into policies/; then make results.
 RUNS ?= $(CURDIR)/runs/experiments
 retrain: build
-	$(SETUP) && rosrun drl_nav experiments all --runs $(RUNS) --publish $(CURDIR)/policies \
-	  --out $(CURDIR)/docs/results.md --notes $(CURDIR)/docs/results_notes.md
+	$(SETUP) && rosrun drl_nav experiments all --runs $(RUNS) --jobs 3 --steps 150000 --world train_doors_near \
+	  --guidance path --rewards-file $(CURDIR)/config/rewards_guided.yaml --publish $(CURDIR)/policies \
+	  --out $(CURDIR)/docs/results.md --notes $(CURDIR)/docs/results_notes.md \
+	  --compare $(CURDIR)/policies_thesis_method
+
+# The reproduction: the thesis's method (true goal, train world, config/rewards.yaml) at config/train.yaml's
+# budget, two at a time (about 12 hours).
+THESIS_METHOD_RUNS ?= $(CURDIR)/runs/thesis_method
+retrain-thesis-method: build
+	$(SETUP) && rosrun drl_nav experiments all --runs $(THESIS_METHOD_RUNS) --jobs 2 \
+	  --publish $(CURDIR)/policies_thesis_method --out $(CURDIR)/docs/results_thesis_method.md \
+	  --notes $(CURDIR)/docs/results_thesis_method_notes.md --title "$(THESIS_METHOD_TITLE)"
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel $(WS)/install

@@ -1,4 +1,4 @@
-steps: 110000
+steps: 150000
 start_steps: 2000
 batch_size: 128
 updates_per_step: 1
@@ -15,7 +15,7 @@ log_every_updates: 100
 seed: 2
 algorithm: sac
 reward: sparse
-world: train
+world: train_doors_near
 env:
   max_steps: 500
   curriculum_start: 4.0
@@ -40,9 +40,10 @@ rewards:
     goal: 200.0
     collision: -100.0
     progress: 100.0
-    smooth: 0.05
+    smooth: 0.5
     linear: 0.1
     eta_a: 0.5
     laser: 0.5
     laser_range: 1.0
     map: 0.2
+guidance: path

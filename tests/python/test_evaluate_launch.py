@@ -49,11 +49,12 @@ def test_the_classical_baseline_runs_in_the_same_harness(tmp_path):
 
 def test_path_guidance_changes_the_way_behind_a_wall_and_bad_guidance_is_refused(tmp_path):
     lengths = {}
-    # Cluttered episode 22: the goal lies behind the partition. The shipped policy finds a door after
-    # 22 m unguided, and goes through the nearer one when guided.
+    # Cluttered episode 22: the goal lies behind the partition. The thesis-method SAC-Dense policy, trained
+    # unguided, finds a door after 22 m unguided, and goes through the nearer one when guided.
+    unguided = os.path.join(LAUNCH, "..", "policies_thesis_method", "sac_dense_s0")
     for guidance in ("direct", "path"):
         bag = tmp_path / ("%s.bag" % guidance)
-        out = launch(tmp_path, world="cluttered", first=22, episodes=1, guidance=guidance, bag=bag)
+        out = launch(tmp_path, policy=unguided, world="cluttered", first=22, episodes=1, guidance=guidance, bag=bag)
         assert "guidance %s" % guidance in out
         p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", str(bag), "--out", str(tmp_path / guidance)],
                            capture_output=True, text=True, timeout=120)

@@ -3,6 +3,7 @@ goals behind walls and figures; and that the committed report is what the commit
 import csv
 import json
 import os
+import re
 import shutil
 import xml.etree.ElementTree as ET
 
@@ -293,12 +294,17 @@ def test_successes_are_split_by_goals_behind_walls(tmp_path):
 
 
 def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
-    """docs/results.md is make results' output for policies/ as committed: nothing typed by hand."""
-    out = tmp_path / "docs" / "results.md"
+    """docs/results.md and docs/results_thesis_method.md are make results' output for policies/ and
+    policies_thesis_method/ as committed: nothing typed by hand."""
     with open(os.path.join(REPO, "config", "rewards.yaml")) as f:
         shipped = yaml.safe_load(f)
-    text = results.report(os.path.join(REPO, "policies"), str(out), os.path.join(REPO, "docs", "results_notes.md"),
-                     os.path.join(REPO, "worlds"), shipped_rewards=shipped)
-    assert "## Goals behind a wall" in text
-    with open(os.path.join(REPO, "docs", "results.md")) as f:
-        assert f.read() == text, "run make results and commit docs/results.md"
+    with open(os.path.join(REPO, "Makefile")) as f:
+        thesis_title = re.search(r"^THESIS_METHOD_TITLE := (.+)$", f.read(), re.M).group(1)
+    for name, policies, compare, title in (("results", "policies", "policies_thesis_method", None),
+                                           ("results_thesis_method", "policies_thesis_method", None, thesis_title)):
+        text = results.report(os.path.join(REPO, policies), str(tmp_path / "docs" / (name + ".md")),
+                              os.path.join(REPO, "docs", name + "_notes.md"), os.path.join(REPO, "worlds"), title,
+                              shipped, compare and os.path.join(REPO, compare))
+        assert "## Goals behind a wall" in text
+        with open(os.path.join(REPO, "docs", name + ".md")) as f:
+            assert f.read() == text, "run make results and commit docs/%s.md" % name
