@@ -68,12 +68,14 @@ results: build
 	  --title "$(THESIS_METHOD_TITLE)"
 
 # The shipped grid from scratch: 9 combinations x 3 seeds, path guidance, the train_doors_near world,
-# config/rewards_guided.yaml, 150,000 steps, three at a time (1.4-2.7 hours a run beside two others and the
-# validations: about 20 hours in all on this 2-core machine), resumable: run it again after an interruption.
+# config/rewards_guided.yaml, 150,000 steps, two processes at a time, trainings and evaluations together (a
+# SAC-dense run: 33 min beside one other, its validation and tests about 20 min; about 12 hours in all on this
+# 2-core machine, estimated from the committed runs, which took 17 hours three at a time beside a validation),
+# resumable: run it again after an interruption.
 # Each finished run is validated, evaluated and copied into policies/; then make results.
 RUNS ?= $(CURDIR)/runs/experiments
 retrain: build
-	$(SETUP) && rosrun drl_nav experiments all --runs $(RUNS) --jobs 3 --steps 150000 --world train_doors_near \
+	$(SETUP) && rosrun drl_nav experiments all --runs $(RUNS) --jobs 2 --steps 150000 --world train_doors_near \
 	  --guidance path --rewards-file $(CURDIR)/config/rewards_guided.yaml --publish $(CURDIR)/policies \
 	  --out $(CURDIR)/docs/results.md --notes $(CURDIR)/docs/results_notes.md \
 	  --compare $(CURDIR)/policies_thesis_method

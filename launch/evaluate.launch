@@ -11,6 +11,7 @@
   <arg name="reward" default="dense"/>                 <!-- the reward summed per episode -->
   <arg name="guidance" default=""/>  <!-- direct | path: the goal along the plan on the map; "": as the run trained -->
   <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml"/>  <!-- astar_dwa, guidance:=path -->
+  <arg name="states" default=""/>  <!-- a CSV path: every step's state, action and command ("": none) -->
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">
@@ -35,6 +36,7 @@
     <param name="reward" value="$(arg reward)"/>
     <param name="guidance" value="$(arg guidance)"/>
     <param name="baseline_config" value="$(arg baseline_config)"/>
+    <param name="states" value="$(arg states)"/>
     <param name="recorder" value="/recorder"/>
   </node>
 </launch>

@@ -17,6 +17,8 @@ from drl_nav.actions import to_velocity
 
 SECTORS, LIDAR_RANGE, DISTANCE_SCALE = 21, 10.0, 10.0
 OBS_DIM, ACT_DIM = SECTORS + 4, 2
+STATE_NAMES = ["sector_%02d" % i for i in range(SECTORS)] + ["goal_distance", "goal_heading", "prev_action_linear",
+                                                             "prev_action_angular"]
 
 
 class ObservationError(RuntimeError):

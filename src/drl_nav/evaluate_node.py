@@ -2,6 +2,7 @@
 classical baseline, policy:=astar_dwa) on a world's fixed episodes through the
 lockstep simulator, with episode events and the applied commands published so
 that the recorded bag alone can be scored."""
+import csv
 import os
 import time
 
@@ -54,6 +55,29 @@ class PlannerDriver:
         return from_velocity(v, w)
 
 
+class StateTrace:
+    """evaluate.launch states:=<csv>: what the policy saw and did at every step (the state as the network gets
+    it, the action in [-1, 1] and the command it became), to tell why an episode failed; written whole at the
+    end, atomically."""
+
+    def __init__(self, path, state_names):
+        self.path, self.fields = path, ["episode", "step"] + state_names + ["action_linear", "action_angular",
+                                                                            "command_linear", "command_angular"]
+        self.rows = []
+
+    def add(self, episode, step, state, action, obs):
+        self.rows.append([episode, step] + ["%.6g" % v for v in state] + ["%.6g" % v for v in action] +
+                         ["%.6g" % obs.command_linear, "%.6g" % obs.command_angular])
+
+    def write(self):
+        tmp = self.path + ".tmp"
+        with open(tmp, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(self.fields)
+            w.writerows(self.rows)
+        os.replace(tmp, self.path)
+
+
 def check_guidance(guidance):
     if guidance not in GUIDANCE:
         raise ValueError("guidance:=%s: expected one of %s" % (guidance, ", ".join(GUIDANCE)))
@@ -99,7 +123,7 @@ def main():
     rospy.init_node("evaluator", disable_signals=True)
     from drl_nav.agents import CheckpointError, load_agent
     from drl_nav.bag_eval import EVENTS_TOPIC
-    from drl_nav.env import ACT_DIM, OBS_DIM, NavEnv, load_episodes
+    from drl_nav.env import ACT_DIM, OBS_DIM, STATE_NAMES, NavEnv, load_episodes
     from drl_nav.mapper_client import MapperClient, wait_connected
     from drl_nav.rewards import Reward, load_config
     from drl_nav.sim_client import SimClient
@@ -147,6 +171,8 @@ def main():
     if recorder:  # everything published before the recorder listens would be missing from the bag
         wait_connected(recorder, [EVENTS_TOPIC, "/ground_truth/odom", "/cmd_vel", "/scan"], time.monotonic() + 60)
     starts = load_episodes(episodes_file)
+    states_path = rospy.get_param("~states", "")
+    trace = StateTrace(states_path, STATE_NAMES) if states_path else None
     outcomes = []
     for i in range(first, first + count):
         obs = env.reset_eval(i)
@@ -157,8 +183,12 @@ def main():
                                     start=Pose2D(sx, sy, syaw), goal_x=gx, goal_y=gy))
         done, total, steps, sums, info = False, 0.0, 0, {}, {}
         while not done:
-            obs, r, terminated, truncated, info = env.step(driver.action(env, obs))
+            action = driver.action(env, obs)
+            state = obs
+            obs, r, terminated, truncated, info = env.step(action)
             o = env.last_obs
+            if trace:
+                trace.add(i, steps, state, action, o)
             t = Twist()
             t.linear.x, t.angular.z = o.command_linear, o.command_angular
             cmd.publish(t)
@@ -171,6 +201,9 @@ def main():
                                     term_values=list(sums.values())))
         outcomes.append(info["outcome"])
         rospy.loginfo("episode %d: %s in %d steps, reward %.1f", i, info["outcome"], steps, total)
+    if trace:
+        trace.write()
+        rospy.loginfo("evaluator: every step's state and action in %s", states_path)
     time.sleep(1.0)  # let the recorder write the last messages before roslaunch stops it
     rospy.loginfo("evaluator: %d/%d goals on %s with %s", outcomes.count("goal"), count, world, policy)
     return 0

@@ -68,13 +68,25 @@ def start_evaluation(runs, name, steps, out):
                              "--steps", str(steps)], stdout=out, stderr=subprocess.STDOUT)
 
 
+def pick_is_due(run_dir):
+    """Whether a run that keeps agents to pick from needs validate.launch: it was never picked, or it trained on
+    past its pick (resumed to a larger budget), so that agents it keeps now were no candidates then. The
+    validator judges only those again: the others' rows are kept under validation/."""
+    from drl_nav.validate_node import FROM_STEP, candidates
+
+    if not os.path.isdir(os.path.join(run_dir, "evals")):
+        return False
+    if not os.path.exists(os.path.join(run_dir, "selected.pt")):
+        return True
+    judged = {int(r["total_steps"]) for r in read_csv(os.path.join(run_dir, "validation.csv"))}
+    return any(steps not in judged for steps, _ in candidates(run_dir, FROM_STEP))
+
+
 def evaluated(run_dir):
     """Whether a run (or the baseline) has both test worlds' evaluations, and its validation pick where it
     kept agents to pick from."""
-    needed = ["eval_%s.json" % w for w in WORLDS]
-    if os.path.isdir(os.path.join(run_dir, "evals")):
-        needed.append("selected.pt")
-    return all(os.path.exists(os.path.join(run_dir, f)) for f in needed)
+    return not pick_is_due(run_dir) and all(os.path.exists(os.path.join(run_dir, "eval_%s.json" % w))
+                                            for w in WORLDS)
 
 
 def goals(run_dir, world):
@@ -114,12 +126,13 @@ def reap(jobs):
 
 def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidance="direct", rewards_file="",
           evaluate_finished=False, launch_training=start_launch, launch_evaluation=start_evaluation):
-    """Trains every missing or unfinished run; `jobs` at a time. guidance and rewards_file (train.launch's
-    guidance and rewards) apply to every run alike. evaluate_finished: each run trained to the budget is
-    validated and tested as soon as its training ends, and the baseline too, one at a time beside `jobs`
-    trainings, one more for each training fewer, and `jobs` at a time once none is left to train, so that a
-    grid's evaluations need not wait for its last training. Returns the runs left unfinished (their training or
-    evaluation stopped short)."""
+    """Trains every missing or unfinished run. guidance and rewards_file (train.launch's guidance and rewards)
+    apply to every run alike. evaluate_finished: each run trained to the budget is validated and tested as soon
+    as its training ends, and the baseline too. `jobs` processes at once, trainings and evaluations together: each
+    steps a simulator in lockstep and keeps about one core busy, and more of them than cores slowed the grid's
+    training threefold. A waiting evaluation takes the next free slot before a training does, so that finished
+    runs are whole (and can be published) before the next ones start. Returns the runs left unfinished (their
+    training or evaluation stopped short)."""
     # SAC-dense first, all its seeds: the goals are stated for it and make demo ships it.
     grid = sorted(((a, r, s) for s in seeds for a in algorithms for r in rewards),
                   key=lambda x: ((x[0], x[1]) != ("sac", "dense"), x[2]))
@@ -136,7 +149,12 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
 
     mark = (time.monotonic(), grid_steps())
     while todo or running or to_evaluate or evaluating:
-        while todo and len(running) < jobs:
+        while to_evaluate and len(running) + len(evaluating) < jobs:
+            name = to_evaluate.pop(0)
+            log("evaluate %s" % name)
+            logfile = open(os.path.join(runs, name + ".evaluate.log"), "a")
+            evaluating.append((launch_evaluation(runs, name, steps, logfile), logfile, name))
+        while todo and len(running) + len(evaluating) < jobs:
             a, r, s = todo.pop(0)
             name = run_name(a, r, s)
             run_dir = os.path.join(runs, name)
@@ -144,13 +162,6 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
             log("train %s (%s)" % (name, "resume" if "resume:=" + run_dir in args else "new"))
             logfile = open(run_dir + ".train.log", "a")
             running.append((launch_training(args, logfile), logfile, name))
-        # A validation loads the machine about as one more guided training does: jobs + 1 of them at once while
-        # anything trains, so that each training which ends with none left to start frees a slot for one more.
-        while to_evaluate and len(evaluating) < min(jobs, jobs + 1 - len(running)):
-            name = to_evaluate.pop(0)
-            log("evaluate %s" % name)
-            logfile = open(os.path.join(runs, name + ".evaluate.log"), "a")
-            evaluating.append((launch_evaluation(runs, name, steps, logfile), logfile, name))
         time.sleep(5)
         if time.monotonic() - mark[0] >= PROGRESS_EVERY_S:
             mark = progress(mark, grid_steps(), len(grid) * steps, len(running), len(evaluating),
@@ -240,7 +251,8 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
         run_dir = os.path.join(runs, name)
         if name != BASELINE and not is_trained(run_dir, min_steps):
             continue
-        if name != BASELINE and (force or not os.path.exists(os.path.join(run_dir, "selected.pt"))):
+        if name != BASELINE and (force or pick_is_due(run_dir) or
+                                 not os.path.exists(os.path.join(run_dir, "selected.pt"))):
             if not os.path.isdir(os.path.join(run_dir, "evals")):
                 log("%s keeps no evaluation agents (trained before they were kept): its best.pt is evaluated" % name)
             else:
@@ -268,7 +280,7 @@ def publish(runs, dest, min_steps):
             continue
         # Mid-grid, a trained run may wait for its validation: its best.pt is not the agent its report will judge.
         untested = [w for w in WORLDS if not os.path.exists(os.path.join(src, "eval_%s.json" % w))]
-        unpicked = os.path.isdir(os.path.join(src, "evals")) and not os.path.exists(os.path.join(src, "selected.pt"))
+        unpicked = pick_is_due(src)
         if untested or unpicked:
             log("not published: %s (%s)" % (name, "not validated" if unpicked else
                                              "not evaluated on " + ", ".join(untested)))
@@ -285,13 +297,13 @@ def publish(runs, dest, min_steps):
 
 def validation_state(run_dir):
     """Where a run's validation stands, in words: the pick, or the agents each world has judged so far."""
-    from drl_nav.validate_node import DEFAULT_WORLDS, candidates, partial_results_path, read_rows, \
+    from drl_nav.validate_node import DEFAULT_WORLDS, FROM_STEP, candidates, partial_results_path, read_rows, \
         read_world_results
 
     picked = validation_pick(run_dir)
-    if picked and os.path.exists(os.path.join(run_dir, "selected.pt")):
+    if picked and os.path.exists(os.path.join(run_dir, "selected.pt")) and not pick_is_due(run_dir):
         return "picked %dk (%.0f %%)" % (int(picked["total_steps"]) // 1000, 100 * float(picked["eval/success_rate"]))
-    n = len(candidates(run_dir, 50000))
+    n = len(candidates(run_dir, FROM_STEP))
     done = []
     for world in DEFAULT_WORLDS:
         rows = read_world_results(run_dir, world)
@@ -338,7 +350,8 @@ def main(argv=None):
         p.add_argument("--rewards", nargs="+", default=list(REWARDS), choices=REWARDS)
         p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
         p.add_argument("--steps", type=int, default=0, help="env steps per run; 0: config/train.yaml's")
-        p.add_argument("--jobs", type=int, default=1, help="trainings at once (two cores: 1 or 2)")
+        p.add_argument("--jobs", type=int, default=1,
+                       help="trainings (and, with all, evaluations) at once: at most one per core")
         p.add_argument("--world", default="train")
         p.add_argument("--guidance", choices=("direct", "path"), default="direct",
                        help="the state's goal: the true goal (the thesis's) or the path guide's (train.launch)")

@@ -27,6 +27,7 @@ RATES = FIELDS[1:]
 # A world's rows name the agent they judged by its digest: results from before a retrain or resume are stale.
 WORLD_FIELDS = FIELDS + ["episodes", "checkpoint"]
 DEFAULT_WORLDS = ("validation", "validation_open")
+FROM_STEP = 50000  # validate.launch's from_step: earlier agents are not candidates
 
 
 class StaleValidation(ValueError):
@@ -163,7 +164,7 @@ def main():
 
     run_dir = rospy.get_param("~run_dir", "")
     world = rospy.get_param("~world", DEFAULT_WORLDS[0])
-    from_step = int(rospy.get_param("~from_step", 50000))
+    from_step = int(rospy.get_param("~from_step", FROM_STEP))
     episodes = int(rospy.get_param("~episodes", 0))  # 0: all of the world's fixed episodes
     try:
         worlds = parse_worlds(rospy.get_param("~worlds", " ".join(DEFAULT_WORLDS)))

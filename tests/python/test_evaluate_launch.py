@@ -21,8 +21,8 @@ def launch(tmp_path, **args):
 
 
 def test_two_episodes_recorded_and_scored_from_the_bag(tmp_path):
-    bag = tmp_path / "sparse.bag"
-    launch(tmp_path, world="sparse", episodes=2, bag=bag)
+    bag, states = tmp_path / "sparse.bag", tmp_path / "states.csv"
+    launch(tmp_path, world="sparse", episodes=2, bag=bag, states=states)
     assert bag.exists()
     p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", str(bag), "--out", str(tmp_path / "r")],
                        capture_output=True, text=True, timeout=120)
@@ -34,6 +34,19 @@ def test_two_episodes_recorded_and_scored_from_the_bag(tmp_path):
         assert e["path_length"] > 0.5 and e["t_end"] > e["t_start"] and e["steps"] > 0
     default = ET.parse(os.path.join(LAUNCH, "evaluate.launch")).find("arg[@name='policy']").get("default")
     assert os.path.basename(default) in p.stdout
+    # states:= traces every step: the state each action was taken in, whose last two numbers are the action before.
+    with open(states) as f:
+        rows = list(csv.DictReader(f))
+    assert [sum(r["episode"] == str(e["index"]) for r in rows) for e in s["episodes"]] == \
+        [e["steps"] for e in s["episodes"]]
+    for before, after in zip(rows, rows[1:]):
+        if before["episode"] == after["episode"]:
+            assert int(after["step"]) == int(before["step"]) + 1
+            assert float(after["prev_action_linear"]) == float(before["action_linear"])
+            assert float(after["prev_action_angular"]) == float(before["action_angular"])
+        else:
+            assert (after["step"], after["prev_action_linear"], after["prev_action_angular"]) == ("0", "0", "0")
+    assert all(0.0 <= float(r["command_linear"]) <= 1.0 and 0.0 <= float(r["sector_10"]) <= 1.0 for r in rows)
 
 
 def test_the_classical_baseline_runs_in_the_same_harness(tmp_path):

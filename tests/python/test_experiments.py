@@ -53,7 +53,7 @@ class FakeProcess:
         return self.returncode
 
 
-def test_a_grid_evaluates_each_run_once_trained_more_as_fewer_train(tmp_path, monkeypatch):
+def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp_path, monkeypatch):
     monkeypatch.setattr(ex.time, "sleep", lambda s: None)
     runs = tmp_path / "runs"
     make_run(runs, "sac", "dense", 0, (64, 56), evaluations=False)  # trained before, never evaluated
@@ -87,13 +87,16 @@ def test_a_grid_evaluates_each_run_once_trained_more_as_fewer_train(tmp_path, mo
                                                             "td3_dense_s0", "td3_dense_s1"]
     for name in polls:
         assert events.index(("trained", name)) < events.index(("evaluate", name))
-    # One evaluation beside two (jobs) trainings, two (jobs) beside the last one; after it only td3_dense_s1 is left.
-    in_flight, training, widest = 0, 0, {0: 0, 1: 0, 2: 0}
+    # Never more than two (jobs) processes; a waiting evaluation starts before the next training.
+    in_flight, training, waiting = 0, 0, 2  # the baseline and sac_dense_s0 wait from the start
     for kind, _ in events:
+        if kind == "train":
+            assert waiting == 0
         training += {"train": 1, "trained": -1}.get(kind, 0)
         in_flight += {"evaluate": 1, "evaluated": -1}.get(kind, 0)
-        widest[training] = max(widest[training], in_flight)
-    assert widest == {0: 1, 1: 2, 2: 1}
+        waiting += {"trained": 1, "evaluate": -1}.get(kind, 0)
+        assert training + in_flight <= 2
+    assert events[:2] == [("evaluate", "astar_dwa"), ("evaluate", "sac_dense_s0")]
     # td3_dense_s1's evaluation left its files but exited non-zero: it is the one reported unfinished.
     assert failed == ["td3_dense_s1"]
 
@@ -169,6 +172,41 @@ def test_the_pick_pools_the_validation_worlds_and_refuses_stale_ones():
     assert parse_worlds("validation, validation_open") == ("validation", "validation_open")
     with pytest.raises(ValueError, match="distinct world names"):
         parse_worlds("validation validation")
+
+
+def test_a_run_trained_past_its_pick_is_validated_again_before_its_tests(tmp_path, monkeypatch, capsys):
+    runs = tmp_path / "runs"
+    run = make_run(runs, "sac", "dense", 0, (63, 57), picked=(110000, 0.94))
+    (run / "evals").mkdir()
+    for steps in (50000, 55000, 110000):  # 50,000: validation.csv's make_run rows start at 55,000
+        (run / "evals" / ("%07d.pt" % steps)).write_bytes(b"x")
+    with open(run / "validation.csv", "a") as f:
+        f.write("50000,0.1,0\n")
+    assert not ex.pick_is_due(str(run)) and ex.evaluated(str(run))
+    # Resumed to a larger budget: the agent it kept since was no candidate of its pick.
+    (run / "evals" / "0120000.pt").write_bytes(b"x")
+    with open(run / "evals.csv", "a") as f:
+        f.write("120000,700.0,0.97\n")
+    assert ex.pick_is_due(str(run)) and not ex.evaluated(str(run))
+    assert "| sac_dense_s0 | 120000/120000 | " in ex.status(str(runs), ["sac"], ["dense"], [0], 120000)
+    assert "picked" not in ex.status(str(runs), ["sac"], ["dense"], [0], 120000)
+    ex.publish(str(runs), str(tmp_path / "policies"), 120000)
+    assert "not published: sac_dense_s0 (not validated)" in capsys.readouterr().out
+    calls = []
+
+    def validate(run_dir, fresh=False):
+        calls.append(("validate", fresh, sorted(os.listdir(run_dir))))
+        return {"total_steps": "120000", "eval/success_rate": "0.97"}
+
+    def evaluate(run_dir, world, episodes=64, guidance=""):
+        calls.append(("evaluate", world))
+        return {"goal": 64, "episodes": 64}
+    monkeypatch.setattr(ex, "validate", validate)
+    monkeypatch.setattr(ex, "evaluate", evaluate)
+    ex.evaluate_all(str(runs), baseline=False, min_steps=120000)
+    # Not afresh: the validator judges only the new agent. The old pick's test-world numbers are stale.
+    assert calls[0][:2] == ("validate", False) and "eval_sparse.json" in calls[0][2]
+    assert calls[1:] == [("evaluate", "sparse"), ("evaluate", "cluttered")]
 
 
 def test_status_tells_how_far_each_run_has_got(tmp_path):
