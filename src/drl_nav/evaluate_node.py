@@ -2,7 +2,6 @@
 classical baseline, policy:=astar_dwa) on a world's fixed episodes through the
 lockstep simulator, with episode events and the applied commands published so
 that the recorded bag alone can be scored."""
-import csv
 import os
 import time
 
@@ -10,6 +9,7 @@ import rospy
 import yaml
 from geometry_msgs.msg import Pose2D, Twist
 
+from drl_nav.grid import atomic_csv
 from drl_nav.msg import EpisodeEvent
 from drl_nav.train_node import package_path
 from drl_nav.training import GUIDANCE, run_guidance
@@ -66,16 +66,11 @@ class StateTrace:
         self.rows = []
 
     def add(self, episode, step, state, action, obs):
-        self.rows.append([episode, step] + ["%.6g" % v for v in state] + ["%.6g" % v for v in action] +
-                         ["%.6g" % obs.command_linear, "%.6g" % obs.command_angular])
+        numbers = list(state) + list(action) + [obs.command_linear, obs.command_angular]
+        self.rows.append(dict(zip(self.fields, [episode, step] + ["%.6g" % v for v in numbers])))
 
     def write(self):
-        tmp = self.path + ".tmp"
-        with open(tmp, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(self.fields)
-            w.writerows(self.rows)
-        os.replace(tmp, self.path)
+        atomic_csv(self.path, self.fields, self.rows)
 
 
 def check_guidance(guidance):

@@ -33,6 +33,16 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
+def atomic_csv(path, fields, rows):
+    """rows (dicts) under a header of fields, through a temporary file: a reader never sees half a table."""
+    tmp = path + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fields, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, path)
+
+
 def read_evals(run_dir):
     """evals.csv, one row per evaluation. A run killed after the evaluation that followed a checkpoint redoes it
     on resume (the checkpoint came first): the same agent, the same scores, a second row; the last one stands."""

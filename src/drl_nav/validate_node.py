@@ -20,6 +20,7 @@ import shutil
 
 import rospy
 
+from drl_nav.grid import atomic_csv
 from drl_nav.train_node import package_path
 
 FIELDS = ["total_steps", "eval/success_rate", "eval/collision_rate", "eval/mean_return", "eval/mean_steps"]
@@ -54,15 +55,6 @@ def digest(path):
 
 def world_results_path(run_dir, world):
     return os.path.join(run_dir, "validation", world + ".csv")
-
-
-def atomic_csv(path, fields, rows):
-    tmp = path + ".tmp"
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fields, extrasaction="ignore")
-        w.writeheader()
-        w.writerows(rows)
-    os.replace(tmp, path)
 
 
 def partial_results_path(run_dir, world):
