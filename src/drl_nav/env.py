@@ -4,9 +4,10 @@ SLAM-based rewards.
 
 State (25 numbers): the 21 sector minima of the front 180° scan divided by the
 lidar's range, the goal distance divided by 10 m, the heading error normalised
-by eq. 3, and the previous action. With guidance:=path the goal is the one
-along the plan on the mapper's grid (drl_nav.planner.PathGuide). Actions in
-[-1, 1]^2 map to v in [0, 1] m/s and w in [-pi/2, pi/2] rad/s.
+by eq. 3, and the previous action (at a reset, env/initial_action's). With
+guidance:=path the goal is the one along the plan on the mapper's grid
+(drl_nav.planner.PathGuide). Actions in [-1, 1]^2 map to v in [0, 1] m/s and w
+in [-pi/2, pi/2] rad/s.
 """
 import math
 
@@ -19,6 +20,9 @@ SECTORS, LIDAR_RANGE, DISTANCE_SCALE = 21, 10.0, 10.0
 OBS_DIM, ACT_DIM = SECTORS + 4, 2
 STATE_NAMES = ["sector_%02d" % i for i in range(SECTORS)] + ["goal_distance", "goal_heading", "prev_action_linear",
                                                              "prev_action_angular"]
+# The state's previous action at a reset (env/initial_action). zero, what the shipped policies were trained with,
+# reads as 0.5 m/s straight on although the robot stands; rest is the action that stands it (v = 0, w = 0).
+INITIAL_ACTIONS = {"zero": (0.0, 0.0), "rest": (-1.0, 0.0)}
 
 
 class ObservationError(RuntimeError):
@@ -44,11 +48,15 @@ def load_episodes(path):
 
 class NavEnv:
     def __init__(self, sim, reward, mapper=None, max_steps=300, eval_episodes_file=None, eval_seed=10 ** 6,
-                 curriculum_start=0.0, curriculum_steps=0, cell_area=0.0025, guide=None):
+                 curriculum_start=0.0, curriculum_steps=0, cell_area=0.0025, guide=None, initial_action="zero"):
         if reward.needs_gain and mapper is None:
             raise ValueError("the %s reward needs the mapper's gain" % reward.name)
         if guide is not None and mapper is None:
             raise ValueError("the path guide needs the mapper's pose estimate")
+        if initial_action not in INITIAL_ACTIONS:
+            raise ValueError("env/initial_action: unknown '%s' (choose from %s)" % (initial_action,
+                                                                                   ", ".join(INITIAL_ACTIONS)))
+        self.initial_action = np.array(INITIAL_ACTIONS[initial_action], np.float32)
         # guide (guidance:=path): begin(obs, pose) at each reset and goal(obs, pose) -> (distance,
         # heading error) at each step replace the state's goal with one along the plan on the map.
         self.sim, self.reward, self.mapper, self.guide = sim, reward, mapper, guide
@@ -72,7 +80,7 @@ class NavEnv:
         if self.guide is not None:
             self.guide.begin(obs, self.last_gain.pose)
         self.steps, self.d_total, self.d_prev = 0, max(obs.goal_distance, 1e-6), obs.goal_distance
-        self.prev_action = np.zeros(ACT_DIM, np.float32)
+        self.prev_action = self.initial_action.copy()
         self.prev_v = self.prev_w = 0.0
         return self._state(obs)
 

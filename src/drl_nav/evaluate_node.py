@@ -12,7 +12,7 @@ from geometry_msgs.msg import Pose2D, Twist
 from drl_nav.grid import atomic_csv
 from drl_nav.msg import EpisodeEvent
 from drl_nav.train_node import package_path
-from drl_nav.training import GUIDANCE, run_guidance
+from drl_nav.training import GUIDANCE, run_guidance, run_initial_action
 
 BASELINE = "astar_dwa"
 
@@ -158,8 +158,10 @@ def main():
     reward = Reward(rospy.get_param("~reward", "dense"), load_config(package_path("config", "rewards.yaml")))
     events = rospy.Publisher(EVENTS_TOPIC, EpisodeEvent, queue_size=1000)
     cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1000)
+    # The baseline's planner does not read the state's previous action.
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
-                 eval_episodes_file=episodes_file, guide=guide)
+                 eval_episodes_file=episodes_file, guide=guide,
+                 initial_action=run_initial_action(policy) if policy != BASELINE else "zero")
     driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)
     rospy.loginfo("evaluator: %s on %s, guidance %s", policy, world, guidance)
     recorder = rospy.get_param("~recorder", "")

@@ -49,9 +49,10 @@ def start_launch(args, out):
                             stdout=out, stderr=subprocess.STDOUT)
 
 
-def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="direct", rewards_file=""):
+def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="direct", rewards_file="", config_file=""):
     """train.launch's arguments for a new run or for the resume of an unfinished one. A resumed run keeps the
-    reward coefficients it began with (its config.yaml); world and guidance must match it, or the trainer refuses."""
+    reward coefficients and the training configuration it began with (its config.yaml); world and guidance must
+    match it, or the trainer refuses."""
     args = ["train.launch", "algorithm:=" + algorithm, "reward:=" + reward, "seed:=%d" % seed,
             "steps:=%d" % steps, "world:=" + world, "guidance:=" + guidance]
     if os.path.exists(os.path.join(run_dir, "checkpoint.pt")):
@@ -59,7 +60,8 @@ def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="dire
     if os.path.isdir(run_dir) and os.listdir(run_dir):
         # A directory the trainer refuses (no checkpoint yet): a run killed in its first minutes.
         shutil.rmtree(run_dir)
-    return args + ["run_dir:=" + run_dir] + (["rewards:=" + os.path.abspath(rewards_file)] if rewards_file else [])
+    return args + ["run_dir:=" + run_dir] + (["rewards:=" + os.path.abspath(rewards_file)] if rewards_file else []) \
+        + (["config:=" + os.path.abspath(config_file)] if config_file else [])
 
 
 def start_evaluation(runs, name, steps, out):
@@ -125,9 +127,9 @@ def reap(jobs):
 
 
 def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidance="direct", rewards_file="",
-          evaluate_finished=False, launch_training=start_launch, launch_evaluation=start_evaluation):
-    """Trains every missing or unfinished run. guidance and rewards_file (train.launch's guidance and rewards)
-    apply to every run alike. evaluate_finished: each run trained to the budget is validated and tested as soon
+          evaluate_finished=False, launch_training=start_launch, launch_evaluation=start_evaluation, config_file=""):
+    """Trains every missing or unfinished run. guidance, rewards_file and config_file (train.launch's guidance,
+    rewards and config) apply to every run alike. evaluate_finished: each run trained to the budget is validated and tested as soon
     as its training ends, and the baseline too. `jobs` processes at once, trainings and evaluations together: each
     steps a simulator in lockstep and keeps about one core busy, and more of them than cores cost the grid 2.5
     times the wall time per run trained. A waiting evaluation takes the next free slot before a training does,
@@ -158,7 +160,7 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
             a, r, s = todo.pop(0)
             name = run_name(a, r, s)
             run_dir = os.path.join(runs, name)
-            args = train_command(run_dir, a, r, s, steps, world, guidance, rewards_file)
+            args = train_command(run_dir, a, r, s, steps, world, guidance, rewards_file, config_file)
             log("train %s (%s)" % (name, "resume" if "resume:=" + run_dir in args else "new"))
             logfile = open(run_dir + ".train.log", "a")
             running.append((launch_training(args, logfile), logfile, name))
@@ -357,6 +359,8 @@ def main(argv=None):
                        help="the state's goal: the true goal (the thesis's) or the path guide's (train.launch)")
         p.add_argument("--rewards-file", default="", help="reward coefficients for new runs; "
                        "default: config/rewards.yaml")
+        p.add_argument("--config-file", default="", help="training configuration for new runs (train.launch's "
+                       "config; --steps still sets the budget); default: config/train.yaml")
 
     def report_options(p):
         p.add_argument("--notes", default="")
@@ -425,7 +429,8 @@ def main(argv=None):
     if args.command in ("train", "all"):
         steps = budget(args.steps)
         failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, args.world, args.jobs,
-                       args.guidance, args.rewards_file, evaluate_finished=args.command == "all")
+                       args.guidance, args.rewards_file, evaluate_finished=args.command == "all",
+                       config_file=args.config_file)
         if failed:
             log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))
             return 1

@@ -13,7 +13,7 @@ def main(algorithm=None):
     from drl_nav.mapper_client import MapperClient
     from drl_nav.rewards import Reward, load_config
     from drl_nav.sim_client import SimClient
-    from drl_nav.training import evaluate
+    from drl_nav.training import evaluate, run_initial_action
 
     from drl_nav.evaluate_node import resolve_policy, world_files
 
@@ -30,7 +30,7 @@ def main(algorithm=None):
     reward = Reward(rospy.get_param("~reward", "dense"), load_config(package_path("config", "rewards.yaml")))
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper") if reward.needs_gain else None,
                  max_steps=rospy.get_param("~max_steps", 500),
-                 eval_episodes_file=world_files(world)[1])
+                 eval_episodes_file=world_files(world)[1], initial_action=run_initial_action(policy))
     result = evaluate(env, agent)
     for e in result["episodes"]:
         print("episode %2d  %-9s  %3d steps  return %8.2f" % (e["index"], e["outcome"], e["steps"], e["return"]))

@@ -9,11 +9,12 @@ import rospkg
 import rospy
 import yaml
 
+from drl_nav.env import INITIAL_ACTIONS
 from drl_nav.rewards import NAMES as REWARDS
 from drl_nav.rewards import Reward, RewardError, load_config
 from drl_nav.training import GUIDANCE, ConfigError, Trainer, make_agent, resolve_config
 
-ENV_DEFAULTS = {"max_steps": 500, "curriculum_start": 4.0, "curriculum_steps": 60000}
+ENV_DEFAULTS = {"max_steps": 500, "curriculum_start": 4.0, "curriculum_steps": 60000, "initial_action": "zero"}
 
 
 def package_path(*parts):
@@ -37,7 +38,8 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
         train_cfg = {k: resolved[k] for k in resolve_config({}) if k in resolved}
         if steps:
             train_cfg["steps"] = int(steps)
-        env_cfg, rewards_cfg = resolved["env"], resolved["rewards"]
+        # A run from before env/initial_action existed was trained with its default.
+        env_cfg, rewards_cfg = dict(ENV_DEFAULTS, **resolved["env"]), resolved["rewards"]
         # The launch has already started the simulator in its world, and the mapper the path guide
         # reads only for guidance:=path: a run resumes only as it began.
         for arg, given, default, how in (("world", world, "train", "in world"),
@@ -53,7 +55,11 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
         for k, v in (user.pop("env", None) or {}).items():
             if k not in ENV_DEFAULTS:
                 raise ConfigError("%s: env: unknown field '%s'" % (config_file, k))
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0:
+            if k == "initial_action":
+                if v not in INITIAL_ACTIONS:
+                    raise ConfigError("%s: env: initial_action: unknown %r (choose from %s)" % (
+                        config_file, v, ", ".join(INITIAL_ACTIONS)))
+            elif isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0:
                 raise ConfigError("%s: env: '%s' must be a number >= 0, got %r" % (config_file, k, v))
             env_cfg[k] = v
         user["seed"] = int(seed)
@@ -105,7 +111,7 @@ def main(algorithm=None):
         return 2
     env = NavEnv(sim, reward, mapper, max_steps=env_cfg["max_steps"], eval_episodes_file=episodes,
                  curriculum_start=env_cfg["curriculum_start"], curriculum_steps=env_cfg["curriculum_steps"],
-                 cell_area=resolution ** 2, guide=guide)
+                 cell_area=resolution ** 2, guide=guide, initial_action=env_cfg["initial_action"])
     agent = make_agent(algorithm, OBS_DIM, ACT_DIM, cfg)
     try:
         trainer = Trainer(env, agent, cfg, run_dir, resume=bool(p("resume", "")), term_names=reward.terms,

@@ -47,14 +47,25 @@ TYPES = {"hidden": list}
 GUIDANCE = ("direct", "path")
 
 
-def run_guidance(policy):
-    """The guidance a run was trained with, from its config.yaml beside the checkpoint; direct without one
-    (a bare checkpoint, or a run from before guidance existed)."""
+def run_config(policy):
+    """The config.yaml of the run a policy (its directory or a checkpoint in it) comes from; {} without one
+    (a bare checkpoint)."""
     path = os.path.join(policy if os.path.isdir(policy) else os.path.dirname(policy), "config.yaml")
     if not os.path.exists(path):
-        return "direct"
+        return {}
     with open(path) as f:
-        return (yaml.safe_load(f) or {}).get("guidance", "direct")
+        return yaml.safe_load(f) or {}
+
+
+def run_guidance(policy):
+    """The guidance a run was trained with; direct for a run from before guidance existed."""
+    return run_config(policy).get("guidance", "direct")
+
+
+def run_initial_action(policy):
+    """The state's previous action at a reset the run was trained with (NavEnv's initial_action); zero for a
+    run from before the choice existed, which is what those were trained with."""
+    return (run_config(policy).get("env") or {}).get("initial_action", "zero")
 
 
 class ConfigError(ValueError):

@@ -152,7 +152,7 @@ def main():
     from drl_nav.mapper_client import MapperClient
     from drl_nav.rewards import Reward, load_config
     from drl_nav.sim_client import SimClient
-    from drl_nav.training import evaluate, run_guidance
+    from drl_nav.training import evaluate, run_guidance, run_initial_action
 
     run_dir = rospy.get_param("~run_dir", "")
     world = rospy.get_param("~world", DEFAULT_WORLDS[0])
@@ -180,7 +180,7 @@ def main():
         rospy.logfatal("validator: %s: %s", os.path.join(run_dir, "config.yaml"), e)
         return 2
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
-                 eval_episodes_file=world_files(world)[1], guide=guide)
+                 eval_episodes_file=world_files(world)[1], guide=guide, initial_action=run_initial_action(run_dir))
     remove_pick(run_dir)
     name = os.path.basename(run_dir.rstrip("/"))
     rows, agents = [], []

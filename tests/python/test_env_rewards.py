@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 import yaml
 
+from drl_nav.actions import to_velocity
 from drl_nav.env import OBS_DIM, NavEnv, ObservationError, heading_eq3
 from drl_nav.rewards import Reward, RewardError, load_config
 from drl_nav.train_node import package_path
+from drl_nav.training import run_initial_action
 
 REWARDS = load_config(package_path("config", "rewards.yaml"))
 
@@ -54,6 +56,29 @@ def test_state_layout_and_heading_normalisation():
     assert heading_eq3(-1.5 * math.pi) == pytest.approx(0.5)
     s, *_ = env.step([1.0, 0.0])
     assert list(s[23:]) == [1.0, 0.0]  # the previous action
+
+
+def test_initial_action_rest_starts_the_state_from_the_action_that_stands_the_robot():
+    env = NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper(), initial_action="rest")
+    s = env.reset(seed=1)
+    assert list(s[23:]) == [-1.0, 0.0] and to_velocity(s[23:]) == (0.0, 0.0)
+    s, *_ = env.step([0.5, 0.25])
+    assert list(s[23:]) == [0.5, 0.25]
+    assert list(env.reset(seed=2)[23:]) == [-1.0, 0.0]  # every episode, not the first alone
+    # zero, the default, is what the shipped policies were trained with: 0.5 m/s in action space.
+    assert list(NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper()).reset(seed=1)[23:]) == [0.0, 0.0]
+    with pytest.raises(ValueError, match="env/initial_action: unknown 'moving'"):
+        NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper(), initial_action="moving")
+
+
+def test_a_runs_initial_action_is_read_from_its_config_and_is_zero_before_the_choice(tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "config.yaml").write_text(yaml.safe_dump({"guidance": "path", "env": {"max_steps": 500}}))
+    assert run_initial_action(str(run)) == "zero"
+    (run / "config.yaml").write_text(yaml.safe_dump({"env": {"initial_action": "rest"}}))
+    assert run_initial_action(str(run)) == run_initial_action(str(run / "selected.pt")) == "rest"
+    assert run_initial_action(str(tmp_path / "bare.pt")) == "zero"
 
 
 class SteeringGuide:

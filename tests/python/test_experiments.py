@@ -26,17 +26,18 @@ def test_finished_runs_are_skipped_and_unfinished_ones_resume(tmp_path):
     assert "run_dir:=" + str(early) in args and not early.exists()
 
 
-def test_a_guided_grid_passes_its_guidance_always_and_its_rewards_to_new_runs_only(tmp_path):
-    rewards = tmp_path / "rewards.yaml"
+def test_a_guided_grid_passes_its_guidance_always_and_its_rewards_and_config_to_new_runs_only(tmp_path):
+    rewards, config = tmp_path / "rewards.yaml", tmp_path / "train.yaml"
     args = ex.train_command(str(tmp_path / "sac_dense_s0"), "sac", "dense", 0, 110000, "train_doors", "path",
-                            str(rewards))
-    assert {"world:=train_doors", "guidance:=path", "rewards:=" + str(rewards)} <= set(args)
+                            str(rewards), str(config))
+    assert {"world:=train_doors", "guidance:=path", "rewards:=" + str(rewards), "config:=" + str(config)} <= set(args)
     half = make_run(tmp_path, "td3", "dense", 0, (60, 40), steps=50000)
     (half / "checkpoint.pt").write_bytes(b"x")
-    args = ex.train_command(str(half), "td3", "dense", 0, 110000, "train_doors", "path", str(rewards))
-    # The trainer refuses a resume in another world or guidance; the coefficients come from the run's config.yaml.
+    args = ex.train_command(str(half), "td3", "dense", 0, 110000, "train_doors", "path", str(rewards), str(config))
+    # The trainer refuses a resume in another world or guidance; the coefficients and the configuration come from
+    # the run's config.yaml.
     assert "guidance:=path" in args and "resume:=" + str(half) in args
-    assert not any(a.startswith("rewards:=") for a in args)
+    assert not any(a.startswith(("rewards:=", "config:=")) for a in args)
 
 
 class FakeProcess:

@@ -77,11 +77,14 @@ def test_the_sparse_reward_trains_without_a_mapper(tmp_path, tiny_config):
     assert without_wall_time(tmp_path / "watched" / "episodes.csv") == without_wall_time(run / "episodes.csv")
 
 
-def test_a_path_guided_run_starts_the_mapper_and_records_its_guidance(tmp_path, tiny_config):
+def test_a_path_guided_run_starts_the_mapper_and_records_its_guidance_and_initial_action(tmp_path):
     run = tmp_path / "run"
-    out = launch(tmp_path, algorithm="sac", reward="sparse", guidance="path", run_dir=run, config=tiny_config)
+    rest = tmp_path / "rest.yaml"
+    rest.write_text(yaml.safe_dump(dict(TINY, env=dict(TINY["env"], initial_action="rest"))))
+    out = launch(tmp_path, algorithm="sac", reward="sparse", guidance="path", run_dir=run, config=rest)
     assert "mapper (drl_nav/mapper_node)" in out  # the guide plans on the map, whatever the reward
-    assert yaml.safe_load((run / "config.yaml").read_text())["guidance"] == "path"
+    resolved = yaml.safe_load((run / "config.yaml").read_text())
+    assert resolved["guidance"] == "path" and resolved["env"]["initial_action"] == "rest"
     assert int(rows(run / "episodes.csv")[-1]["total_steps"]) == 300
     # Resumed without its guidance, the sparse run would come up without the mapper its guide reads.
     out = launch(tmp_path, algorithm="sac", reward="sparse", resume=run, steps=350)
@@ -101,7 +104,10 @@ def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
     bad.write_text(yaml.safe_dump(dict(TINY, batch_size="large")))
     out = launch(tmp_path, run_dir=tmp_path / "c", config=bad)
     assert "'batch_size' must be a int" in out
-    assert not (tmp_path / "c").exists()
+    bad.write_text(yaml.safe_dump(dict(TINY, env=dict(TINY["env"], initial_action="moving"))))
+    out = launch(tmp_path, run_dir=tmp_path / "e", config=bad)
+    assert "env: initial_action: unknown 'moving' (choose from zero, rest)" in out
+    assert not (tmp_path / "c").exists() and not (tmp_path / "e").exists()
 
 
 def test_an_existing_run_is_not_overwritten(tmp_path, tiny_config):

@@ -1,0 +1,26 @@
+# pilots/initial_rest_150k: config/train.yaml with env/initial_action rest (every episode, in training,
+# validation and test, starts with the state's previous action at (-1, 0), which stands the robot). --steps
+# 150000 sets the budget.
+# Training hyperparameters; drl_nav.training.DEFAULTS holds the same values.
+# train.launch's steps and seed arguments override these.
+steps: 110000             # SAC-dense passed 90 % on the fixed episodes at 60,000 steps (14 min here)
+start_steps: 2000         # uniform random actions before the policy acts
+batch_size: 128
+updates_per_step: 1
+buffer_size: 300000
+hidden: [128, 128]        # both hidden layers, actor and critics. The thesis code's 256 x 256 costs four times
+                          # as much per update on this CPU (11 GFLOP/s per core: bench's updates_per_s), too
+                          # slow for the 30-minute goal; 128 x 128 learns the task
+lr: 3.0e-4
+gamma: 0.99
+tau: 0.005
+eval_every: 10000         # deterministic evaluation on the world's fixed episodes
+checkpoint_every: 5000
+log_every_updates: 100
+seed: 0
+
+env:                      # drl_nav.env.NavEnv
+  max_steps: 500          # an episode's step limit (the thesis code's max_ep): a truncation, not a terminal state
+  curriculum_start: 4.0   # m: drawn goals start this close and reach the whole world ...
+  curriculum_steps: 60000 # ... after this many steps (0: no curriculum)
+  initial_action: rest    # the only change from config/train.yaml
