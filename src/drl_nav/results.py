@@ -263,7 +263,7 @@ def method_text(runs, shipped_rewards=None):
     configs = []
     for f in runs:
         if f.get("config"):
-            c = flatten(dict({"guidance": "direct"}, **f["config"]))
+            c = dict({"env/initial_action": "zero"}, **flatten(dict({"guidance": "direct"}, **f["config"])))
             # What the run trained, not the budget its config asked for (a run stopped early, or resumed further).
             c.update(steps=f["steps"], eval_guidance=f.get("eval_guidance") or c["guidance"])
             configs.append(c)
@@ -289,6 +289,10 @@ def method_text(runs, shipped_rewards=None):
     elif guides == ("direct", "path"):
         lines.append("The runs trained with the true goal in the state, as in the thesis, and were evaluated with "
                      "%s in its place." % plan)
+    if shared.get("env/initial_action") == "rest":
+        lines.append("Every episode starts with the state's previous action at (−1, 0), the action that stands the "
+                     "robot (`env/initial_action: rest`), where the shipped grid's start at (0, 0), 0.5 m/s in "
+                     "action space.")
     if shipped_rewards is not None:
         ours = flatten(shipped_rewards, "rewards/")
         changed = ["`%s` %s (`config/rewards.yaml`: %s)" % (k[len("rewards/"):], shared[k], ours.get(k, "none"))

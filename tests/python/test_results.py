@@ -185,7 +185,14 @@ def test_the_report_says_how_the_runs_were_trained_and_what_differs(tmp_path):
            "128 × 128." in method
     assert "a point on the global plan" in method and "as in the thesis" not in method
     assert "except `dense/smooth` 0.5 (`config/rewards.yaml`: 0.05)." in method
-    assert "Not the same" not in method
+    assert "Not the same" not in method and "previous action" not in method
+    for seed in (0, 1):
+        cfg = yaml.safe_load((pol / ("sac_dense_s%d" % seed) / "config.yaml").read_text())
+        cfg.setdefault("env", {})["initial_action"] = "rest"
+        (pol / ("sac_dense_s%d" % seed) / "config.yaml").write_text(yaml.safe_dump(cfg))
+    method = results.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped).split(
+        "## How the runs were trained")[1].split("## Runs")[0]
+    assert "Every episode starts with the state's previous action at (−1, 0)" in method
     make_run(pol, "td3", "sparse", 0, (50, 20))  # the thesis's way: the true goal, 110,000 steps, no rewards saved
     method = results.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped).split(
         "## How the runs were trained")[1].split("## Runs")[0]
@@ -193,6 +200,7 @@ def test_the_report_says_how_the_runs_were_trained_and_what_differs(tmp_path):
     assert "Not the same in every run: " in method and "`guidance` (direct in 1, path in 2);" in method
     assert "`rewards/dense/smooth` (0.5 in 2, none in 1)" in method
     assert "`steps` (110000 in 1, 150000 in 2)" in method and "`world` (train in 1, train_doors_near in 2)" in method
+    assert "`env/initial_action` (rest in 2, zero in 1)" in method  # a run from before the choice: zero
     # A run trained on the true goal and evaluated guided is told apart from one guided in training too.
     for name in ("sac_dense_s0", "sac_dense_s1"):
         cfg = yaml.safe_load((pol / name / "config.yaml").read_text())
