@@ -22,7 +22,7 @@ APT_PACKAGES := \
   python3-numpy python3-scipy python3-yaml python3-pytest python3-matplotlib python3-torch \
   rviz xvfb xauth imagemagick libgl1-mesa-dri python3-visualization-msgs
 
-.PHONY: all deps build test demo demo-sim bench results retrain retrain-thesis-method clean
+.PHONY: all deps build test demo demo-sim bench results retrain retrain-guided-rest retrain-thesis-method clean
 
 all: build
 
@@ -79,6 +79,16 @@ retrain: build
 	  --guidance path --rewards-file $(CURDIR)/config/rewards_guided.yaml --publish $(CURDIR)/policies \
 	  --out $(CURDIR)/docs/results.md --notes $(CURDIR)/docs/results_notes.md \
 	  --compare $(CURDIR)/policies_thesis_method
+
+# The grid in progress (pilots/initial_rest_150k): the shipped grid's settings with every episode starting from
+# the robot at rest in the state (config/train_guided.yaml). Resumable; a run published to policies_rest/ and
+# copied back into $(REST_RUNS) counts as finished. It replaces policies/ once all 27 runs are in.
+REST_RUNS ?= $(CURDIR)/runs/grid_rest
+retrain-guided-rest: build
+	$(SETUP) && rosrun drl_nav experiments all --runs $(REST_RUNS) --jobs 2 --steps 150000 --world train_doors_near \
+	  --guidance path --rewards-file $(CURDIR)/config/rewards_guided.yaml \
+	  --config-file $(CURDIR)/config/train_guided.yaml --publish $(CURDIR)/policies_rest \
+	  --out $(CURDIR)/policies_rest/results.md --compare $(CURDIR)/policies
 
 # The reproduction: the thesis's method (true goal, train world, config/rewards.yaml) at config/train.yaml's
 # budget, two at a time (about 12 hours).
