@@ -10,7 +10,7 @@ from drl_nav.env import ACT_DIM, OBS_DIM
 from drl_nav.evaluate_node import resolve_policy
 
 REPO = os.path.join(os.path.dirname(__file__), "..", "..")
-GRIDS = ("policies", "policies_thesis_method")
+GRIDS = ("policies", "policies_thesis_method", "policies_rest")
 LEARNED = sorted(os.path.join(grid, n) for grid in GRIDS for n in os.listdir(os.path.join(REPO, grid))
                  if os.path.exists(os.path.join(REPO, grid, n, "config.yaml")))
 
