@@ -81,10 +81,13 @@ retrain: build
 	  --compare $(CURDIR)/policies_thesis_method
 
 # The grid in progress (pilots/initial_rest_150k): the shipped grid's settings with every episode starting from
-# the robot at rest in the state (config/train_guided.yaml). Resumable; a run published to policies_rest/ and
-# copied back into $(REST_RUNS) counts as finished. It replaces policies/ once all 27 runs are in.
+# the robot at rest in the state (config/train_guided.yaml). Resumable, also on a fresh clone: the runs already
+# published to policies_rest/ are copied into $(REST_RUNS), where they count as finished. It replaces policies/
+# once all 27 runs are in.
 REST_RUNS ?= $(CURDIR)/runs/grid_rest
 retrain-guided-rest: build
+	mkdir -p $(REST_RUNS) && for d in $(CURDIR)/policies_rest/*/; do \
+	  [ -e $(REST_RUNS)/$$(basename $$d) ] || cp -r $$d $(REST_RUNS)/$$(basename $$d); done
 	$(SETUP) && rosrun drl_nav experiments all --runs $(REST_RUNS) --jobs 2 --steps 150000 --world train_doors_near \
 	  --guidance path --rewards-file $(CURDIR)/config/rewards_guided.yaml \
 	  --config-file $(CURDIR)/config/train_guided.yaml --publish $(CURDIR)/policies_rest \

@@ -129,12 +129,12 @@ def reap(jobs):
 def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidance="direct", rewards_file="",
           evaluate_finished=False, launch_training=start_launch, launch_evaluation=start_evaluation, config_file=""):
     """Trains every missing or unfinished run. guidance, rewards_file and config_file (train.launch's guidance,
-    rewards and config) apply to every run alike. evaluate_finished: each run trained to the budget is validated and tested as soon
-    as its training ends, and the baseline too. `jobs` processes at once, trainings and evaluations together: each
-    steps a simulator in lockstep and keeps about one core busy, and more of them than cores cost the grid 2.5
-    times the wall time per run trained. A waiting evaluation takes the next free slot before a training does,
-    so that finished runs are whole (and can be published) before the next ones start. Returns the runs left
-    unfinished (their training or evaluation stopped short)."""
+    rewards and config) apply to every run alike. evaluate_finished: each run trained to the budget is validated
+    and tested as soon as its training ends, and the baseline too. `jobs` processes at once, trainings and
+    evaluations together: each steps a simulator in lockstep and keeps about one core busy, and more of them than
+    cores cost the grid 2.5 times the wall time per run trained. A waiting evaluation takes the next free slot
+    before a training does, so that finished runs are whole (and can be published) before the next ones start.
+    Returns the runs left unfinished (their training or evaluation stopped short)."""
     # SAC-dense first, all its seeds: the goals are stated for it and make demo ships it.
     grid = sorted(((a, r, s) for s in seeds for a in algorithms for r in rewards),
                   key=lambda x: ((x[0], x[1]) != ("sac", "dense"), x[2]))
