@@ -170,10 +170,14 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
                             len(to_evaluate))
         for proc, _, name in reap(running):
             done = trained_steps(os.path.join(runs, name))
-            log("%s: exit %d, %d/%d steps" % (name, proc.returncode, done, steps))
             if done < steps:
+                # roslaunch exits 0 even when the trainer, a required node, has died: the steps tell.
+                log("%s: stopped at %d of %d steps (exit %d); run the same command again to resume it" % (
+                    name, steps_so_far(os.path.join(runs, name)), steps, proc.returncode))
                 failed.append(name)
-            elif evaluate_finished:
+                continue
+            log("%s: trained, %d steps" % (name, done))
+            if evaluate_finished:
                 to_evaluate.append(name)
         for proc, logfile, name in reap(evaluating):
             if proc.returncode == 0 and evaluated(os.path.join(runs, name)):

@@ -102,6 +102,30 @@ def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp
     assert failed == ["td3_dense_s1"]
 
 
+def test_a_training_whose_trainer_died_is_named_with_the_steps_it_reached_and_not_evaluated(tmp_path, monkeypatch,
+                                                                                             capsys):
+    monkeypatch.setattr(ex.time, "sleep", lambda s: None)
+    runs = tmp_path / "runs"
+    make_run(runs, "sac", "dense", 0, (64, 56))
+    (runs / "astar_dwa").mkdir()
+    write_evaluations(runs / "astar_dwa", (64, 62))
+    evaluations = []
+
+    def launch_training(args, out):
+        def died_at_step_12000():  # after one evaluation at 10,000 steps; roslaunch still exits 0
+            d = make_run(runs, "sac", "slam", 0, (0, 0), steps=20000, evaluations=False)
+            (d / "evals.csv").write_text("total_steps,wall_s,eval/success_rate\n10000,300.0,0.1\n")
+            (d / "episodes.csv").write_text("episode,total_steps\n1,500\n2,12000\n")
+        return FakeProcess(2, died_at_step_12000)
+
+    failed = ex.train(str(runs), ["sac"], ["dense", "slam"], [0], 110000, jobs=2, evaluate_finished=True,
+                      launch_training=launch_training,
+                      launch_evaluation=lambda *a: evaluations.append(a[1]) or FakeProcess(1, lambda: None))
+    assert failed == ["sac_slam_s0"] and "sac_slam_s0" not in evaluations
+    assert "sac_slam_s0: stopped at 12000 of 110000 steps (exit 0); run the same command again to resume it" in \
+        capsys.readouterr().out
+
+
 def test_the_grid_logs_its_progress_and_when_its_training_would_end(monkeypatch, capsys):
     monkeypatch.setattr(ex.time, "monotonic", lambda: 4200.0)
     assert ex.progress((3600.0, 1000000), 1043200, 4050000, 3, 1, 4) == (4200.0, 1043200)
