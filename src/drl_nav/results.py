@@ -263,7 +263,7 @@ def method_text(runs, shipped_rewards=None):
     configs = []
     for f in runs:
         if f.get("config"):
-            c = dict({"env/initial_action": "zero"}, **flatten(dict({"guidance": "direct"}, **f["config"])))
+            c = dict({"guidance": "direct", "env/initial_action": "zero"}, **flatten(f["config"]))
             # What the run trained, not the budget its config asked for (a run stopped early, or resumed further).
             c.update(steps=f["steps"], eval_guidance=f.get("eval_guidance") or c["guidance"])
             configs.append(c)
