@@ -104,16 +104,22 @@ def goals(run_dir, world):
 PROGRESS_EVERY_S = 600
 
 
-def progress(mark, done, total, training, evaluating, waiting):
-    """Logs how far the grid's training has got, its rate since mark = (monotonic time, steps then) and when it
-    would end at that rate, and the evaluations under way and waiting; returns the new mark."""
+def progress(start, mark, done, total, training, evaluating, waiting):
+    """Logs how far the grid's training has got, its rate since mark = (monotonic time, steps then), and when it
+    would end at its rate since start (the scheduler's first mark), which counts the stretches spent on
+    evaluations too; also the evaluations under way and waiting. Returns the new mark."""
     now = time.monotonic()
-    # A resumed run takes up after its checkpoint, behind the episodes log it left: the sum may go back.
-    rate = max(0.0, (done - mark[1]) / (now - mark[0]))
-    eta = ", so it ends in about %s" % duration((total - done) / rate) if rate > 0 and done < total else ""
-    log("grid: %d of %d steps trained (%.0f %%); %.1f steps/s over the last %s in %d training%s%s; evaluations: "
-        "%d running, %d waiting" % (done, total, 100.0 * done / total, rate, duration(now - mark[0]), training,
-                                    "" if training == 1 else "s", eta, evaluating, waiting))
+
+    def rate_since(then):
+        # A resumed run takes up after its checkpoint, behind the episodes log it left: the sum may go back.
+        return max(0.0, (done - then[1]) / (now - then[0])) if now > then[0] else 0.0
+
+    overall = rate_since(start)
+    eta = ", so it ends in about %s" % duration((total - done) / overall) if overall > 0 and done < total else ""
+    log("grid: %d of %d steps trained (%.0f %%); %.1f steps/s over the last %s in %d training%s, %.1f over %s%s; "
+        "evaluations: %d running, %d waiting"
+        % (done, total, 100.0 * done / total, rate_since(mark), duration(now - mark[0]), training,
+           "" if training == 1 else "s", overall, duration(now - start[0]), eta, evaluating, waiting))
     return now, done
 
 
@@ -149,7 +155,7 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
     def grid_steps():
         return sum(min(steps, steps_so_far(os.path.join(runs, run_name(*x)))) for x in grid)
 
-    mark = (time.monotonic(), grid_steps())
+    start = mark = (time.monotonic(), grid_steps())
     while todo or running or to_evaluate or evaluating:
         while to_evaluate and len(running) + len(evaluating) < jobs:
             name = to_evaluate.pop(0)
@@ -166,7 +172,7 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
             running.append((launch_training(args, logfile), logfile, name))
         time.sleep(5)
         if time.monotonic() - mark[0] >= PROGRESS_EVERY_S:
-            mark = progress(mark, grid_steps(), len(grid) * steps, len(running), len(evaluating),
+            mark = progress(start, mark, grid_steps(), len(grid) * steps, len(running), len(evaluating),
                             len(to_evaluate))
         for proc, _, name in reap(running):
             done = trained_steps(os.path.join(runs, name))

@@ -128,14 +128,20 @@ def test_a_training_whose_trainer_died_is_named_with_the_steps_it_reached_and_no
 
 def test_the_grid_logs_its_progress_and_when_its_training_would_end(monkeypatch, capsys):
     monkeypatch.setattr(ex.time, "monotonic", lambda: 4200.0)
-    assert ex.progress((3600.0, 1000000), 1043200, 4050000, 3, 1, 4) == (4200.0, 1043200)
-    # 3,006,800 steps left at 72 steps/s: 41,761 s.
-    assert "grid: 1043200 of 4050000 steps trained (26 %); 72.0 steps/s over the last 10 min in 3 trainings, so " \
-           "it ends in about 11 h 36 min; evaluations: 1 running, 4 waiting" in capsys.readouterr().out
+    start = (600.0, 784000)
+    assert ex.progress(start, (3600.0, 1000000), 1043200, 4050000, 3, 1, 4) == (4200.0, 1043200)
+    # The end comes from the rate since the start, 72 steps/s: 3,006,800 steps left take 41,761 s.
+    assert "grid: 1043200 of 4050000 steps trained (26 %); 72.0 steps/s over the last 10 min in 3 trainings, " \
+           "72.0 over 1 h 00 min, so it ends in about 11 h 36 min; evaluations: 1 running, 4 waiting" in \
+           capsys.readouterr().out
+    # Ten minutes of evaluations alone train nothing; the end still comes from the whole stretch.
+    ex.progress(start, (3600.0, 1043200), 1043200, 4050000, 0, 2, 0)
+    assert "0.0 steps/s over the last 10 min in 0 trainings, 72.0 over 1 h 00 min, so it ends in about 11 h 36 min;" \
+        in capsys.readouterr().out
     # A run resumed from its checkpoint drops the episodes it had logged after it: no rate, no end.
-    ex.progress((3600.0, 1050000), 1043200, 4050000, 1, 0, 0)
-    assert "1043200 of 4050000 steps trained (26 %); 0.0 steps/s over the last 10 min in 1 training; " \
-           "evaluations: 0 running, 0 waiting" in capsys.readouterr().out
+    ex.progress((3600.0, 1050000), (3600.0, 1050000), 1043200, 4050000, 1, 0, 0)
+    assert "1043200 of 4050000 steps trained (26 %); 0.0 steps/s over the last 10 min in 1 training, 0.0 over " \
+           "10 min; evaluations: 0 running, 0 waiting" in capsys.readouterr().out
 
 
 def test_publish_copies_the_small_files_of_finished_evaluated_runs_only(tmp_path, capsys):
