@@ -156,6 +156,7 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
         return sum(min(steps, steps_so_far(os.path.join(runs, run_name(*x)))) for x in grid)
 
     start = mark = (time.monotonic(), grid_steps())
+    reached_at_launch, evaluations_retried = {}, set()
     while todo or running or to_evaluate or evaluating:
         while to_evaluate and len(running) + len(evaluating) < jobs:
             name = to_evaluate.pop(0)
@@ -166,6 +167,7 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
             a, r, s = todo.pop(0)
             name = run_name(a, r, s)
             run_dir = os.path.join(runs, name)
+            reached_at_launch[name] = ((a, r, s), steps_so_far(run_dir))
             args = train_command(run_dir, a, r, s, steps, world, guidance, rewards_file, config_file)
             log("train %s (%s)" % (name, "resume" if "resume:=" + run_dir in args else "new"))
             logfile = open(run_dir + ".train.log", "a")
@@ -177,10 +179,19 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
         for proc, _, name in reap(running):
             done = trained_steps(os.path.join(runs, name))
             if done < steps:
-                # roslaunch exits 0 even when the trainer, a required node, has died: the steps tell.
-                log("%s: stopped at %d of %d steps (exit %d); run the same command again to resume it" % (
-                    name, steps_so_far(os.path.join(runs, name)), steps, proc.returncode))
-                failed.append(name)
+                # roslaunch exits 0 even when the trainer, a required node, has died: the steps tell. A trainer
+                # that got further than the last try resumes at once (a mapper reply timed out while the machine
+                # was busy or the grid paused); one that died where it died before is left to the user.
+                combination, reached_before = reached_at_launch[name]
+                reached = steps_so_far(os.path.join(runs, name))
+                if reached > reached_before:
+                    log("%s: stopped at %d of %d steps (exit %d); starting it again" % (
+                        name, reached, steps, proc.returncode))
+                    todo.insert(0, combination)
+                else:
+                    log("%s: stopped at %d of %d steps, no further than before this start (exit %d); run the same "
+                        "command again to resume it" % (name, reached, steps, proc.returncode))
+                    failed.append(name)
                 continue
             log("%s: trained, %d steps" % (name, done))
             if evaluate_finished:
@@ -189,6 +200,11 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
             if proc.returncode == 0 and evaluated(os.path.join(runs, name)):
                 log("%s evaluated: %s" % (name, ", ".join("%s %s" % (w, goals(os.path.join(runs, name), w))
                                                           for w in WORLDS)))
+            elif name not in evaluations_retried:
+                # Once more, for the same passing reasons; the validation goes on from the agents it has judged.
+                log("%s: evaluation exit %d (%s); trying it once more" % (name, proc.returncode, logfile.name))
+                evaluations_retried.add(name)
+                to_evaluate.insert(0, name)
             else:
                 log("%s: evaluation exit %d (%s)" % (name, proc.returncode, logfile.name))
                 failed.append(name)

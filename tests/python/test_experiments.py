@@ -84,8 +84,9 @@ def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp
                       launch_training=launch_training, launch_evaluation=launch_evaluation)
     assert [e[1] for e in events if e[0] == "train"] == ["sac_dense_s1", "td3_dense_s0", "td3_dense_s1"]
     # The baseline and what was trained before are evaluated from the start; each run once its training ends.
+    # td3_dense_s1's evaluation fails, and is tried once more.
     assert [e[1] for e in events if e[0] == "evaluate"] == ["astar_dwa", "sac_dense_s0", "sac_dense_s1",
-                                                            "td3_dense_s0", "td3_dense_s1"]
+                                                            "td3_dense_s0", "td3_dense_s1", "td3_dense_s1"]
     for name in polls:
         assert events.index(("trained", name)) < events.index(("evaluate", name))
     # Never more than two (jobs) processes; a waiting evaluation starts before the next training.
@@ -102,28 +103,40 @@ def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp
     assert failed == ["td3_dense_s1"]
 
 
-def test_a_training_whose_trainer_died_is_named_with_the_steps_it_reached_and_not_evaluated(tmp_path, monkeypatch,
-                                                                                             capsys):
+def test_a_trainer_that_died_resumes_while_it_gets_further_then_is_named_and_not_evaluated(tmp_path, monkeypatch,
+                                                                                            capsys):
     monkeypatch.setattr(ex.time, "sleep", lambda s: None)
     runs = tmp_path / "runs"
     make_run(runs, "sac", "dense", 0, (64, 56))
     (runs / "astar_dwa").mkdir()
     write_evaluations(runs / "astar_dwa", (64, 62))
-    evaluations = []
+    evaluations, launches = [], []
+    deaths = iter([12000, 14000, 14000])  # one further, then where it died before
 
     def launch_training(args, out):
-        def died_at_step_12000():  # after one evaluation at 10,000 steps; roslaunch still exits 0
-            d = make_run(runs, "sac", "slam", 0, (0, 0), steps=20000, evaluations=False)
+        launches.append([a for a in args if a.startswith(("run_dir:=", "resume:="))])
+        reached = next(deaths)
+
+        def died():  # after one evaluation at 10,000 steps; roslaunch still exits 0
+            d = runs / "sac_slam_s0"
+            if not d.exists():
+                make_run(runs, "sac", "slam", 0, (0, 0), steps=20000, evaluations=False)
             (d / "evals.csv").write_text("total_steps,wall_s,eval/success_rate\n10000,300.0,0.1\n")
-            (d / "episodes.csv").write_text("episode,total_steps\n1,500\n2,12000\n")
-        return FakeProcess(2, died_at_step_12000)
+            (d / "episodes.csv").write_text("episode,total_steps\n1,500\n2,%d\n" % reached)
+            (d / "checkpoint.pt").write_bytes(b"x")
+        return FakeProcess(2, died)
 
     failed = ex.train(str(runs), ["sac"], ["dense", "slam"], [0], 110000, jobs=2, evaluate_finished=True,
                       launch_training=launch_training,
                       launch_evaluation=lambda *a: evaluations.append(a[1]) or FakeProcess(1, lambda: None))
     assert failed == ["sac_slam_s0"] and "sac_slam_s0" not in evaluations
-    assert "sac_slam_s0: stopped at 12000 of 110000 steps (exit 0); run the same command again to resume it" in \
-        capsys.readouterr().out
+    run = "resume:=" + str(runs / "sac_slam_s0")
+    assert launches == [["run_dir:=" + str(runs / "sac_slam_s0")], [run], [run]]
+    out = capsys.readouterr().out
+    assert "sac_slam_s0: stopped at 12000 of 110000 steps (exit 0); starting it again" in out
+    assert "sac_slam_s0: stopped at 14000 of 110000 steps (exit 0); starting it again" in out
+    assert ("sac_slam_s0: stopped at 14000 of 110000 steps, no further than before this start (exit 0); run the same "
+            "command again to resume it") in out
 
 
 def test_the_grid_logs_its_progress_and_when_its_training_would_end(monkeypatch, capsys):
