@@ -24,6 +24,7 @@ import numpy as np
 import yaml
 
 from drl_nav.agents import ALGORITHMS, ReplayBuffer
+from drl_nav.grid import atomic_csv
 
 DEFAULTS = {
     "steps": 110000,          # environment steps in total
@@ -193,6 +194,7 @@ class Trainer:
             if os.path.exists(self.buffer_path):
                 self.buffer.load(self.buffer_path)
             self._record_budget(cfg["steps"])
+            self._drop_rows_past_checkpoint(extra.get("last_eval_step", self.total_steps))
         else:
             if os.path.isdir(run_dir) and os.listdir(run_dir):
                 raise ConfigError("run directory %s exists and is not empty: pass resume, or another run_dir" % run_dir)
@@ -208,6 +210,22 @@ class Trainer:
         self.evals_log = CsvLog(os.path.join(run_dir, "evals.csv"),
                                 ["total_steps", "wall_s", "eval/success_rate", "eval/collision_rate",
                                  "eval/mean_return", "eval/mean_steps"])
+
+    def _drop_rows_past_checkpoint(self, last_eval_step):
+        """A trainer killed outright (a session's end) has logged past its last checkpoint, and the resume trains
+        those steps again: their rows go, so that each log reads as the one run the agent went through."""
+        keep = {"episodes.csv": lambda r: int(r["episode"]) < self.episode,
+                "updates.csv": lambda r: int(r["total_steps"]) <= self.total_steps,
+                "evals.csv": lambda r: int(r["total_steps"]) <= last_eval_step}
+        for name, kept in keep.items():
+            path = os.path.join(self.run_dir, name)
+            if not os.path.exists(path):
+                continue
+            with open(path, newline="") as f:
+                reader = csv.DictReader(f)
+                rows = list(reader)
+            if not all(kept(r) for r in rows):
+                atomic_csv(path, reader.fieldnames, [r for r in rows if kept(r)])
 
     def _record_budget(self, steps):
         """A run resumed with a larger budget says so in its config.yaml, which reports and the grid read."""

@@ -2,6 +2,7 @@
 the same seed gives the same result, checkpoints round-trip and refuse what
 does not fit, and the training loop keeps time limits out of the terminals."""
 import os
+import shutil
 
 import numpy as np
 import pytest
@@ -127,6 +128,40 @@ def test_an_evaluation_cut_short_is_run_again_on_resume(tmp_path):
     steps = [line.split(",")[0] for line in open(tmp_path / "run" / "evals.csv").read().splitlines()[1:]]
     assert steps == ["600", "1200"]
     assert sorted(os.listdir(tmp_path / "run" / "evals")) == ["0000600.pt", "0001200.pt"]
+
+
+def test_a_resume_after_a_hard_kill_drops_what_was_logged_past_the_checkpoint(tmp_path, monkeypatch):
+    """SIGKILL at a session's end: the logs ran on past the last checkpoint, which the resume goes on from."""
+    run, kept = tmp_path / "run", tmp_path / "at_600"
+    cfg = resolve_config(dict(SMALL, steps=1200, eval_every=600, checkpoint_every=600))
+    save = Trainer.save
+
+    def save_and_keep_the_first(trainer):  # the checkpoint at 600 comes before that step's evaluation
+        save(trainer)
+        if not kept.exists():
+            kept.mkdir()
+            for name in ("checkpoint.pt", "buffer.npz"):
+                shutil.copy(run / name, kept / name)
+    monkeypatch.setattr(Trainer, "save", save_and_keep_the_first)
+    env = PointGoal(0)
+    Trainer(env, make_agent("td3", env.obs_dim, env.act_dim, cfg), cfg, str(run)).run(progress=False)
+    monkeypatch.setattr(Trainer, "save", save)
+    before = open(run / "episodes.csv").read().splitlines()
+    for name in ("checkpoint.pt", "buffer.npz"):  # killed: all past step 600 is in the logs only
+        shutil.copy(kept / name, run / name)
+
+    trainer = Trainer(env, make_agent("td3", env.obs_dim, env.act_dim, cfg), cfg, str(run), resume=True)
+    assert trainer.total_steps == 600
+    kept_rows = open(run / "episodes.csv").read().splitlines()
+    assert 1 < len(kept_rows) < len(before) and kept_rows == before[:len(kept_rows)]
+    assert int(kept_rows[-1].split(",")[1]) <= 600 and not os.path.exists(str(run / "episodes.csv.tmp"))
+    trainer.run(progress=False)
+    episodes = [line.split(",") for line in open(run / "episodes.csv").read().splitlines()[1:]]
+    assert [int(e[0]) for e in episodes] == list(range(len(episodes)))
+    assert all(int(a[1]) < int(b[1]) for a, b in zip(episodes, episodes[1:])) and episodes[-1][1] == "1200"
+    assert [line.split(",")[0] for line in open(run / "evals.csv").read().splitlines()[1:]] == ["600", "1200"]
+    updates = [int(line.split(",")[1]) for line in open(run / "updates.csv").read().splitlines()[1:]]
+    assert updates == sorted(updates) and updates[-1] <= 1200
 
 
 def test_time_limit_is_not_terminal(tmp_path):
