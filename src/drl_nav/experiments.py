@@ -394,8 +394,8 @@ def main(argv=None):
                        "default: the package's worlds/")
         p.add_argument("--title", default="", help="heading of a report on runs other than the shipped grid's "
                        "(the thesis-method grid, a pilot)")
-        p.add_argument("--compare", default="", help="another policies folder whose successes are set beside "
-                       "these")
+        p.add_argument("--compare", nargs="+", default=[], help="other policies folders, each set beside "
+                       "these in a section of its own")
 
     for name, text in (("train", "train missing or unfinished runs (resuming checkpoints)"),
                        ("all", "train, evaluating each run once trained; publish to --publish and write the "
@@ -466,7 +466,7 @@ def main(argv=None):
                 publish(args.runs, args.publish, steps)
             results.report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"),
                            args.notes or None, worlds_dir(), args.title or None, shipped_rewards(),
-                           args.compare or None)
+                           args.compare)
     elif args.command == "evaluate":
         evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
                      only=args.only, guidance=args.guidance)
@@ -476,7 +476,7 @@ def main(argv=None):
         publish(args.runs, args.to, budget(args.steps))
     elif args.command == "report":
         print(results.report(args.policies, args.out, args.notes or None, worlds_dir(), args.title or None,
-                             shipped_rewards(), args.compare or None))
+                             shipped_rewards(), args.compare))
     return 0
 
 

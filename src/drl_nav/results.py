@@ -291,8 +291,8 @@ def method_text(runs, shipped_rewards=None):
                      "%s in its place." % plan)
     if shared.get("env/initial_action") == "rest":
         lines.append("Every episode starts with the state's previous action at (−1, 0), the action that stands the "
-                     "robot (`env/initial_action: rest`), where the shipped grid's start at (0, 0), 0.5 m/s in "
-                     "action space.")
+                     "robot (`env/initial_action: rest`), instead of (0, 0) (`zero`, the default, as in the "
+                     "DRL-robot-navigation code), which reads as 0.5 m/s straight on while the robot stands.")
     if shipped_rewards is not None:
         ours = flatten(shipped_rewards, "rewards/")
         changed = ["`%s` %s (`config/rewards.yaml`: %s)" % (k[len("rewards/"):], shared[k], ours.get(k, "none"))
@@ -374,8 +374,9 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
     """worlds_dir: where <world>.sdf and <world>.episodes.yaml lie, for the table of goals behind walls
     (left out without it). title: the heading of a report on runs other than the grid's (a pilot), which
     says nothing of `make results` or of the policy `make demo` runs. shipped_rewards: config/rewards.yaml's
-    coefficients, which the runs' own are compared with. compare: another policies folder (a grid trained
-    otherwise), whose successes are set beside these. The figures go to a folder named as out_md."""
+    coefficients, which the runs' own are compared with. compare: other policies folders (grids trained
+    otherwise; one folder or a list), each in a section of its own that sets its successes beside these. The
+    figures go to a folder named as out_md."""
     cells, runs = collect(policies)
     fig_dir = os.path.splitext(out_md)[0]
     names = figures(cells, fig_dir) if cells else []
@@ -395,11 +396,11 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
         rows = rows_for(cells, world)
         parts += ["## %s world (thesis Table %s)" % (world.capitalize(), table), ""]
         parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
-    compared = None
-    if compare:
-        other, _ = collect(compare)
-        folders = tuple(os.path.basename(os.path.normpath(d)) for d in (policies, compare))
-        compared = (folders[1], other)
+    compared = []
+    for folder in [compare] if isinstance(compare, str) else list(compare or ()):
+        other, _ = collect(folder)
+        folders = tuple(os.path.basename(os.path.normpath(d)) for d in (policies, folder))
+        compared.append((folders[1], other))
         parts += ["## Beside the grid in `%s/`" % folders[1], "",
                   "Successful episodes of 64, mean over seeds ± 95 %% CI (per seed in brackets), here and in the runs "
                   "of `%s/`, trained otherwise (its own report says how). The difference is this grid's mean minus "
@@ -449,9 +450,9 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
     return text
 
 
-def findings(cells, compared=None):
+def findings(cells, compared=()):
     """Statements checked against the numbers, so that they stay true when the runs change. compared: (folder
-    name, cells) of a grid trained otherwise, which each world's combinations are held against."""
+    name, cells) of each grid trained otherwise, which each world's combinations are held against."""
     out = ["## What the numbers say", ""]
     for world, goal in (("sparse", 64), ("cluttered", 56)):
         runs = cells.get(("SAC-Dense", world))
@@ -484,8 +485,8 @@ def findings(cells, compared=None):
                                "holds" if lin["label"] == ang["label"] == "SAC-Dense" else "does not hold"))
             out += against_thesis(rows, world)
             out += reward_ranking(rows, world)
-        if compared:
-            out += against_grid(cells, *compared, world)
+        for folder, other in compared:
+            out += against_grid(cells, folder, other, world)
         base = [r for r in rows_for(cells, world) if r["label"] == "A*+DWA"]
         if base:
             b = base[0]

@@ -243,6 +243,26 @@ def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
     assert "## Beside" not in results.report(str(tmp_path / "policies"), str(tmp_path / "alone.md"))
 
 
+def test_each_grid_beside_gets_its_own_section_and_finding(tmp_path):
+    for seed in range(3):
+        make_run(tmp_path / "policies", "sac", "dense", seed, (64, 58))
+        make_run(tmp_path / "policies_thesis_method", "sac", "dense", seed, (61 + seed % 2, 44 + seed))
+        make_run(tmp_path / "policies_initial_zero", "sac", "dense", seed, (64, 57 + seed % 2))
+    text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"),
+                          compare=[str(tmp_path / "policies_thesis_method"), str(tmp_path / "policies_initial_zero")])
+    first = text.index("## Beside the grid in `policies_thesis_method/`")
+    second = text.index("## Beside the grid in `policies_initial_zero/`")
+    assert first < second < text.index("## How the episodes end")
+    # One side without spread: Welch's t keeps the other side's 2 degrees of freedom (4.303 × 0.333).
+    assert "| SAC-Dense | 56/64 | 58.00 ± 0.00 (58, 58, 58) | 57.33 ± 1.43 (57, 58, 57) | +0.67 ± 1.43 |" \
+        in text[second:]
+    said = text.split("## What the numbers say")[1]
+    assert "- Cluttered, against `policies_thesis_method/` (difference of mean successes): more in 1 (SAC-Dense " \
+           "+13.0), fewer in 0, as many in 0; the difference's 95 % interval excludes 0 for SAC-Dense" in said
+    assert "- Cluttered, against `policies_initial_zero/` (difference of mean successes): more in 1 (SAC-Dense " \
+           "+0.7), fewer in 0, as many in 0; the difference's 95 % interval excludes 0 for none." in said
+    assert text.count("## Beside the grid in") == 2
+
 def test_report_without_runs_says_so(tmp_path):
     (tmp_path / "policies").mkdir()
     text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
