@@ -12,6 +12,7 @@ report reads and what the repository keeps.
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -21,7 +22,8 @@ import yaml
 
 from drl_nav import results, rosenv
 from drl_nav.bag_eval import write_json
-from drl_nav.grid import ALGORITHMS, BASELINE, REWARDS, WORLDS, read_csv, run_name, trained_steps, validation_pick
+from drl_nav.grid import ALGORITHMS, BASELINE, REWARDS, TEST_EPISODES, WORLDS, evaluation_path, \
+    evaluation_shortfall, read_csv, read_evaluation, run_name, trained_steps, validation_pick
 
 # What publish copies of a finished run, besides its evaluated agent and its test worlds' evaluations.
 PUBLISHED = ("selected.pt", "validation.csv", "config.yaml", "evals.csv", "episodes.csv", "curves.png")
@@ -43,10 +45,39 @@ def log(msg):
 
 
 def start_launch(args, out):
-    """roslaunch drl_nav <args> on a master of its own (loopback, a free port), output to `out`."""
+    """roslaunch drl_nav <args> on a master of its own (loopback, a free port), output to `out`, in a process
+    group of its own, which stop() ends: a Ctrl-C meant for the grid reaches each child once, through it."""
     port = rosenv.free_port()
     return subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav"] + args, env=rosenv.loopback_env(port),
-                            stdout=out, stderr=subprocess.STDOUT)
+                            stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+
+
+STOP_GRACE_S = 60
+
+
+def stop(proc):
+    """Ends a child started in a process group of its own as Ctrl-C in its terminal would: SIGINT to the group
+    (roslaunch shuts its nodes down; a trainer has its checkpoint to resume from), SIGKILL after STOP_GRACE_S.
+    roslaunch itself escalates to SIGKILL within about 20 s."""
+    if proc.poll() is not None:
+        return
+    try:
+        os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(STOP_GRACE_S)
+    except ProcessLookupError:
+        pass
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+
+
+def wait_launch(proc):
+    """Waits for a child; stopped itself (Ctrl-C, SIGTERM), it stops the child before it goes."""
+    try:
+        return proc.wait()
+    except BaseException:
+        stop(proc)
+        raise
 
 
 def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="direct", rewards_file="", config_file=""):
@@ -67,7 +98,7 @@ def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="dire
 def start_evaluation(runs, name, steps, out):
     """`experiments evaluate` of one run (or the baseline) in a process of its own, output to `out`."""
     return subprocess.Popen(["rosrun", "drl_nav", "experiments", "evaluate", "--runs", runs, "--only", name,
-                             "--steps", str(steps)], stdout=out, stderr=subprocess.STDOUT)
+                             "--steps", str(steps)], stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
 
 
 def pick_is_due(run_dir):
@@ -85,20 +116,17 @@ def pick_is_due(run_dir):
 
 
 def evaluated(run_dir):
-    """Whether a run (or the baseline) has both test worlds' evaluations, and its validation pick where it
-    kept agents to pick from."""
-    return not pick_is_due(run_dir) and all(os.path.exists(os.path.join(run_dir, "eval_%s.json" % w))
-                                            for w in WORLDS)
+    """Whether a run (or the baseline) has both test worlds' whole evaluations, and its validation pick where
+    it kept agents to pick from."""
+    return not pick_is_due(run_dir) and not any(evaluation_shortfall(run_dir, w) for w in WORLDS)
 
 
 def goals(run_dir, world):
     """'59/64' from a run's evaluation on a test world, or None before it."""
-    path = os.path.join(run_dir, "eval_%s.json" % world)
-    if not os.path.exists(path):
+    t = read_evaluation(run_dir, world)
+    if t is None:
         return None
-    with open(path) as f:
-        t = json.load(f)["bags"][0]["totals"]
-    return "%d/%d" % (t["goal"], t["episodes"])
+    return "%d/%d" % (t["goal"], t["episodes"]) + (" (cut short)" if t["episodes"] != TEST_EPISODES else "")
 
 
 PROGRESS_EVERY_S = 600
@@ -157,57 +185,70 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
 
     start = mark = (time.monotonic(), grid_steps())
     reached_at_launch, evaluations_retried = {}, set()
-    while todo or running or to_evaluate or evaluating:
-        while to_evaluate and len(running) + len(evaluating) < jobs:
-            name = to_evaluate.pop(0)
-            log("evaluate %s" % name)
-            logfile = open(os.path.join(runs, name + ".evaluate.log"), "a")
-            evaluating.append((launch_evaluation(runs, name, steps, logfile), logfile, name))
-        while todo and len(running) + len(evaluating) < jobs:
-            a, r, s = todo.pop(0)
-            name = run_name(a, r, s)
-            run_dir = os.path.join(runs, name)
-            reached_at_launch[name] = ((a, r, s), steps_so_far(run_dir))
-            args = train_command(run_dir, a, r, s, steps, world, guidance, rewards_file, config_file)
-            log("train %s (%s)" % (name, "resume" if "resume:=" + run_dir in args else "new"))
-            logfile = open(run_dir + ".train.log", "a")
-            running.append((launch_training(args, logfile), logfile, name))
-        time.sleep(5)
-        if time.monotonic() - mark[0] >= PROGRESS_EVERY_S:
-            mark = progress(start, mark, grid_steps(), len(grid) * steps, len(running), len(evaluating),
-                            len(to_evaluate))
-        for proc, _, name in reap(running):
-            done = trained_steps(os.path.join(runs, name))
-            if done < steps:
-                # roslaunch exits 0 even when the trainer, a required node, has died: the steps tell. A trainer
-                # that got further than the last try resumes at once (a mapper reply timed out while the machine
-                # was busy or the grid paused); one that died where it died before is left to the user.
-                combination, reached_before = reached_at_launch[name]
-                reached = steps_so_far(os.path.join(runs, name))
-                if reached > reached_before:
-                    log("%s: stopped at %d of %d steps (exit %d); starting it again" % (
-                        name, reached, steps, proc.returncode))
-                    todo.insert(0, combination)
+    try:
+        while todo or running or to_evaluate or evaluating:
+            while to_evaluate and len(running) + len(evaluating) < jobs:
+                name = to_evaluate.pop(0)
+                log("evaluate %s" % name)
+                logfile = open(os.path.join(runs, name + ".evaluate.log"), "a")
+                evaluating.append((launch_evaluation(runs, name, steps, logfile), logfile, name))
+            while todo and len(running) + len(evaluating) < jobs:
+                a, r, s = todo.pop(0)
+                name = run_name(a, r, s)
+                run_dir = os.path.join(runs, name)
+                reached_at_launch[name] = ((a, r, s), steps_so_far(run_dir))
+                args = train_command(run_dir, a, r, s, steps, world, guidance, rewards_file, config_file)
+                log("train %s (%s)" % (name, "resume" if "resume:=" + run_dir in args else "new"))
+                logfile = open(run_dir + ".train.log", "a")
+                running.append((launch_training(args, logfile), logfile, name))
+            time.sleep(5)
+            if time.monotonic() - mark[0] >= PROGRESS_EVERY_S:
+                mark = progress(start, mark, grid_steps(), len(grid) * steps, len(running), len(evaluating),
+                                len(to_evaluate))
+            for proc, _, name in reap(running):
+                done = trained_steps(os.path.join(runs, name))
+                if done < steps:
+                    # roslaunch exits 0 even when the trainer, a required node, has died: the steps tell. A
+                    # trainer that got further than the last try resumes at once (a mapper reply timed out while
+                    # the machine was busy or the grid paused); one that died where it died before is left to the
+                    # user.
+                    combination, reached_before = reached_at_launch[name]
+                    reached = steps_so_far(os.path.join(runs, name))
+                    if reached > reached_before:
+                        log("%s: stopped at %d of %d steps (exit %d); starting it again" % (
+                            name, reached, steps, proc.returncode))
+                        todo.insert(0, combination)
+                    else:
+                        log("%s: stopped at %d of %d steps, no further than before this start (exit %d); run the "
+                            "same command again to resume it" % (name, reached, steps, proc.returncode))
+                        failed.append(name)
+                    continue
+                log("%s: trained, %d steps" % (name, done))
+                if evaluate_finished:
+                    to_evaluate.append(name)
+            for proc, logfile, name in reap(evaluating):
+                if proc.returncode == 0 and evaluated(os.path.join(runs, name)):
+                    log("%s evaluated: %s" % (name, ", ".join("%s %s" % (w, goals(os.path.join(runs, name), w))
+                                                              for w in WORLDS)))
+                elif name not in evaluations_retried:
+                    # Once more, for the same passing reasons; the validation goes on from the agents it has
+                    # judged.
+                    log("%s: evaluation exit %d (%s); trying it once more" % (name, proc.returncode,
+                                                                             logfile.name))
+                    evaluations_retried.add(name)
+                    to_evaluate.insert(0, name)
                 else:
-                    log("%s: stopped at %d of %d steps, no further than before this start (exit %d); run the same "
-                        "command again to resume it" % (name, reached, steps, proc.returncode))
+                    log("%s: evaluation exit %d (%s)" % (name, proc.returncode, logfile.name))
                     failed.append(name)
-                continue
-            log("%s: trained, %d steps" % (name, done))
-            if evaluate_finished:
-                to_evaluate.append(name)
-        for proc, logfile, name in reap(evaluating):
-            if proc.returncode == 0 and evaluated(os.path.join(runs, name)):
-                log("%s evaluated: %s" % (name, ", ".join("%s %s" % (w, goals(os.path.join(runs, name), w))
-                                                          for w in WORLDS)))
-            elif name not in evaluations_retried:
-                # Once more, for the same passing reasons; the validation goes on from the agents it has judged.
-                log("%s: evaluation exit %d (%s); trying it once more" % (name, proc.returncode, logfile.name))
-                evaluations_retried.add(name)
-                to_evaluate.insert(0, name)
-            else:
-                log("%s: evaluation exit %d (%s)" % (name, proc.returncode, logfile.name))
-                failed.append(name)
+    except BaseException:
+        # Stopped (Ctrl-C, SIGTERM): the children are in process groups of their own and would go on alone,
+        # and an evaluation left running would be cut short later and leave a summary of part of its episodes.
+        log("stopping %d trainings and %d evaluations; the same command resumes them"
+            % (len(running), len(evaluating)))
+        for proc, logfile, _ in running + evaluating:
+            stop(proc)
+            logfile.close()
+        raise
     return failed
 
 
@@ -222,26 +263,38 @@ def evaluate(run_dir, world, episodes=64, guidance=""):
     try:
         bag = os.path.join(tmp, "evaluation_%s.bag" % world)
         with open(os.path.join(tmp, "launch.log"), "w") as out:
-            start_launch(["evaluate.launch", "policy:=" + policy, "world:=" + world, "episodes:=%d" % episodes,
-                          "bag:=" + bag] + (["guidance:=" + guidance] if guidance else []), out).wait()
+            wait_launch(start_launch(["evaluate.launch", "policy:=" + policy, "world:=" + world,
+                                      "episodes:=%d" % episodes, "bag:=" + bag]
+                                     + (["guidance:=" + guidance] if guidance else []), out))
         scored = os.path.join(tmp, "report")
         p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", bag, "--out", scored], capture_output=True, text=True)
         if p.returncode != 0 or not os.path.exists(os.path.join(scored, "summary.json")):
-            with open(os.path.join(tmp, "launch.log")) as f:
-                tail = f.read()[-2000:]
-            raise RuntimeError("evaluation of %s on %s failed:\n%s\n%s" % (run_dir, world, p.stderr[-2000:], tail))
+            raise RuntimeError("evaluation of %s on %s failed:\n%s\n%s" % (run_dir, world, p.stderr[-2000:],
+                                                                         launch_tail(tmp)))
         with open(os.path.join(scored, "summary.json")) as f:
             summary = json.load(f)
+        scored_episodes = summary["bags"][0]["totals"]["episodes"]
+        if scored_episodes != episodes:
+            # roslaunch stopped from outside (a Ctrl-C to it alone, a node that died) leaves a bag of the
+            # episodes so far, which evaluate_bag scores as it would a whole one.
+            raise RuntimeError("evaluation of %s on %s ended after %d of %d episodes; nothing written. The "
+                               "launch's output ended:\n%s" % (run_dir, world, scored_episodes, episodes,
+                                                                launch_tail(tmp)))
         # Paths on this machine mean nothing in a clone: keep the run's name.
         summary["guidance"] = guidance or (run_guidance(run_dir) if policy != BASELINE else "direct")
         for bag_summary in summary["bags"]:
             bag_summary["bag"] = os.path.basename(bag_summary["bag"])
             for e in bag_summary["episodes"]:
                 e["policy"] = name
-        write_json(os.path.join(run_dir, "eval_%s.json" % world), summary)
+        write_json(evaluation_path(run_dir, world), summary)
         return summary["bags"][0]["totals"]
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def launch_tail(tmp):
+    with open(os.path.join(tmp, "launch.log")) as f:
+        return f.read()[-2000:]
 
 
 def validate(run_dir, fresh=False):
@@ -255,8 +308,8 @@ def validate(run_dir, fresh=False):
         shutil.rmtree(os.path.join(run_dir, "validation"), ignore_errors=True)
     with open(os.path.join(run_dir, "validate.log"), "w") as out:
         for world in DEFAULT_WORLDS:
-            start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir), "world:=" + world,
-                          "worlds:=" + " ".join(DEFAULT_WORLDS)], out).wait()
+            wait_launch(start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir), "world:=" + world,
+                                      "worlds:=" + " ".join(DEFAULT_WORLDS)], out))
     chosen = validation_pick(run_dir)
     if chosen is None:
         raise RuntimeError("validation of %s failed: see %s" % (run_dir, os.path.join(run_dir, "validate.log")))
@@ -289,12 +342,15 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
                 log("%s: the agent at %s steps (%.0f %% on the validation worlds)" % (
                     name, chosen["total_steps"], 100 * float(chosen["eval/success_rate"])))
                 for world in worlds:  # a new pick makes the old test-world numbers stale
-                    stale = os.path.join(run_dir, "eval_%s.json" % world)
+                    stale = evaluation_path(run_dir, world)
                     if os.path.exists(stale):
                         os.remove(stale)
         for world in worlds:
-            if os.path.exists(os.path.join(run_dir, "eval_%s.json" % world)) and not force:
+            shortfall = evaluation_shortfall(run_dir, world)
+            if shortfall is None and not force:
                 continue
+            if read_evaluation(run_dir, world) is not None and shortfall:
+                log("%s: %s; evaluating it again" % (name, shortfall))
             log("evaluate %s on %s" % (name, world))
             t = evaluate(run_dir, world, guidance=guidance if name != BASELINE else "")
             log("%s on %s: %d/%d goals" % (name, world, t["goal"], t["episodes"]))
@@ -307,11 +363,13 @@ def publish(runs, dest, min_steps):
         if not os.path.isdir(src) or (name != BASELINE and trained_steps(src) < min_steps):
             continue
         # Mid-grid, a trained run may wait for its validation: its best.pt is not the agent its report will judge.
-        untested = [w for w in WORLDS if not os.path.exists(os.path.join(src, "eval_%s.json" % w))]
+        untested = [w for w in WORLDS if read_evaluation(src, w) is None]
+        cut_short = [why for why in (evaluation_shortfall(src, w) for w in WORLDS if w not in untested) if why]
         unpicked = pick_is_due(src)
-        if untested or unpicked:
-            log("not published: %s (%s)" % (name, "not validated" if unpicked else
-                                             "not evaluated on " + ", ".join(untested)))
+        if untested or cut_short or unpicked:
+            why = ["not validated"] if unpicked else \
+                (["not evaluated on " + ", ".join(untested)] if untested else []) + cut_short
+            log("not published: %s (%s)" % (name, "; ".join(why)))
             continue
         out = os.path.join(dest, name)
         os.makedirs(out, exist_ok=True)
@@ -350,7 +408,7 @@ def status(runs, algorithms, rewards, seeds, steps):
     for name in names:
         run_dir = os.path.join(runs, name)
         got = [goals(run_dir, world) or "—" for world in WORLDS]
-        counts["evaluated"] += all(g != "—" for g in got)
+        counts["evaluated"] += not any(evaluation_shortfall(run_dir, world) for world in WORLDS)
         if name == BASELINE:
             lines.append("| %s | — | — | %s | %s |" % (name, *got))
             continue

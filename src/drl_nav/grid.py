@@ -1,12 +1,16 @@
 """The experiment grid's names and what its run directories hold, which the grid's driver
 (drl_nav.experiments) and its report (drl_nav.results) both read."""
 import csv
+import json
 import os
 
 ALGORITHMS = ("sac", "td3", "ddpg")
 REWARDS = ("sparse", "slam", "dense")
 WORLDS = ("sparse", "cluttered")
 BASELINE = "astar_dwa"
+# Each test world's fixed episodes (worlds/<world>.episodes.yaml), all of which the grid evaluates: a summary of
+# fewer is an evaluation that was stopped, whose bag was scored as far as it went.
+TEST_EPISODES = 64
 
 # Thesis Tables 4.2 and 4.3: successful episodes of 64, one run each. Table 4.2 prints DDPG-Sparse
 # as "53/6"; its 82.81 % is 53/64.
@@ -56,6 +60,30 @@ def read_evals(run_dir):
 def validation_pick(run_dir):
     """The row of validation.csv that validate.launch selected, or None."""
     return next((r for r in read_csv(os.path.join(run_dir, "validation.csv")) if r.get("selected") == "1"), None)
+
+
+def evaluation_path(run_dir, world):
+    return os.path.join(run_dir, "eval_%s.json" % world)
+
+
+def read_evaluation(run_dir, world):
+    """The totals of a run's evaluation on a test world (eval_<world>.json), or None before it."""
+    path = evaluation_path(run_dir, world)
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)["bags"][0]["totals"]
+
+
+def evaluation_shortfall(run_dir, world):
+    """Why a run's evaluation on a test world does not count, in words; None where it does."""
+    totals = read_evaluation(run_dir, world)
+    if totals is None:
+        return "not evaluated on %s" % world
+    if totals["episodes"] != TEST_EPISODES:
+        return "%s holds %d of the %d episodes: an evaluation cut short" % (
+            os.path.basename(evaluation_path(run_dir, world)), totals["episodes"], TEST_EPISODES)
+    return None
 
 
 def trained_steps(run_dir):

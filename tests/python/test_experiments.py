@@ -1,11 +1,15 @@
 """The experiment grid's bookkeeping without training: which runs are done, resume or fresh start, the
 scheduling of trainings and evaluations, its progress line, publish, status and the validation pick."""
+import json
 import os
+import subprocess
+import sys
+import time
 
 import pytest
 import yaml
 
-from drl_nav import experiments as ex, grid
+from drl_nav import experiments as ex, grid, results
 from grid_runs import make_run, write_evaluations
 
 REPO = os.path.join(os.path.dirname(__file__), "..", "..")
@@ -180,6 +184,128 @@ def test_publish_copies_the_small_files_of_finished_evaluated_runs_only(tmp_path
     assert "not published: ddpg_slam_s0 (not evaluated on sparse, cluttered)" in out
 
 
+def cut_short(run_dir, world, episodes=40):
+    """eval_<world>.json as an evaluation stopped after `episodes` leaves it: its bag scored as far as it went."""
+    path = run_dir / ("eval_%s.json" % world)
+    summary = json.loads(path.read_text())
+    summary["bags"][0]["totals"].update(episodes=episodes, goal=1)
+    path.write_text(json.dumps(summary))
+
+
+def test_an_evaluation_cut_short_is_not_counted_published_or_reported(tmp_path, monkeypatch, capsys):
+    runs = tmp_path / "runs"
+    run = make_run(runs, "td3", "sparse", 2, (29, 19), picked=(110000, 0.4))
+    cut_short(run, "sparse")
+    assert not ex.evaluated(str(run))
+    text = ex.status(str(runs), ["td3"], ["sparse"], [2], 110000)
+    assert "| td3_sparse_s2 | 110000/110000 | picked 110k (40 %) | 1/40 (cut short) | 19/64 |" in text
+    assert "0 of 2 (baseline included) evaluated" in text
+    ex.publish(str(runs), str(tmp_path / "policies"), 110000)
+    assert "not published: td3_sparse_s2 (eval_sparse.json holds 40 of the 64 episodes: an evaluation cut short)" \
+        in capsys.readouterr().out
+    assert not (tmp_path / "policies").exists()
+    with pytest.raises(ValueError, match="td3_sparse_s2: eval_sparse.json holds 40 of the 64 episodes"):
+        results.collect(str(runs))
+    # The grid evaluates that world again, and leaves the whole one be.
+    calls = []
+    monkeypatch.setattr(ex, "evaluate", lambda run_dir, world, episodes=64, guidance="": calls.append(world) or
+                        {"goal": 29, "episodes": 64})
+    ex.evaluate_all(str(runs), baseline=False, min_steps=110000)
+    assert calls == ["sparse"]
+    assert "td3_sparse_s2: eval_sparse.json holds 40 of the 64 episodes: an evaluation cut short; evaluating it " \
+        "again" in capsys.readouterr().out
+
+
+def test_an_evaluation_whose_launch_ended_early_writes_nothing(tmp_path, monkeypatch):
+    run = make_run(tmp_path, "td3", "sparse", 2, (29, 19), picked=(110000, 0.4), evaluations=False)
+    launched = []
+
+    class Ended:
+        def wait(self):
+            return 0
+
+    def start_launch(args, out):
+        launched.append(args)
+        out.write("[evaluator-2] process has died\n")
+        return Ended()
+
+    def evaluate_bag(cmd, **kwargs):  # scores the 40 episodes the bag got to
+        out = cmd[cmd.index("--out") + 1]
+        os.makedirs(out)
+        with open(os.path.join(out, "summary.json"), "w") as f:
+            json.dump({"bags": [{"bag": cmd[3], "episodes": [], "totals": {"episodes": 40, "goal": 12}}]}, f)
+        return subprocess.CompletedProcess(cmd, 0, "", "")
+    monkeypatch.setattr(ex, "start_launch", start_launch)
+    monkeypatch.setattr(ex.subprocess, "run", evaluate_bag)
+    with pytest.raises(RuntimeError, match=r"ended after 40 of 64 episodes; nothing written(.|\n)*process has died"):
+        ex.evaluate(str(run), "sparse")
+    assert "episodes:=64" in launched[0] and not (run / "eval_sparse.json").exists()
+
+
+STOPPABLE = """
+import signal, sys, time
+def stopped(*_):
+    open(sys.argv[1] + ".stopped", "w").close()
+    sys.exit(0)
+signal.signal(signal.SIGINT, stopped)
+open(sys.argv[1] + ".ready", "w").close()
+time.sleep(120)
+"""
+
+
+def start_stoppable(marker):
+    """A child in a process group of its own, as start_launch starts roslaunch, that notes the SIGINT it gets."""
+    return subprocess.Popen([sys.executable, "-c", STOPPABLE, str(marker)], start_new_session=True)
+
+
+def test_a_stopped_grid_stops_its_trainings_and_evaluations(tmp_path, monkeypatch, capsys):
+    runs = tmp_path / "runs"
+    make_run(runs, "sac", "dense", 0, (0, 0), picked=(110000, 0.9), evaluations=False)
+    procs = []
+
+    def launch(marker):
+        procs.append(start_stoppable(marker))
+        return procs[-1]
+    sleep = time.sleep
+
+    def interrupted(seconds):  # Ctrl-C while the grid waits for its three children
+        monkeypatch.setattr(ex.time, "sleep", sleep)
+        while not all(os.path.exists("%s.ready" % m) for m in ("astar_dwa", "sac_dense_s0", "sac_dense_s1")):
+            sleep(0.05)
+        raise KeyboardInterrupt
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(ex.time, "sleep", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        ex.train(str(runs), ["sac"], ["dense"], [0, 1], 110000, jobs=3, evaluate_finished=True,
+                 launch_training=lambda args, out: launch("sac_dense_s1"),
+                 launch_evaluation=lambda runs_dir, name, steps, out: launch(name))
+    assert len(procs) == 3 and all(p.poll() == 0 for p in procs)
+    assert sorted(f for f in os.listdir(tmp_path) if f.endswith(".stopped")) == [
+        "astar_dwa.stopped", "sac_dense_s0.stopped", "sac_dense_s1.stopped"]
+    assert "stopping 1 trainings and 2 evaluations; the same command resumes them" in capsys.readouterr().out
+
+
+def test_an_evaluation_stopped_while_it_waits_stops_its_launch(tmp_path):
+    child = start_stoppable(tmp_path / "roslaunch")
+
+    class StoppedWhileWaiting:
+        """The launch, seen from an evaluation that gets Ctrl-C (or SIGTERM) while it waits on it."""
+        pid = child.pid
+
+        def wait(self, timeout=None):
+            if timeout is None:
+                while not (tmp_path / "roslaunch.ready").exists():
+                    time.sleep(0.05)
+                raise KeyboardInterrupt
+            return child.wait(timeout)
+
+        def poll(self):
+            return child.poll()
+    with pytest.raises(KeyboardInterrupt):
+        ex.wait_launch(StoppedWhileWaiting())
+    assert child.poll() == 0 and (tmp_path / "roslaunch.stopped").exists()
+
+
 def test_validation_picks_success_then_fewer_collisions_then_the_later_agent():
     from drl_nav.validate_node import pick
 
@@ -298,3 +424,10 @@ def test_the_guided_rewards_are_the_shipped_ones_but_for_the_smoothness_weight()
     assert (shipped["dense"]["smooth"], guided["dense"]["smooth"]) == (0.05, 0.5)
     guided["dense"]["smooth"] = shipped["dense"]["smooth"]
     assert guided == shipped
+
+
+def test_each_test_world_has_the_episodes_a_whole_evaluation_holds():
+    from drl_nav.env import load_episodes
+
+    for world in grid.WORLDS:
+        assert len(load_episodes(os.path.join(REPO, "worlds", world + ".episodes.yaml"))) == grid.TEST_EPISODES
