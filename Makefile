@@ -22,7 +22,7 @@ APT_PACKAGES := \
   python3-numpy python3-scipy python3-yaml python3-pytest python3-matplotlib python3-torch \
   rviz xvfb xauth imagemagick libgl1-mesa-dri python3-visualization-msgs
 
-.PHONY: all deps build test demo demo-sim bench results retrain retrain-guided-rest retrain-thesis-method clean
+.PHONY: all deps build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method clean
 
 all: build
 
@@ -57,41 +57,43 @@ demo-sim: build
 bench: build
 	$(SETUP) && rosrun drl_nav bench
 
-# The two reports and their figures from the committed runs (no training): docs/results.md for the shipped grid
-# in policies/, beside the thesis-method grid, and docs/results_thesis_method.md for that one.
+# The three reports and their figures from the committed runs (no training): docs/results.md for the shipped grid
+# in policies/, beside the thesis-method grid and the first guided grid, and a report of each of those two.
 THESIS_METHOD_TITLE := Results by the thesis's method: nine algorithm × reward combinations and a classical baseline
+INITIAL_ZERO_TITLE := Results of the first guided grid: every episode starting from the previous action (0, 0)
 results: build
 	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/policies --out $(CURDIR)/docs/results.md \
-	  --notes $(CURDIR)/docs/results_notes.md --compare $(CURDIR)/policies_thesis_method
+	  --notes $(CURDIR)/docs/results_notes.md \
+	  --compare $(CURDIR)/policies_thesis_method $(CURDIR)/policies_initial_zero
 	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/policies_thesis_method \
 	  --out $(CURDIR)/docs/results_thesis_method.md --notes $(CURDIR)/docs/results_thesis_method_notes.md \
 	  --title "$(THESIS_METHOD_TITLE)"
+	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/policies_initial_zero \
+	  --out $(CURDIR)/docs/results_initial_zero.md --notes $(CURDIR)/docs/results_initial_zero_notes.md \
+	  --title "$(INITIAL_ZERO_TITLE)" --compare $(CURDIR)/policies_thesis_method
 
 # The shipped grid from scratch: 9 combinations x 3 seeds, path guidance, the train_doors_near world,
-# config/rewards_guided.yaml, 150,000 steps, two processes at a time, trainings and evaluations together (a
-# SAC-dense run: 33 min beside one other, its validation and tests about 20 min; about 12 hours in all on this
-# 2-core machine, estimated from the committed runs, which took 17 hours three at a time beside a validation),
-# resumable: run it again after an interruption.
-# Each finished run is validated, evaluated and copied into policies/; then make results.
+# config/rewards_guided.yaml, config/train_guided.yaml (150,000 steps, every episode from the robot at rest), two
+# processes at a time, trainings and evaluations together (about 17 hours on 2 cores), resumable: run
+# it again after an interruption. Each finished run is validated, evaluated and copied into policies/; then make
+# results.
+GUIDED := --jobs 2 --steps 150000 --world train_doors_near --guidance path \
+  --rewards-file $(CURDIR)/config/rewards_guided.yaml
 RUNS ?= $(CURDIR)/runs/experiments
 retrain: build
-	$(SETUP) && rosrun drl_nav experiments all --runs $(RUNS) --jobs 2 --steps 150000 --world train_doors_near \
-	  --guidance path --rewards-file $(CURDIR)/config/rewards_guided.yaml --publish $(CURDIR)/policies \
+	$(SETUP) && rosrun drl_nav experiments all --runs $(RUNS) $(GUIDED) \
+	  --config-file $(CURDIR)/config/train_guided.yaml --publish $(CURDIR)/policies \
 	  --out $(CURDIR)/docs/results.md --notes $(CURDIR)/docs/results_notes.md \
-	  --compare $(CURDIR)/policies_thesis_method
+	  --compare $(CURDIR)/policies_thesis_method $(CURDIR)/policies_initial_zero
 
-# The grid in progress (pilots/initial_rest_150k): the shipped grid's settings with every episode starting from
-# the robot at rest in the state (config/train_guided.yaml). Resumable, also on a fresh clone: the runs already
-# published to policies_rest/ are copied into $(REST_RUNS), where they count as finished. It replaces policies/
-# once all 27 runs are in.
-REST_RUNS ?= $(CURDIR)/runs/grid_rest
-retrain-guided-rest: build
-	mkdir -p $(REST_RUNS) && for d in $(CURDIR)/policies_rest/*/; do \
-	  [ -e $(REST_RUNS)/$$(basename $$d) ] || cp -r $$d $(REST_RUNS)/$$(basename $$d); done
-	$(SETUP) && rosrun drl_nav experiments all --runs $(REST_RUNS) --jobs 2 --steps 150000 --world train_doors_near \
-	  --guidance path --rewards-file $(CURDIR)/config/rewards_guided.yaml \
-	  --config-file $(CURDIR)/config/train_guided.yaml --publish $(CURDIR)/policies_rest \
-	  --out $(CURDIR)/policies_rest/results.md --compare $(CURDIR)/policies
+# The first guided grid (policies_initial_zero/): make retrain's settings with config/train.yaml's start of an
+# episode, the state's previous action at (0, 0) (about 12 hours).
+INITIAL_ZERO_RUNS ?= $(CURDIR)/runs/initial_zero
+retrain-initial-zero: build
+	$(SETUP) && rosrun drl_nav experiments all --runs $(INITIAL_ZERO_RUNS) $(GUIDED) \
+	  --publish $(CURDIR)/policies_initial_zero --out $(CURDIR)/docs/results_initial_zero.md \
+	  --notes $(CURDIR)/docs/results_initial_zero_notes.md --title "$(INITIAL_ZERO_TITLE)" \
+	  --compare $(CURDIR)/policies_thesis_method
 
 # The reproduction: the thesis's method (true goal, train world, config/rewards.yaml) at config/train.yaml's
 # budget, two at a time (about 12 hours).

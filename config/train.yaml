@@ -20,6 +20,7 @@ env:                      # drl_nav.env.NavEnv
   max_steps: 500          # an episode's step limit (the thesis code's max_ep): a truncation, not a terminal state
   curriculum_start: 4.0   # m: drawn goals start this close and reach the whole world ...
   curriculum_steps: 60000 # ... after this many steps (0: no curriculum)
-  initial_action: zero    # the state's previous action at a reset. zero, (0, 0), what the shipped policies were
-                          # trained with, reads as 0.5 m/s straight on while the robot stands; rest, (-1, 0),
-                          # is the action that stands it (pilots/initial_rest_150k)
+  initial_action: zero    # the state's previous action at a reset. zero, (0, 0), as the thesis-method and the
+                          # first guided grids were trained, reads as 0.5 m/s straight on while the robot stands;
+                          # rest, (-1, 0), the shipped grid's, is the action that stands it
+                          # (config/train_guided.yaml, pilots/initial_rest_150k)

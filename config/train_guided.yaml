@@ -1,6 +1,6 @@
-# The guided grid's training (make retrain-guided-rest; pilots/initial_rest_150k): config/train.yaml with
-# 150,000 steps and every episode starting from the robot at rest in the state.
-steps: 150000             # the guided grid's budget (experiments --steps 150000 says it again)
+# The shipped grid's training (make retrain; pilots/initial_rest_150k): config/train.yaml with 150,000 steps and
+# every episode starting from the robot at rest in the state.
+steps: 150000             # the shipped grid's budget (experiments --steps 150000 says it again)
 start_steps: 2000         # uniform random actions before the policy acts
 batch_size: 128
 updates_per_step: 1

@@ -20,6 +20,7 @@ env:
   max_steps: 500
   curriculum_start: 4.0
   curriculum_steps: 60000
+  initial_action: rest
 rewards:
   goal_radius: 0.3
   min_goal_distance: 0.5

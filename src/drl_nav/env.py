@@ -20,8 +20,9 @@ SECTORS, LIDAR_RANGE, DISTANCE_SCALE = 21, 10.0, 10.0
 OBS_DIM, ACT_DIM = SECTORS + 4, 2
 STATE_NAMES = ["sector_%02d" % i for i in range(SECTORS)] + ["goal_distance", "goal_heading", "prev_action_linear",
                                                              "prev_action_angular"]
-# The state's previous action at a reset (env/initial_action). zero, what the shipped policies were trained with,
-# reads as 0.5 m/s straight on although the robot stands; rest is the action that stands it (v = 0, w = 0).
+# The state's previous action at a reset (env/initial_action). zero, the thesis-method and first guided grids',
+# reads as 0.5 m/s straight on although the robot stands; rest, the shipped grid's, is the action that stands it
+# (v = 0, w = 0).
 INITIAL_ACTIONS = {"zero": (0.0, 0.0), "rest": (-1.0, 0.0)}
 
 

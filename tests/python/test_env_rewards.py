@@ -65,7 +65,7 @@ def test_initial_action_rest_starts_the_state_from_the_action_that_stands_the_ro
     s, *_ = env.step([0.5, 0.25])
     assert list(s[23:]) == [0.5, 0.25]
     assert list(env.reset(seed=2)[23:]) == [-1.0, 0.0]  # every episode, not the first alone
-    # zero, the default, is what the shipped policies were trained with: 0.5 m/s in action space.
+    # zero, the default (the thesis-method and first guided grids'): 0.5 m/s in action space.
     assert list(NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper()).reset(seed=1)[23:]) == [0.0, 0.0]
     with pytest.raises(ValueError, match="env/initial_action: unknown 'moving'"):
         NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper(), initial_action="moving")

@@ -47,24 +47,24 @@ def test_two_episodes_recorded_and_scored_from_the_bag(tmp_path):
             assert float(after["prev_action_linear"]) == float(before["action_linear"])
             assert float(after["prev_action_angular"]) == float(before["action_angular"])
         else:
-            assert (after["step"], after["prev_action_linear"], after["prev_action_angular"]) == ("0", "0", "0")
+            # The shipped runs start every episode from the action that stands the robot (env/initial_action).
+            assert (after["step"], after["prev_action_linear"], after["prev_action_angular"]) == ("0", "-1", "0")
     assert all(0.0 <= float(r["command_linear"]) <= 1.0 and 0.0 <= float(r["sector_10"]) <= 1.0 for r in rows)
 
 
 def test_a_policy_starts_each_episode_from_the_previous_action_its_run_was_trained_with(tmp_path):
     default = ET.parse(os.path.join(LAUNCH, "evaluate.launch")).find("arg[@name='policy']").get("default")
-    run = tmp_path / "rest_run"
+    run = tmp_path / "zero_run"
     shutil.copytree(os.path.join(LAUNCH, "..", "policies", os.path.basename(default)), run)
     config = yaml.safe_load((run / "config.yaml").read_text())
-    assert "initial_action" not in config["env"]  # trained before the choice: zero
-    config["env"]["initial_action"] = "rest"
-    (run / "config.yaml").write_text(yaml.safe_dump(config))
+    assert config["env"].pop("initial_action") == "rest"
+    (run / "config.yaml").write_text(yaml.safe_dump(config))  # as a run from before the choice: zero
     states = tmp_path / "states.csv"
     launch(tmp_path, world="sparse", first=3, episodes=1, policy=run, bag=tmp_path / "x.bag", states=states)
     with open(states) as f:
         first = next(csv.DictReader(f))
     assert (first["episode"], first["step"], first["prev_action_linear"], first["prev_action_angular"]) == \
-        ("3", "0", "-1", "0")
+        ("3", "0", "0", "0")
 
 
 def test_the_classical_baseline_runs_in_the_same_harness(tmp_path):

@@ -8,9 +8,13 @@ import yaml
 from drl_nav.agents import load_agent
 from drl_nav.env import ACT_DIM, OBS_DIM
 from drl_nav.evaluate_node import resolve_policy
+from drl_nav.grid import ALGORITHMS, REWARDS
+from drl_nav.training import run_initial_action
 
 REPO = os.path.join(os.path.dirname(__file__), "..", "..")
-GRIDS = ("policies", "policies_thesis_method", "policies_rest")
+# What tells the shipped grid from the first guided one: the state's previous action at a reset.
+INITIAL_ACTION = {"policies": "rest", "policies_initial_zero": "zero", "policies_thesis_method": "zero"}
+GRIDS = tuple(INITIAL_ACTION)
 LEARNED = sorted(os.path.join(grid, n) for grid in GRIDS for n in os.listdir(os.path.join(REPO, grid))
                  if os.path.exists(os.path.join(REPO, grid, n, "config.yaml")))
 
@@ -18,6 +22,13 @@ LEARNED = sorted(os.path.join(grid, n) for grid in GRIDS for n in os.listdir(os.
 @pytest.mark.parametrize("grid", GRIDS)
 def test_the_sac_dense_seeds_are_shipped(grid):
     assert {os.path.join(grid, "sac_dense_s%d" % seed) for seed in range(3)} <= set(LEARNED)
+
+
+@pytest.mark.parametrize("grid", GRIDS)
+def test_each_grid_is_whole_and_trained_alike(grid):
+    runs = {os.path.basename(r) for r in LEARNED if os.path.dirname(r) == grid}
+    assert runs == {"%s_%s_s%d" % (a, r, s) for a in ALGORITHMS for r in REWARDS for s in range(3)}
+    assert {run_initial_action(os.path.join(REPO, grid, run)) for run in runs} == {INITIAL_ACTION[grid]}
 
 
 @pytest.mark.parametrize("run", LEARNED)

@@ -263,6 +263,7 @@ def test_each_grid_beside_gets_its_own_section_and_finding(tmp_path):
            "+0.7), fewer in 0, as many in 0; the difference's 95 % interval excludes 0 for none." in said
     assert text.count("## Beside the grid in") == 2
 
+
 def test_report_without_runs_says_so(tmp_path):
     (tmp_path / "policies").mkdir()
     text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
@@ -322,17 +323,21 @@ def test_successes_are_split_by_goals_behind_walls(tmp_path):
 
 
 def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
-    """docs/results.md and docs/results_thesis_method.md are make results' output for policies/ and
-    policies_thesis_method/ as committed: nothing typed by hand."""
+    """docs/results.md, docs/results_thesis_method.md and docs/results_initial_zero.md are make results' output
+    for policies/, policies_thesis_method/ and policies_initial_zero/ as committed: nothing typed by hand."""
     with open(os.path.join(REPO, "config", "rewards.yaml")) as f:
         shipped = yaml.safe_load(f)
     with open(os.path.join(REPO, "Makefile")) as f:
-        thesis_title = re.search(r"^THESIS_METHOD_TITLE := (.+)$", f.read(), re.M).group(1)
-    for name, policies, compare, title in (("results", "policies", "policies_thesis_method", None),
-                                           ("results_thesis_method", "policies_thesis_method", None, thesis_title)):
+        makefile = f.read()
+    titles = {name: re.search(r"^%s_TITLE := (.+)$" % name, makefile, re.M).group(1)
+             for name in ("THESIS_METHOD", "INITIAL_ZERO")}
+    for name, policies, compare, title in (
+            ("results", "policies", ["policies_thesis_method", "policies_initial_zero"], None),
+            ("results_thesis_method", "policies_thesis_method", [], titles["THESIS_METHOD"]),
+            ("results_initial_zero", "policies_initial_zero", ["policies_thesis_method"], titles["INITIAL_ZERO"])):
         text = results.report(os.path.join(REPO, policies), str(tmp_path / "docs" / (name + ".md")),
                               os.path.join(REPO, "docs", name + "_notes.md"), os.path.join(REPO, "worlds"), title,
-                              shipped, compare and os.path.join(REPO, compare))
+                              shipped, [os.path.join(REPO, c) for c in compare])
         assert "## Goals behind a wall" in text
         with open(os.path.join(REPO, "docs", name + ".md")) as f:
             assert f.read() == text, "run make results and commit docs/%s.md" % name
