@@ -22,8 +22,8 @@ import yaml
 
 from drl_nav import results, rosenv
 from drl_nav.bag_eval import write_json
-from drl_nav.grid import ALGORITHMS, BASELINE, REWARDS, TEST_EPISODES, WORLDS, evaluation_path, \
-    evaluation_shortfall, read_csv, read_evaluation, run_name, trained_steps, validation_pick
+from drl_nav.grid import ALGORITHMS, BASELINE, REWARDS, WORLDS, cut_short, evaluation_path, evaluation_shortfall, \
+    read_csv, read_evaluation, run_name, trained_steps, validation_pick
 
 # What publish copies of a finished run, besides its evaluated agent and its test worlds' evaluations.
 PUBLISHED = ("selected.pt", "validation.csv", "config.yaml", "evals.csv", "episodes.csv", "curves.png")
@@ -126,7 +126,7 @@ def goals(run_dir, world):
     t = read_evaluation(run_dir, world)
     if t is None:
         return None
-    return "%d/%d" % (t["goal"], t["episodes"]) + (" (cut short)" if t["episodes"] != TEST_EPISODES else "")
+    return "%d/%d" % (t["goal"], t["episodes"]) + (" (cut short)" if cut_short(t, world) else "")
 
 
 PROGRESS_EVERY_S = 600
@@ -346,10 +346,11 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
                     if os.path.exists(stale):
                         os.remove(stale)
         for world in worlds:
-            shortfall = evaluation_shortfall(run_dir, world)
-            if shortfall is None and not force:
+            totals = read_evaluation(run_dir, world)
+            shortfall = totals and cut_short(totals, world)
+            if totals and not shortfall and not force:
                 continue
-            if read_evaluation(run_dir, world) is not None and shortfall:
+            if shortfall:
                 log("%s: %s; evaluating it again" % (name, shortfall))
             log("evaluate %s on %s" % (name, world))
             t = evaluate(run_dir, world, guidance=guidance if name != BASELINE else "")
@@ -363,12 +364,13 @@ def publish(runs, dest, min_steps):
         if not os.path.isdir(src) or (name != BASELINE and trained_steps(src) < min_steps):
             continue
         # Mid-grid, a trained run may wait for its validation: its best.pt is not the agent its report will judge.
-        untested = [w for w in WORLDS if read_evaluation(src, w) is None]
-        cut_short = [why for why in (evaluation_shortfall(src, w) for w in WORLDS if w not in untested) if why]
+        totals = {w: read_evaluation(src, w) for w in WORLDS}
+        untested = [w for w in WORLDS if totals[w] is None]
+        partial = [why for why in (cut_short(totals[w], w) for w in WORLDS if w not in untested) if why]
         unpicked = pick_is_due(src)
-        if untested or cut_short or unpicked:
+        if untested or partial or unpicked:
             why = ["not validated"] if unpicked else \
-                (["not evaluated on " + ", ".join(untested)] if untested else []) + cut_short
+                (["not evaluated on " + ", ".join(untested)] if untested else []) + partial
             log("not published: %s (%s)" % (name, "; ".join(why)))
             continue
         out = os.path.join(dest, name)

@@ -75,15 +75,18 @@ def read_evaluation(run_dir, world):
         return json.load(f)["bags"][0]["totals"]
 
 
+def cut_short(totals, world):
+    """Why an evaluation's totals on a test world fall short of a whole one, in words; None where they do not."""
+    if totals["episodes"] == TEST_EPISODES:
+        return None
+    return "eval_%s.json holds %d of the %d episodes: an evaluation cut short" % (
+        world, totals["episodes"], TEST_EPISODES)
+
+
 def evaluation_shortfall(run_dir, world):
     """Why a run's evaluation on a test world does not count, in words; None where it does."""
     totals = read_evaluation(run_dir, world)
-    if totals is None:
-        return "not evaluated on %s" % world
-    if totals["episodes"] != TEST_EPISODES:
-        return "%s holds %d of the %d episodes: an evaluation cut short" % (
-            os.path.basename(evaluation_path(run_dir, world)), totals["episodes"], TEST_EPISODES)
-    return None
+    return "not evaluated on %s" % world if totals is None else cut_short(totals, world)
 
 
 def trained_steps(run_dir):

@@ -8,8 +8,8 @@ import os
 import yaml
 
 from drl_nav.compare import METRICS, fmt, seed_statistics
-from drl_nav.grid import ALGORITHMS, BASELINE, LABEL_ORDER, REWARDS, THESIS, WORLDS, evaluation_shortfall, label, \
-    read_evals, validation_pick
+from drl_nav.grid import ALGORITHMS, BASELINE, LABEL_ORDER, REWARDS, THESIS, WORLDS, cut_short, label, read_evals, \
+    validation_pick
 from drl_nav.metrics import difference_ci95, mean_ci95
 
 
@@ -38,11 +38,11 @@ def collect(policies):
                 # Summaries from before evaluations recorded it were evaluated as the run trained.
                 facts["eval_guidance"] = summary.get("guidance") or facts.get("eval_guidance")
                 totals = bag["totals"]
-                cut_short = evaluation_shortfall(d, world)
-                if cut_short:
+                shortfall = cut_short(totals, world)
+                if shortfall:
                     # Its means would sit beside whole evaluations' as if they were one of them.
                     raise ValueError("%s: %s; evaluate the run again (experiments evaluate --only %s)"
-                                     % (d, cut_short, name))
+                                     % (d, shortfall, name))
                 episodes = bag.get("episodes") or []
                 if episodes and all("index" in e for e in episodes):
                     totals = dict(totals, goal_episodes=[e["index"] for e in episodes if e["outcome"] == "goal"])
