@@ -51,7 +51,7 @@ add_library(drl_nav_mapper_core
 target_include_directories(drl_nav_mapper_core PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(drl_nav_mapper_core drl_nav_geometry ${OCTOMAP_LIBRARIES})
 
-# ROS-free planner core: the global potential's Dijkstra, loaded by drl_nav.planner through ctypes (so
+# ROS-free planner core: the global potential's Dijkstra, loaded by drl_nav.planning.core through ctypes (so
 # SHARED whatever BUILD_SHARED_LIBS says). No fused multiply-add: the weights must round as numpy's do.
 add_library(drl_nav_planner_core SHARED src/planner_core/planner_core.cpp)
 target_compile_options(drl_nav_planner_core PRIVATE -ffp-contract=off)
@@ -103,3 +103,20 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(tests/rostest/sim_free.test)
   add_rostest(tests/rostest/mapper_lockstep.test)
 endif()
+
+# The install space (catkin_make install): the nodes, the tools, the libraries they load (the planner core is
+# loaded by name through ctypes from install/lib, which install/setup.bash puts on the library path), the Python
+# entry points (with their shebangs resolved) and every file the launches and nodes read.
+install(TARGETS sim_node mapper_node mapper_eval sim_core_bench
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core drl_nav_planner_core drl_nav_mapper_eval
+                drl_nav_ros_common drl_nav_sim_ros drl_nav_mapper_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_GLOBAL_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/drl_nav/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+file(GLOB DRL_NAV_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*)
+catkin_install_python(PROGRAMS ${DRL_NAV_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config launch models rviz urdf worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The grids the launches default to; the pilots stay in the repository.
+install(DIRECTORY results/grids DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/results)

@@ -57,51 +57,22 @@ demo-sim: build
 bench: build
 	$(SETUP) && rosrun drl_nav bench
 
-# The three reports and their figures from the committed runs (no training): docs/results.md for the shipped grid
-# in policies/, beside the thesis-method grid and the first guided grid, and a report of each of those two.
-THESIS_METHOD_TITLE := Results by the thesis's method: nine algorithm × reward combinations and a classical baseline
-INITIAL_ZERO_TITLE := Results of the first guided grid: every episode starting from the previous action (0, 0)
+# The three reports and their figures from the committed runs (no training), each from its grid's recipe in
+# config/grids/: docs/results.md for the shipped grid in results/grids/rest/, beside the thesis-method grid and the
+# first guided grid, and a report of each of those two.
+GRIDS := rest thesis_method initial_zero
 results: build
-	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/policies --out $(CURDIR)/docs/results.md \
-	  --notes $(CURDIR)/docs/results_notes.md \
-	  --compare $(CURDIR)/policies_thesis_method $(CURDIR)/policies_initial_zero
-	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/policies_thesis_method \
-	  --out $(CURDIR)/docs/results_thesis_method.md --notes $(CURDIR)/docs/results_thesis_method_notes.md \
-	  --title "$(THESIS_METHOD_TITLE)"
-	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/policies_initial_zero \
-	  --out $(CURDIR)/docs/results_initial_zero.md --notes $(CURDIR)/docs/results_initial_zero_notes.md \
-	  --title "$(INITIAL_ZERO_TITLE)" --compare $(CURDIR)/policies_thesis_method
+	for grid in $(GRIDS); do $(SETUP) && rosrun drl_nav experiments report --grid $(CURDIR)/config/grids/$$grid.yaml; done
 
-# The shipped grid from scratch: 9 combinations x 3 seeds, path guidance, the train_doors_near world,
-# config/rewards_guided.yaml, config/train_guided.yaml (150,000 steps, every episode from the robot at rest), two
-# processes at a time, trainings and evaluations together (about 17 hours on 2 cores), resumable: run
-# it again after an interruption. Each finished run is validated, evaluated and copied into policies/; then make
-# results.
-GUIDED := --jobs 2 --steps 150000 --world train_doors_near --guidance path \
-  --rewards-file $(CURDIR)/config/rewards_guided.yaml
-RUNS ?= $(CURDIR)/runs/experiments
+# Each grid from scratch, by its recipe (config/grids/<grid>.yaml says what and how long), resumable: run it again
+# after an interruption. Each finished run is validated, evaluated and copied into results/grids/<grid>/; then the
+# grid's report is written.
 retrain: build
-	$(SETUP) && rosrun drl_nav experiments all --runs $(RUNS) $(GUIDED) \
-	  --config-file $(CURDIR)/config/train_guided.yaml --publish $(CURDIR)/policies \
-	  --out $(CURDIR)/docs/results.md --notes $(CURDIR)/docs/results_notes.md \
-	  --compare $(CURDIR)/policies_thesis_method $(CURDIR)/policies_initial_zero
-
-# The first guided grid (policies_initial_zero/): make retrain's settings with config/train.yaml's start of an
-# episode, the state's previous action at (0, 0) (about 12 hours).
-INITIAL_ZERO_RUNS ?= $(CURDIR)/runs/initial_zero
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/rest.yaml
 retrain-initial-zero: build
-	$(SETUP) && rosrun drl_nav experiments all --runs $(INITIAL_ZERO_RUNS) $(GUIDED) \
-	  --publish $(CURDIR)/policies_initial_zero --out $(CURDIR)/docs/results_initial_zero.md \
-	  --notes $(CURDIR)/docs/results_initial_zero_notes.md --title "$(INITIAL_ZERO_TITLE)" \
-	  --compare $(CURDIR)/policies_thesis_method
-
-# The reproduction: the thesis's method (true goal, train world, config/rewards.yaml) at config/train.yaml's
-# budget, two at a time (about 12 hours).
-THESIS_METHOD_RUNS ?= $(CURDIR)/runs/thesis_method
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/initial_zero.yaml
 retrain-thesis-method: build
-	$(SETUP) && rosrun drl_nav experiments all --runs $(THESIS_METHOD_RUNS) --jobs 2 \
-	  --publish $(CURDIR)/policies_thesis_method --out $(CURDIR)/docs/results_thesis_method.md \
-	  --notes $(CURDIR)/docs/results_thesis_method_notes.md --title "$(THESIS_METHOD_TITLE)"
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/thesis_method.yaml
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel $(WS)/install

@@ -1,4 +1,4 @@
-# The classical baseline of evaluate.launch policy:=astar_dwa (drl_nav.planner):
+# The classical baseline of evaluate.launch policy:=astar_dwa (drl_nav.planning):
 # a Dijkstra potential on the mapper's grid inflated by the robot radius, and a
 # DWA local controller. Every value here is the built-in default; unknown names,
 # non-numbers and non-positive values are refused with the file and field named.

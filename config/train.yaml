@@ -1,4 +1,4 @@
-# Training hyperparameters; drl_nav.training.DEFAULTS holds the same values.
+# Training hyperparameters; drl_nav.rl.config.TrainConfig holds the same values as its defaults.
 # train.launch's steps and seed arguments override these.
 steps: 110000             # SAC-dense passed 90 % on the fixed episodes at 60,000 steps (14 min here)
 start_steps: 2000         # uniform random actions before the policy acts
@@ -16,11 +16,11 @@ checkpoint_every: 5000
 log_every_updates: 100
 seed: 0
 
-env:                      # drl_nav.env.NavEnv
+env:                      # drl_nav.rl.env.NavEnv
   max_steps: 500          # an episode's step limit (the thesis code's max_ep): a truncation, not a terminal state
   curriculum_start: 4.0   # m: drawn goals start this close and reach the whole world ...
   curriculum_steps: 60000 # ... after this many steps (0: no curriculum)
   initial_action: zero    # the state's previous action at a reset. zero, (0, 0), as the thesis-method and the
                           # first guided grids were trained, reads as 0.5 m/s straight on while the robot stands;
                           # rest, (-1, 0), the shipped grid's, is the action that stands it
-                          # (config/train_guided.yaml, pilots/initial_rest_150k)
+                          # (config/train_guided.yaml, results/pilots/initial_rest_150k)

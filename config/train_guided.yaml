@@ -1,23 +1,5 @@
-# The shipped grid's training (make retrain; pilots/initial_rest_150k): config/train.yaml with 150,000 steps and
-# every episode starting from the robot at rest in the state.
-steps: 150000             # the shipped grid's budget (experiments --steps 150000 says it again)
-start_steps: 2000         # uniform random actions before the policy acts
-batch_size: 128
-updates_per_step: 1
-buffer_size: 300000
-hidden: [128, 128]        # both hidden layers, actor and critics. The thesis code's 256 x 256 costs four times
-                          # as much per update on this CPU (11 GFLOP/s per core: bench's updates_per_s), too
-                          # slow for the 30-minute goal; 128 x 128 learns the task
-lr: 3.0e-4
-gamma: 0.99
-tau: 0.005
-eval_every: 10000         # deterministic evaluation on the world's fixed episodes
-checkpoint_every: 5000
-log_every_updates: 100
-seed: 0
-
-env:                      # drl_nav.env.NavEnv
-  max_steps: 500          # an episode's step limit (the thesis code's max_ep): a truncation, not a terminal state
-  curriculum_start: 4.0   # m: drawn goals start this close and reach the whole world ...
-  curriculum_steps: 60000 # ... after this many steps (0: no curriculum)
+# The shipped grid's training (make retrain, config/grids/rest.yaml; results/pilots/initial_rest_150k): only what
+# differs from config/train.yaml, whose values (drl_nav.rl.config.TrainConfig's defaults) stand for the rest.
+steps: 150000             # the shipped grid's budget (its recipe's steps says it again)
+env:
   initial_action: rest    # the state's previous action at a reset: (-1, 0), the action that stands the robot

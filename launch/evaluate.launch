@@ -2,7 +2,7 @@
        roslaunch drl_nav evaluate.launch policy:=<run dir or checkpoint> world:=sparse
      Score it with rosrun drl_nav evaluate_bag, giving the bag and an output folder. -->
 <launch>
-  <arg name="policy" default="$(find drl_nav)/policies/sac_dense_s1"/>  <!-- or astar_dwa: the classical baseline -->
+  <arg name="policy" default="$(find drl_nav)/results/grids/rest/sac_dense_s1"/>  <!-- or astar_dwa: the classical baseline -->
   <arg name="world" default="sparse"/>                 <!-- a name in worlds/ or a path to an SDF file -->
   <arg name="episodes" default="64"/>
   <arg name="first" default="0"/>                      <!-- index of the first episode run -->

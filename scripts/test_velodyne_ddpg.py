@@ -4,7 +4,7 @@
 beside a lockstep simulator and mapper (roslaunch drl_nav sim.launch lockstep:=true world:=train; mapping.launch)."""
 import sys
 
-from drl_nav.test_node import main
+from drl_nav.nodes.fixed_episodes import main
 
 if __name__ == "__main__":
     sys.exit(main("ddpg"))

@@ -3,7 +3,7 @@
     roslaunch drl_nav train.launch algorithm:=td3 reward:=dense seed:=0"""
 import sys
 
-from drl_nav.train_node import main
+from drl_nav.nodes.train import main
 
 if __name__ == "__main__":
     sys.exit(main("td3"))

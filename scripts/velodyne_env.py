@@ -1,3 +1,3 @@
 #!/usr/bin/python3
-"""The thesis code's environment module, kept as a thin alias of drl_nav.env."""
-from drl_nav.env import NavEnv, heading_eq3  # noqa: F401
+"""The thesis code's environment module, kept as a thin alias of drl_nav.rl.env."""
+from drl_nav.rl.env import NavEnv, heading_eq3  # noqa: F401

@@ -4,7 +4,7 @@ import json
 
 import yaml
 
-from drl_nav import grid
+from drl_nav.common import names
 
 
 def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=110000, wall=(600.0, 1500.0),
@@ -12,7 +12,7 @@ def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=11000
     """picked: (steps, validation success) of the agent validate.launch picked; None: no validation.
     validation_worlds: the worlds whose per-world success columns validation.csv has (none: the one-world pick).
     evaluations: whether the test worlds' evaluations are written too."""
-    d = root / grid.run_name(algorithm, reward, seed)
+    d = root / names.run_name(algorithm, reward, seed)
     d.mkdir(parents=True)
     (d / "config.yaml").write_text(yaml.safe_dump({"algorithm": algorithm, "reward": reward, "seed": seed,
                                                    "steps": steps, "hidden": [128, 128], "world": "train"}))
@@ -40,7 +40,7 @@ def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=11000
 def write_evaluations(d, goals, jerk=(3.0, 80.0)):
     """eval_<world>.json of each test world, as experiments.evaluate writes them, with goals[i] of 64 goals."""
     d.mkdir(parents=True, exist_ok=True)
-    for world, goal in zip(grid.WORLDS, goals):
+    for world, goal in zip(names.WORLDS, goals):
         totals = {"episodes": 64, "goal": goal, "collision": 64 - goal, "timeout": 0, "success_rate": goal / 64,
                   "mean_steps": 150.0, "mean_path_length": 12.0, "mean_time": 15.0, "mean_linear_jerk": jerk[0],
                   "mean_angular_jerk": jerk[1], "mean_reward": 250.0}

@@ -10,8 +10,10 @@ import torch
 import yaml
 
 from drl_nav.agents import CheckpointError, load_agent
-from drl_nav.tasks import PointGoal
-from drl_nav.training import ConfigError, Trainer, evaluate, make_agent, resolve_config
+from drl_nav.rl.tasks import PointGoal
+from drl_nav.rl.config import ConfigError, resolve_config
+from drl_nav.rl.evaluation import evaluate
+from drl_nav.rl.training import Trainer, make_agent
 
 torch.set_num_threads(1)
 SMALL = {"start_steps": 500, "batch_size": 64, "hidden": [64, 64], "eval_every": 0, "checkpoint_every": 0,
@@ -176,11 +178,15 @@ def test_time_limit_is_not_terminal(tmp_path):
         assert trainer.buffer.terminal[end - 1] == (1.0 if outcome == "goal" else 0.0)
 
 
-def test_bad_configuration_names_the_field(tmp_path):
-    with pytest.raises(ConfigError, match="'batch_size' must be a int"):
+def test_bad_configuration_names_the_file_and_the_field(tmp_path, caplog):
+    with pytest.raises(ConfigError, match="config: batch_size must be a whole number, got 'big'"):
         resolve_config({"batch_size": "big"})
-    with pytest.raises(ConfigError, match="unknown field 'learning_rate'"):
-        resolve_config({"learning_rate": 0.1})
+    with pytest.raises(ConfigError, match=r"train.yaml: env.initial_action: unknown 'moving' \(choose from zero, rest\)"):
+        resolve_config({"env": {"initial_action": "moving"}}, source="train.yaml")
+    # An unknown field is warned about and ignored, as the C++ ParamReader does: a typo does not pass in silence.
+    with caplog.at_level("WARNING"):
+        assert resolve_config({"learning_rate": 0.1}) == resolve_config({})
+    assert "config: unknown field 'learning_rate' ignored" in caplog.text
     with pytest.raises(ConfigError, match="'steps' must be >= 1"):
         resolve_config({"steps": 0})
     with pytest.raises(ConfigError, match="unknown algorithm 'ppo'"):

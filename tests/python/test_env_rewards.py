@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 import yaml
 
-from drl_nav.actions import to_velocity
-from drl_nav.env import OBS_DIM, NavEnv, ObservationError, heading_eq3
-from drl_nav.rewards import Reward, RewardError, load_config
-from drl_nav.train_node import package_path
-from drl_nav.training import run_initial_action
+from drl_nav.rl.actions import to_velocity
+from drl_nav.rl.env import OBS_DIM, NavEnv, ObservationError, heading_eq3
+from drl_nav.rl.rewards import Reward, RewardError, load_config
+from drl_nav.common.paths import package_path
+from drl_nav.common.rundir import RunDir
 
 REWARDS = load_config(package_path("config", "rewards.yaml"))
 

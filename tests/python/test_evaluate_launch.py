@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 
 import yaml
 
-from drl_nav import rosenv
+from drl_nav.ros import launch as rosenv
 
 LAUNCH = os.path.join(os.path.dirname(__file__), "..", "..", "launch")
 
@@ -55,7 +55,7 @@ def test_two_episodes_recorded_and_scored_from_the_bag(tmp_path):
 def test_a_policy_starts_each_episode_from_the_previous_action_its_run_was_trained_with(tmp_path):
     default = ET.parse(os.path.join(LAUNCH, "evaluate.launch")).find("arg[@name='policy']").get("default")
     run = tmp_path / "zero_run"
-    shutil.copytree(os.path.join(LAUNCH, "..", "policies", os.path.basename(default)), run)
+    shutil.copytree(os.path.join(LAUNCH, "..", "results", "grids", "rest", os.path.basename(default)), run)
     config = yaml.safe_load((run / "config.yaml").read_text())
     assert config["env"].pop("initial_action") == "rest"
     (run / "config.yaml").write_text(yaml.safe_dump(config))  # as a run from before the choice: zero
@@ -82,7 +82,7 @@ def test_path_guidance_changes_the_way_behind_a_wall_and_bad_guidance_is_refused
     lengths = {}
     # Cluttered episode 22: the goal lies behind the partition. The thesis-method SAC-Dense policy, trained
     # unguided, finds a door after 22 m unguided, and goes through the nearer one when guided.
-    unguided = os.path.join(LAUNCH, "..", "policies_thesis_method", "sac_dense_s0")
+    unguided = os.path.join(LAUNCH, "..", "results", "grids", "thesis_method", "sac_dense_s0")
     for guidance in ("direct", "path"):
         bag = tmp_path / ("%s.bag" % guidance)
         out = launch(tmp_path, policy=unguided, world="cluttered", first=22, episodes=1, guidance=guidance, bag=bag)
@@ -117,10 +117,10 @@ def test_a_policy_of_another_state_size_is_refused(tmp_path):
 
 def test_the_validation_world_picks_among_the_kept_agents(tmp_path):
     from drl_nav.agents import SAC
-    from drl_nav.evaluate_node import resolve_policy
+    from drl_nav.common.rundir import RunDir
 
     default = ET.parse(os.path.join(LAUNCH, "evaluate.launch")).find("arg[@name='policy']").get("default")
-    shipped = resolve_policy(os.path.join(LAUNCH, "..", "policies", os.path.basename(default)))
+    shipped = RunDir(os.path.join(LAUNCH, "..", "results", "grids", "rest", os.path.basename(default))).policy()
     run = tmp_path / "run"
     (run / "evals").mkdir(parents=True)
     shutil.copy(shipped, run / "evals" / "0060000.pt")
@@ -165,7 +165,7 @@ def test_validation_without_kept_agents_says_where_it_looked(tmp_path):
 
 
 def test_an_interrupted_validation_keeps_the_agents_it_judged_over_as_many_episodes(tmp_path):
-    from drl_nav import validate_node as vn
+    from drl_nav.rl import validation as vn
 
     row = {"total_steps": 60000, "eval/success_rate": 0.5, "eval/collision_rate": 0.25, "eval/mean_return": 1 / 3,
            "eval/mean_steps": 123.0, "episodes": 32, "checkpoint": "abc"}

@@ -9,7 +9,13 @@ import time
 import pytest
 import yaml
 
-from drl_nav import experiments as ex, grid, results
+from drl_nav.analysis import collect
+from drl_nav.common import names
+from drl_nav.common.rundir import RunDir
+from drl_nav.experiments import cli, pipeline, scheduler
+from drl_nav.experiments import status as st
+from drl_nav.experiments.recipes import load_recipe
+from drl_nav.rl.rewards import load_config
 from grid_runs import make_run, write_evaluations
 
 REPO = os.path.join(os.path.dirname(__file__), "..", "..")
@@ -17,27 +23,27 @@ REPO = os.path.join(os.path.dirname(__file__), "..", "..")
 
 def test_finished_runs_are_skipped_and_unfinished_ones_resume(tmp_path):
     done = make_run(tmp_path, "sac", "dense", 0, (64, 50))
-    assert grid.trained_steps(done) == 110000
+    assert RunDir(done).trained_steps() == 110000
     half = make_run(tmp_path, "td3", "dense", 0, (60, 40), steps=50000)
     (half / "checkpoint.pt").write_bytes(b"x")
-    args = ex.train_command(str(half), "td3", "dense", 0, 110000, "train")
+    args = pipeline.train_command(str(half), "td3", "dense", 0, 110000, "train")
     assert "resume:=" + str(half) in args and "steps:=110000" in args
     # Killed before its first checkpoint: the trainer would refuse the non-empty folder.
     early = tmp_path / "ddpg_dense_s0"
     early.mkdir()
     (early / "episodes.csv").write_text("episode\n")
-    args = ex.train_command(str(early), "ddpg", "dense", 0, 110000, "train")
+    args = pipeline.train_command(str(early), "ddpg", "dense", 0, 110000, "train")
     assert "run_dir:=" + str(early) in args and not early.exists()
 
 
 def test_a_guided_grid_passes_its_guidance_always_and_its_rewards_and_config_to_new_runs_only(tmp_path):
     rewards, config = tmp_path / "rewards.yaml", tmp_path / "train.yaml"
-    args = ex.train_command(str(tmp_path / "sac_dense_s0"), "sac", "dense", 0, 110000, "train_doors", "path",
+    args = pipeline.train_command(str(tmp_path / "sac_dense_s0"), "sac", "dense", 0, 110000, "train_doors", "path",
                             str(rewards), str(config))
     assert {"world:=train_doors", "guidance:=path", "rewards:=" + str(rewards), "config:=" + str(config)} <= set(args)
     half = make_run(tmp_path, "td3", "dense", 0, (60, 40), steps=50000)
     (half / "checkpoint.pt").write_bytes(b"x")
-    args = ex.train_command(str(half), "td3", "dense", 0, 110000, "train_doors", "path", str(rewards), str(config))
+    args = pipeline.train_command(str(half), "td3", "dense", 0, 110000, "train_doors", "path", str(rewards), str(config))
     # The trainer refuses a resume in another world or guidance; the coefficients and the configuration come from
     # the run's config.yaml.
     assert "guidance:=path" in args and "resume:=" + str(half) in args
@@ -59,7 +65,7 @@ class FakeProcess:
 
 
 def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp_path, monkeypatch):
-    monkeypatch.setattr(ex.time, "sleep", lambda s: None)
+    monkeypatch.setattr(scheduler.time, "sleep", lambda s: None)
     runs = tmp_path / "runs"
     make_run(runs, "sac", "dense", 0, (64, 56), evaluations=False)  # trained before, never evaluated
     events, polls = [], {"sac_dense_s1": 2, "td3_dense_s0": 6, "td3_dense_s1": 9}
@@ -84,7 +90,7 @@ def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp
             events.append(("evaluated", name))
         return FakeProcess(3, finish, exit_code=1 if name == "td3_dense_s1" else 0)
 
-    failed = ex.train(str(runs), ["sac", "td3"], ["dense"], [0, 1], 110000, jobs=2, evaluate_finished=True,
+    failed = scheduler.train(str(runs), ["sac", "td3"], ["dense"], [0, 1], 110000, jobs=2, evaluate_finished=True,
                       launch_training=launch_training, launch_evaluation=launch_evaluation)
     assert [e[1] for e in events if e[0] == "train"] == ["sac_dense_s1", "td3_dense_s0", "td3_dense_s1"]
     # The baseline and what was trained before are evaluated from the start; each run once its training ends.
@@ -109,7 +115,7 @@ def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp
 
 def test_a_trainer_that_died_resumes_while_it_gets_further_then_is_named_and_not_evaluated(tmp_path, monkeypatch,
                                                                                             capsys):
-    monkeypatch.setattr(ex.time, "sleep", lambda s: None)
+    monkeypatch.setattr(scheduler.time, "sleep", lambda s: None)
     runs = tmp_path / "runs"
     make_run(runs, "sac", "dense", 0, (64, 56))
     (runs / "astar_dwa").mkdir()
@@ -130,7 +136,7 @@ def test_a_trainer_that_died_resumes_while_it_gets_further_then_is_named_and_not
             (d / "checkpoint.pt").write_bytes(b"x")
         return FakeProcess(2, died)
 
-    failed = ex.train(str(runs), ["sac"], ["dense", "slam"], [0], 110000, jobs=2, evaluate_finished=True,
+    failed = scheduler.train(str(runs), ["sac"], ["dense", "slam"], [0], 110000, jobs=2, evaluate_finished=True,
                       launch_training=launch_training,
                       launch_evaluation=lambda *a: evaluations.append(a[1]) or FakeProcess(1, lambda: None))
     assert failed == ["sac_slam_s0"] and "sac_slam_s0" not in evaluations
@@ -144,19 +150,19 @@ def test_a_trainer_that_died_resumes_while_it_gets_further_then_is_named_and_not
 
 
 def test_the_grid_logs_its_progress_and_when_its_training_would_end(monkeypatch, capsys):
-    monkeypatch.setattr(ex.time, "monotonic", lambda: 4200.0)
+    monkeypatch.setattr(scheduler.time, "monotonic", lambda: 4200.0)
     start = (600.0, 784000)
-    assert ex.progress(start, (3600.0, 1000000), 1043200, 4050000, 3, 1, 4) == (4200.0, 1043200)
+    assert scheduler.progress(start, (3600.0, 1000000), 1043200, 4050000, 3, 1, 4) == (4200.0, 1043200)
     # The end comes from the rate since the start, 72 steps/s: 3,006,800 steps left take 41,761 s.
     assert "grid: 1043200 of 4050000 steps trained (26 %); 72.0 steps/s over the last 10 min in 3 trainings, " \
            "72.0 over 1 h 00 min, so it ends in about 11 h 36 min; evaluations: 1 running, 4 waiting" in \
            capsys.readouterr().out
     # Ten minutes of evaluations alone train nothing; the end still comes from the whole stretch.
-    ex.progress(start, (3600.0, 1043200), 1043200, 4050000, 0, 2, 0)
+    scheduler.progress(start, (3600.0, 1043200), 1043200, 4050000, 0, 2, 0)
     assert "0.0 steps/s over the last 10 min in 0 trainings, 72.0 over 1 h 00 min, so it ends in about 11 h 36 min;" \
         in capsys.readouterr().out
     # A run resumed from its checkpoint drops the episodes it had logged after it: no rate, no end.
-    ex.progress((3600.0, 1050000), (3600.0, 1050000), 1043200, 4050000, 1, 0, 0)
+    scheduler.progress((3600.0, 1050000), (3600.0, 1050000), 1043200, 4050000, 1, 0, 0)
     assert "1043200 of 4050000 steps trained (26 %); 0.0 steps/s over the last 10 min in 1 training, 0.0 over " \
            "10 min; evaluations: 0 running, 0 waiting" in capsys.readouterr().out
 
@@ -165,19 +171,19 @@ def test_publish_copies_the_small_files_of_finished_evaluated_runs_only(tmp_path
     runs, dest = tmp_path / "runs", tmp_path / "policies"
     make_run(runs, "sac", "dense", 0, (64, 50), picked=(55000, 0.9))
     make_run(runs, "td3", "slam", 0, (60, 40), steps=20000)
-    ex.publish(str(runs), str(dest), 110000)
+    pipeline.publish(str(runs), str(dest), 110000)
     assert sorted(os.listdir(dest)) == ["sac_dense_s0"]
     got = set(os.listdir(dest / "sac_dense_s0"))
     assert {"selected.pt", "validation.csv", "config.yaml", "evals.csv", "eval_sparse.json",
             "eval_cluttered.json"} <= got
     assert "buffer.npz" not in got and "best.pt" not in got
     make_run(runs, "sac", "dense", 1, (64, 50))  # trained before validation: its best.pt is the policy
-    ex.publish(str(runs), str(dest), 110000)
+    pipeline.publish(str(runs), str(dest), 110000)
     assert "best.pt" in os.listdir(dest / "sac_dense_s1") and "selected.pt" not in os.listdir(dest / "sac_dense_s1")
     # Mid-grid: one run trained but waiting for its validation, one validated but not yet on the test worlds.
     (make_run(runs, "ddpg", "dense", 0, (0, 0), evaluations=False) / "evals").mkdir()
     make_run(runs, "ddpg", "slam", 0, (0, 0), picked=(55000, 0.5), evaluations=False)
-    ex.publish(str(runs), str(dest), 110000)
+    pipeline.publish(str(runs), str(dest), 110000)
     assert sorted(os.listdir(dest)) == ["sac_dense_s0", "sac_dense_s1"]
     out = capsys.readouterr().out
     assert "not published: ddpg_dense_s0 (not validated)" in out
@@ -196,21 +202,21 @@ def test_an_evaluation_cut_short_is_not_counted_published_or_reported(tmp_path, 
     runs = tmp_path / "runs"
     run = make_run(runs, "td3", "sparse", 2, (29, 19), picked=(110000, 0.4))
     cut_short(run, "sparse")
-    assert not ex.evaluated(str(run))
-    text = ex.status(str(runs), ["td3"], ["sparse"], [2], 110000)
+    assert not st.evaluated(str(run))
+    text = st.status(str(runs), ["td3"], ["sparse"], [2], 110000)
     assert "| td3_sparse_s2 | 110000/110000 | picked 110k (40 %) | 1/40 (cut short) | 19/64 |" in text
     assert "0 of 2 (baseline included) evaluated" in text
-    ex.publish(str(runs), str(tmp_path / "policies"), 110000)
+    pipeline.publish(str(runs), str(tmp_path / "policies"), 110000)
     assert "not published: td3_sparse_s2 (eval_sparse.json holds 40 of the 64 episodes: an evaluation cut short)" \
         in capsys.readouterr().out
     assert not (tmp_path / "policies").exists()
     with pytest.raises(ValueError, match="td3_sparse_s2: eval_sparse.json holds 40 of the 64 episodes"):
-        results.collect(str(runs))
+        collect.collect(str(runs))
     # The grid evaluates that world again, and leaves the whole one be.
     calls = []
     monkeypatch.setattr(ex, "evaluate", lambda run_dir, world, episodes=64, guidance="": calls.append(world) or
                         {"goal": 29, "episodes": 64})
-    ex.evaluate_all(str(runs), baseline=False, min_steps=110000)
+    pipeline.evaluate_all(str(runs), baseline=False, min_steps=110000)
     assert calls == ["sparse"]
     assert "td3_sparse_s2: eval_sparse.json holds 40 of the 64 episodes: an evaluation cut short; evaluating it " \
         "again" in capsys.readouterr().out
@@ -236,9 +242,9 @@ def test_an_evaluation_whose_launch_ended_early_writes_nothing(tmp_path, monkeyp
             json.dump({"bags": [{"bag": cmd[3], "episodes": [], "totals": {"episodes": 40, "goal": 12}}]}, f)
         return subprocess.CompletedProcess(cmd, 0, "", "")
     monkeypatch.setattr(ex, "start_launch", start_launch)
-    monkeypatch.setattr(ex.subprocess, "run", evaluate_bag)
+    monkeypatch.setattr(pipeline.subprocess, "run", evaluate_bag)
     with pytest.raises(RuntimeError, match=r"ended after 40 of 64 episodes; nothing written(.|\n)*process has died"):
-        ex.evaluate(str(run), "sparse")
+        pipeline.evaluate(str(run), "sparse")
     assert "episodes:=64" in launched[0] and not (run / "eval_sparse.json").exists()
 
 
@@ -269,14 +275,14 @@ def test_a_stopped_grid_stops_its_trainings_and_evaluations(tmp_path, monkeypatc
     sleep = time.sleep
 
     def interrupted(seconds):  # Ctrl-C while the grid waits for its three children
-        monkeypatch.setattr(ex.time, "sleep", sleep)
+        monkeypatch.setattr(scheduler.time, "sleep", sleep)
         while not all(os.path.exists("%s.ready" % m) for m in ("astar_dwa", "sac_dense_s0", "sac_dense_s1")):
             sleep(0.05)
         raise KeyboardInterrupt
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(ex.time, "sleep", interrupted)
+    monkeypatch.setattr(scheduler.time, "sleep", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        ex.train(str(runs), ["sac"], ["dense"], [0, 1], 110000, jobs=3, evaluate_finished=True,
+        scheduler.train(str(runs), ["sac"], ["dense"], [0, 1], 110000, jobs=3, evaluate_finished=True,
                  launch_training=lambda args, out: launch("sac_dense_s1"),
                  launch_evaluation=lambda runs_dir, name, steps, out: launch(name))
     assert len(procs) == 3 and all(p.poll() == 0 for p in procs)
@@ -302,12 +308,12 @@ def test_an_evaluation_stopped_while_it_waits_stops_its_launch(tmp_path):
         def poll(self):
             return child.poll()
     with pytest.raises(KeyboardInterrupt):
-        ex.wait_launch(StoppedWhileWaiting())
+        pipeline.wait_launch(StoppedWhileWaiting())
     assert child.poll() == 0 and (tmp_path / "roslaunch.stopped").exists()
 
 
 def test_validation_picks_success_then_fewer_collisions_then_the_later_agent():
-    from drl_nav.validate_node import pick
+    from drl_nav.rl.validation import pick
 
     rows = [{"total_steps": s, "eval/success_rate": g, "eval/collision_rate": c}
             for s, g, c in [(50000, 0.9, 0.1), (60000, 0.9, 0.0), (70000, 0.8, 0.0), (80000, 0.9, 0.0)]]
@@ -317,7 +323,7 @@ def test_validation_picks_success_then_fewer_collisions_then_the_later_agent():
 
 
 def test_the_pick_pools_the_validation_worlds_and_refuses_stale_ones():
-    from drl_nav.validate_node import StaleValidation, combine, parse_worlds, pick
+    from drl_nav.rl.validation import StaleValidation, combine, parse_worlds, pick
 
     found = [(50000, "/r/evals/0050000.pt", "aa"), (60000, "/r/evals/0060000.pt", "bb")]
 
@@ -352,15 +358,15 @@ def test_a_run_trained_past_its_pick_is_validated_again_before_its_tests(tmp_pat
         (run / "evals" / ("%07d.pt" % steps)).write_bytes(b"x")
     with open(run / "validation.csv", "a") as f:
         f.write("50000,0.1,0\n")
-    assert not ex.pick_is_due(str(run)) and ex.evaluated(str(run))
+    assert not st.pick_is_due(str(run)) and st.evaluated(str(run))
     # Resumed to a larger budget: the agent it kept since was no candidate of its pick.
     (run / "evals" / "0120000.pt").write_bytes(b"x")
     with open(run / "evals.csv", "a") as f:
         f.write("120000,700.0,0.97\n")
-    assert ex.pick_is_due(str(run)) and not ex.evaluated(str(run))
-    assert "| sac_dense_s0 | 120000/120000 | " in ex.status(str(runs), ["sac"], ["dense"], [0], 120000)
-    assert "picked" not in ex.status(str(runs), ["sac"], ["dense"], [0], 120000)
-    ex.publish(str(runs), str(tmp_path / "policies"), 120000)
+    assert st.pick_is_due(str(run)) and not st.evaluated(str(run))
+    assert "| sac_dense_s0 | 120000/120000 | " in st.status(str(runs), ["sac"], ["dense"], [0], 120000)
+    assert "picked" not in st.status(str(runs), ["sac"], ["dense"], [0], 120000)
+    pipeline.publish(str(runs), str(tmp_path / "policies"), 120000)
     assert "not published: sac_dense_s0 (not validated)" in capsys.readouterr().out
     calls = []
 
@@ -373,18 +379,18 @@ def test_a_run_trained_past_its_pick_is_validated_again_before_its_tests(tmp_pat
         return {"goal": 64, "episodes": 64}
     monkeypatch.setattr(ex, "validate", validate)
     monkeypatch.setattr(ex, "evaluate", evaluate)
-    ex.evaluate_all(str(runs), baseline=False, min_steps=120000)
+    pipeline.evaluate_all(str(runs), baseline=False, min_steps=120000)
     # Not afresh: the validator judges only the new agent. The old pick's test-world numbers are stale.
     assert calls[0][:2] == ("validate", False) and "eval_sparse.json" in calls[0][2]
     assert calls[1:] == [("evaluate", "sparse"), ("evaluate", "cluttered")]
 
 
 def test_status_tells_how_far_each_run_has_got(tmp_path):
-    from drl_nav import validate_node as vn
+    from drl_nav.rl import validation as vn
 
     make_run(tmp_path, "sac", "dense", 0, (64, 59), picked=(110000, 0.97))
     half = make_run(tmp_path, "td3", "dense", 0, (0, 0))
-    for world in grid.WORLDS:
+    for world in names.WORLDS:
         os.remove(half / ("eval_%s.json" % world))
     (half / "evals").mkdir()
     for steps in (50000, 60000, 70000):
@@ -396,7 +402,7 @@ def test_status_tells_how_far_each_run_has_got(tmp_path):
     early = tmp_path / "ddpg_dense_s0"
     early.mkdir()
     (early / "episodes.csv").write_text("episode,total_steps\n0,120\n1,2345\n")
-    text = ex.status(str(tmp_path), ["sac", "td3", "ddpg"], ["dense"], [0], 110000)
+    text = st.status(str(tmp_path), ["sac", "td3", "ddpg"], ["dense"], [0], 110000)
     assert "| sac_dense_s0 | 110000/110000 | picked 110k (97 %) | 64/64 | 59/64 |" in text
     assert "| td3_dense_s0 | 110000/110000 | validation 3/3, validation_open 1/3 | — | — |" in text
     assert "| ddpg_dense_s0 | 2345/110000 | — | — | — |" in text
@@ -408,26 +414,42 @@ def test_status_tells_how_far_each_run_has_got(tmp_path):
 @pytest.mark.parametrize("name", ["train", "evaluate", "status", "publish", "report", "all"])
 def test_every_subcommand_has_help(name, capsys):
     with pytest.raises(SystemExit) as e:
-        ex.main([name, "--help"])
+        cli.main([name, "--help"])
     assert e.value.code == 0 and "usage" in capsys.readouterr().out
 
 
 def test_the_guided_rewards_are_the_shipped_ones_but_for_the_smoothness_weight():
-    """config/rewards_guided.yaml is the second grid's, and pilots/doors_guided/rewards.yaml, which the grid's
-    first runs were started with, says the same."""
+    """config/rewards_guided.yaml changes only the dense reward's smoothness weight, and over config/rewards.yaml
+    it gives results/pilots/doors_guided/rewards.yaml, the whole file the grid's first runs were started with."""
     def load(*path):
         with open(os.path.join(REPO, *path)) as f:
             return yaml.safe_load(f)
 
-    shipped, guided = load("config", "rewards.yaml"), load("config", "rewards_guided.yaml")
-    assert guided == load("pilots", "doors_guided", "rewards.yaml")
-    assert (shipped["dense"]["smooth"], guided["dense"]["smooth"]) == (0.05, 0.5)
-    guided["dense"]["smooth"] = shipped["dense"]["smooth"]
-    assert guided == shipped
+    assert load("config", "rewards_guided.yaml") == {"dense": {"smooth": 0.5}}
+    guided = load_config(os.path.join(REPO, "config", "rewards_guided.yaml"))
+    assert guided == load("results", "pilots", "doors_guided", "rewards.yaml")
+    assert guided["dense"]["smooth"] == 0.5 and load("config", "rewards.yaml")["dense"]["smooth"] == 0.05
+
+
+def test_the_grid_recipes_say_what_the_makefile_flags_said(tmp_path):
+    rest = load_recipe(os.path.join(REPO, "config", "grids", "rest.yaml"))
+    assert (rest.steps, rest.world, rest.guidance, rest.jobs) == (150000, "train_doors_near", "path", 2)
+    assert rest.publish == os.path.join(os.path.abspath(REPO), "results", "grids", "rest")
+    assert [os.path.basename(c) for c in rest.report.compare] == ["thesis_method", "initial_zero"]
+    thesis = load_recipe(os.path.join(REPO, "config", "grids", "thesis_method.yaml"))
+    assert (thesis.world, thesis.guidance, thesis.train_config, thesis.rewards_config) == ("train", "direct", "", "")
+    args = cli.parse(["all", "--grid", os.path.join(REPO, "config", "grids", "rest.yaml"), "--jobs", "1"])
+    assert (args.jobs, args.steps, args.world, args.config_file) == (1, 150000, "train_doors_near",
+                                                                    rest.train_config)
+    bad = tmp_path / "config" / "grids" / "bad.yaml"
+    bad.parent.mkdir(parents=True)
+    bad.write_text("algorithms: [ppo]\n")
+    with pytest.raises(ValueError, match="bad.yaml: algorithms: ppo"):
+        load_recipe(str(bad))
 
 
 def test_each_test_world_has_the_episodes_a_whole_evaluation_holds():
-    from drl_nav.env import load_episodes
+    from drl_nav.rl.env import load_episodes
 
-    for world in grid.WORLDS:
-        assert len(load_episodes(os.path.join(REPO, "worlds", world + ".episodes.yaml"))) == grid.TEST_EPISODES
+    for world in names.WORLDS:
+        assert len(load_episodes(os.path.join(REPO, "worlds", world + ".episodes.yaml"))) == names.TEST_EPISODES

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from drl_nav.metrics import difference_ci95, episode_metrics, jerk, mean_ci95
+from drl_nav.analysis.metrics import difference_ci95, episode_metrics, jerk, mean_ci95
 
 DT = 0.1
 

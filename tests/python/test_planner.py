@@ -7,10 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from drl_nav import planner
-from drl_nav.actions import from_velocity, to_velocity
-from drl_nav.planner import ClassicalPlanner, CostMap, LazyDijkstra, PathGuide, PlannerParams, Potential, \
-    body_clearance, descend, distance_transform, grid_dijkstra
+from drl_nav.planning import potential
+from drl_nav.rl.actions import from_velocity, to_velocity
+from drl_nav.planning.baseline import ClassicalPlanner
+from drl_nav.planning.core import LazyDijkstra, descend, distance_transform, grid_dijkstra
+from drl_nav.planning.costmap import CostMap, body_clearance
+from drl_nav.planning.guide import PathGuide
+from drl_nav.planning.params import PlannerParams
+from drl_nav.planning.potential import Potential
 
 RES = 0.05
 
@@ -331,7 +335,7 @@ def test_one_points_value_is_at_s_for_any_point_lazy_or_not():
 def test_a_plan_through_the_room_is_the_same_with_scipys_dijkstra(monkeypatch):
     costmap = CostMap(room(extra=[(2, 2, 3, 3), (6, 7, 6.5, 8)]), RES, (0.0, 0.0), PlannerParams())
     core = Potential(costmap, (8.0, 8.0), (1.0, 1.0))
-    monkeypatch.setattr(planner, "grid_dijkstra", scipy_potential)
+    monkeypatch.setattr(potential, "grid_dijkstra", scipy_potential)
     reference = Potential(costmap, (8.0, 8.0), (1.0, 1.0))
     assert np.isfinite(core.values).sum() > 5000
     assert np.array_equal(core.values, reference.values)

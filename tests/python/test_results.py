@@ -10,7 +10,13 @@ import xml.etree.ElementTree as ET
 import pytest
 import yaml
 
-from drl_nav import grid, results
+from drl_nav.analysis import collect, findings, tables, walls
+from drl_nav.analysis import report as rep
+from drl_nav.analysis.compare import METRICS
+from drl_nav.common import names
+from drl_nav.common.rundir import RunDir
+from drl_nav.experiments.recipes import load_recipe
+from drl_nav.rl.rewards import load_config
 from grid_runs import make_run
 
 REPO = os.path.join(os.path.dirname(__file__), "..", "..")
@@ -20,7 +26,7 @@ def test_an_evaluation_redone_after_a_resume_counts_once(tmp_path):
     d = make_run(tmp_path, "sac", "dense", 0, (64, 56))
     with open(d / "evals.csv", "a", newline="") as f:
         csv.writer(f).writerow([110000, 1400.0, 0.95])  # the final evaluation again, with the resumed wall time
-    _, runs = results.collect(str(tmp_path))
+    _, runs = collect.collect(str(tmp_path))
     assert [r["total_steps"] for r in grid.read_evals(str(d))] == ["55000", "110000"]
     assert runs[0]["wall_min"] == pytest.approx(1400.0 / 60)
 
@@ -29,7 +35,7 @@ def test_a_run_stopped_before_its_budget_reports_the_steps_it_trained(tmp_path):
     d = make_run(tmp_path, "sac", "dense", 0, (61, 58), steps=70000, picked=(70000, 0.97))
     config = yaml.safe_load((d / "config.yaml").read_text())
     (d / "config.yaml").write_text(yaml.safe_dump(dict(config, steps=110000)))  # Ctrl-C at 70,000 of 110,000
-    table = results.runs_table(results.collect(str(tmp_path))[1])
+    table = tables.runs_table(collect.collect(str(tmp_path))[1])
     assert "| sac_dense_s0 | 70000 |" in table
 
 
@@ -38,9 +44,9 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     for seed, goals in enumerate([(64, 58), (64, 56), (63, 57)]):
         make_run(pol, "sac", "dense", seed, goals, jerk=(2.0, 60.0))
     make_run(pol, "td3", "sparse", 0, (50, 20), jerk=(5.0, 150.0), success=(0.2, 0.6), picked=(55000, 0.8))
-    base = pol / grid.BASELINE
+    base = pol / names.BASELINE
     base.mkdir()
-    for world, goal in zip(grid.WORLDS, (64, 62)):
+    for world, goal in zip(names.WORLDS, (64, 62)):
         totals = {"episodes": 64, "goal": goal, "success_rate": goal / 64, "mean_steps": 120.0,
                   "mean_path_length": 11.0, "mean_time": 12.0, "mean_linear_jerk": 1.0, "mean_angular_jerk": 9.0,
                   "mean_reward": 300.0}
@@ -48,7 +54,7 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     notes = tmp_path / "notes.md"
     notes.write_text("## Notes\nhand-written\n")
     out = tmp_path / "docs" / "results.md"
-    text = results.report(str(pol), str(out), str(notes))
+    text = rep.report(str(pol), str(out), str(notes))
     assert out.read_text() == text
     sparse = text.split("## Sparse world")[1].split("## Cluttered world")[0]
     cluttered = text.split("## Cluttered world")[1].split("## Runs")[0]
@@ -74,7 +80,7 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     cluttered_findings = text.split("- Cluttered: highest success")[1].split("- Cluttered, classical")[0]
     assert "at or above it in 1 of 2 (SAC-Dense 57.0 vs 56); below in 1 (TD3-Sparse 20.0 vs 40)." in cluttered_findings
     assert text.rstrip().endswith("hand-written")
-    for key, _, _ in results.METRICS:
+    for key, _, _ in METRICS:
         assert (tmp_path / "docs" / "results" / ("results_%s.png" % key)).stat().st_size > 1000
         assert "(results/results_%s.png)" % key in text
 
@@ -82,11 +88,11 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
 def test_a_thesis_figure_outside_our_interval_is_named_as_a_difference():
     rows = [{"label": "SAC-Dense", "goal": (61.33, 1.43)}, {"label": "TD3-Dense", "goal": (61.0, float("nan"))},
             {"label": "A*+DWA", "goal": (64.0, float("nan"))}]
-    lines = results.against_thesis(rows, "sparse")
+    lines = findings.against_thesis(rows, "sparse")
     assert lines[0].endswith("at or above it in 1 of 2 (TD3-Dense 61.0 vs 58); below in 1 (SAC-Dense 61.3 vs 64).")
     assert "5 % level) for SAC-Dense (61.3 ± 1.4 vs 64); inside it (no evidence of a difference) for none." in lines[1]
-    assert results.against_thesis(rows[1:], "sparse")[1:] == []  # single runs make no interval
-    assert results.against_thesis(rows[2:], "sparse") == []
+    assert findings.against_thesis(rows[1:], "sparse")[1:] == []  # single runs make no interval
+    assert findings.against_thesis(rows[2:], "sparse") == []
 
 
 def test_rewards_are_ranked_per_algorithm_beside_the_thesis():
@@ -95,20 +101,20 @@ def test_rewards_are_ranked_per_algorithm_beside_the_thesis():
             {"label": "SAC-Sparse", "goal": (10.0, nan)}, {"label": "TD3-Dense", "goal": (20.0, nan)},
             {"label": "TD3-Slam", "goal": (30.0, nan)}, {"label": "TD3-Sparse", "goal": (40.0, nan)},
             {"label": "DDPG-Dense", "goal": (60.0, nan)}]  # DDPG lacks two rewards: left out
-    (line,) = results.reward_ranking(rows, "sparse")
+    (line,) = findings.reward_ranking(rows, "sparse")
     assert "SAC Slam 50.0, Dense 50.0, Sparse 10.0 (thesis Dense 64, Sparse 63, Slam 63)" in line
     assert "TD3 Sparse 40.0, Slam 30.0, Dense 20.0 (thesis Sparse 63, Slam 63, Dense 58)" in line
     assert "DDPG" not in line
     # SAC's dense ties with its SLAM reward and counts; the thesis's dense leads for SAC only (sparse world).
     assert line.endswith("for 1 of 2 algorithms here, for 1 in the thesis.")
-    assert results.reward_ranking(rows[:2], "sparse") == []
+    assert findings.reward_ranking(rows[:2], "sparse") == []
 
 
 def test_the_evaluated_agent_is_dated_by_the_validation_pick_or_the_trainers_rule(tmp_path):
     make_run(tmp_path, "sac", "dense", 0, (64, 50), success=(0.97, 0.9))
     make_run(tmp_path, "sac", "dense", 1, (64, 50), success=(0.95, 0.95))  # a tie: the later one is kept
     make_run(tmp_path, "sac", "dense", 2, (64, 50), success=(0.5, 0.95), picked=(55000, 0.9))
-    _, runs = results.collect(str(tmp_path))
+    _, runs = collect.collect(str(tmp_path))
     assert [(r["best_steps"], r["best_min"], r["picked_by"]) for r in runs] == [
         (55000, 10.0, "training world"), (110000, 25.0, "training world"), (55000, 10.0, "validation")]
 
@@ -117,10 +123,10 @@ def test_the_report_says_which_worlds_picked(tmp_path):
     one = tmp_path / "one"
     make_run(one, "sac", "dense", 0, (64, 58), picked=(55000, 0.9))
     assert "best success on the 32 episodes of the `validation` world (`validate.launch`)" in \
-        results.report(str(one), str(tmp_path / "one.md"))
+        rep.report(str(one), str(tmp_path / "one.md"))
     two = tmp_path / "two"
     make_run(two, "sac", "dense", 0, (64, 58), picked=(55000, 0.9), validation_worlds=("validation", "validation_open"))
-    text = results.report(str(two), str(tmp_path / "two.md"))
+    text = rep.report(str(two), str(tmp_path / "two.md"))
     assert "best success on the `validation` and `validation_open` worlds, pooled (32 episodes per world) " \
            "(`validate.launch`)" in text
     assert "| validation (90 %) |" in text
@@ -131,7 +137,7 @@ def test_smoothness_is_judged_among_the_policies_that_reach_their_goals(tmp_path
     make_run(pol, "sac", "dense", 0, (64, 58), jerk=(2.0, 60.0))
     make_run(pol, "td3", "sparse", 0, (50, 40), jerk=(5.0, 150.0))
     make_run(pol, "ddpg", "sparse", 0, (5, 0), jerk=(1.0, 20.0))  # turns on the spot, seldom arrives
-    text = results.report(str(pol), str(tmp_path / "results.md"))
+    text = rep.report(str(pol), str(tmp_path / "results.md"))
     sparse = text.split("- Sparse: highest success SAC-Dense")[1].split("- Cluttered")[0]
     assert "among all learned combinations (3): lowest linear DDPG-Sparse" in sparse
     assert "smoothest does not hold." in sparse
@@ -145,26 +151,26 @@ def test_the_demo_ships_the_best_sac_dense_run(tmp_path):
     make_run(pol, "sac", "dense", 1, (64, 48))
     make_run(pol, "sac", "dense", 2, (63, 49))  # ties seed 1 over both worlds, fewer in sparse
     make_run(pol, "td3", "dense", 0, (64, 60))
-    _, runs = results.collect(str(pol))
-    assert results.best_run(runs) == "sac_dense_s1"
-    assert results.best_run(runs, "DDPG-Dense") is None
+    _, runs = collect.collect(str(pol))
+    assert collect.best_run(runs) == "sac_dense_s1"
+    assert collect.best_run(runs, "DDPG-Dense") is None
     # The committed policies and the launch file's default agree.
-    _, committed = results.collect(os.path.join(REPO, "policies"))
+    _, committed = collect.collect(os.path.join(REPO, "results", "grids", "rest"))
     default = ET.parse(os.path.join(REPO, "launch", "evaluate.launch")).find("arg[@name='policy']").get("default")
-    assert default == "$(find drl_nav)/policies/" + results.best_run(committed)
+    assert default == "$(find drl_nav)/results/grids/rest/" + collect.best_run(committed)
 
 
 def test_one_combination_makes_no_claim_about_the_smoothest(tmp_path):
     make_run(tmp_path / "policies", "sac", "dense", 0, (64, 58))
-    text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
+    text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
     assert "Sparse: one learned combination evaluated so far" in text and "smoothest" not in text
 
 
 def test_a_pilot_report_keeps_its_title_and_names_no_demo_policy(tmp_path):
     make_run(tmp_path / "pilot", "sac", "dense", 1, (64, 48))
-    grid = results.report(str(tmp_path / "pilot"), str(tmp_path / "grid.md"))
+    grid = rep.report(str(tmp_path / "pilot"), str(tmp_path / "grid.md"))
     assert "`make demo` and `evaluate.launch` use sac_dense_s1" in grid and "Generated by `make results`" in grid
-    text = results.report(str(tmp_path / "pilot"), str(tmp_path / "pilot.md"), title="Pilot: smoother dense reward")
+    text = rep.report(str(tmp_path / "pilot"), str(tmp_path / "pilot.md"), title="Pilot: smoother dense reward")
     assert text.startswith("# Pilot: smoother dense reward\n")
     assert "make demo" not in text and "make results" not in text
     assert "Generated by `rosrun drl_nav experiments report` from the committed run directories in `pilot/`" in text
@@ -179,7 +185,7 @@ def test_the_report_says_how_the_runs_were_trained_and_what_differs(tmp_path):
         cfg.update(world="train_doors_near", guidance="path", rewards={"dense": {"smooth": 0.5, "goal": 200.0}})
         (d / "config.yaml").write_text(yaml.safe_dump(cfg))
     shipped = {"dense": {"smooth": 0.05, "goal": 200.0}}
-    text = results.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped)
+    text = rep.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped)
     method = text.split("## How the runs were trained")[1].split("## Runs")[0]
     assert "2 runs, each with training world `train_doors_near`, 150,000 environment steps, hidden layers " \
            "128 × 128." in method
@@ -190,11 +196,11 @@ def test_the_report_says_how_the_runs_were_trained_and_what_differs(tmp_path):
         cfg = yaml.safe_load((pol / ("sac_dense_s%d" % seed) / "config.yaml").read_text())
         cfg.setdefault("env", {})["initial_action"] = "rest"
         (pol / ("sac_dense_s%d" % seed) / "config.yaml").write_text(yaml.safe_dump(cfg))
-    method = results.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped).split(
+    method = rep.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped).split(
         "## How the runs were trained")[1].split("## Runs")[0]
     assert "Every episode starts with the state's previous action at (−1, 0)" in method
     make_run(pol, "td3", "sparse", 0, (50, 20))  # the thesis's way: the true goal, 110,000 steps, no rewards saved
-    method = results.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped).split(
+    method = rep.report(str(pol), str(tmp_path / "results.md"), shipped_rewards=shipped).split(
         "## How the runs were trained")[1].split("## Runs")[0]
     assert "3 runs, each with hidden layers 128 × 128. Reward coefficients the runs share:" in method
     assert "Not the same in every run: " in method and "`guidance` (direct in 1, path in 2);" in method
@@ -210,7 +216,7 @@ def test_the_report_says_how_the_runs_were_trained_and_what_differs(tmp_path):
     summary = json.loads((pol / "sac_dense_s0" / "eval_sparse.json").read_text())
     for name in ("sac_dense_s0", "sac_dense_s1"):
         (pol / name / "eval_sparse.json").write_text(json.dumps(dict(summary, guidance="path")))
-    method = results.report(str(pol), str(tmp_path / "results.md")).split("## How the runs were trained")[1]
+    method = rep.report(str(pol), str(tmp_path / "results.md")).split("## How the runs were trained")[1]
     assert "trained with the true goal in the state, as in the thesis, and were evaluated with a point on the " \
            "global plan" in method and "Reward coefficients" not in method
 
@@ -220,7 +226,7 @@ def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
         make_run(tmp_path / "policies", "sac", "dense", seed, ours)
         make_run(tmp_path / "policies_thesis_method", "sac", "dense", seed, theirs)
     make_run(tmp_path / "policies_thesis_method", "td3", "slam", 0, (47, 14))
-    text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"),
+    text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"),
                      compare=str(tmp_path / "policies_thesis_method"))
     beside = text.split("## Beside the grid in `policies_thesis_method/`")[1].split("## How the episodes end")[0]
     sparse, cluttered = beside.split("**Sparse**")[1].split("**Cluttered**")
@@ -240,7 +246,7 @@ def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
     figures = text.split("## Figures")[1].split("## What the numbers say")[0]
     assert "![results_success_rate.png](results/results_success_rate.png)" in figures
     assert "policies_thesis_method" not in figures
-    assert "## Beside" not in results.report(str(tmp_path / "policies"), str(tmp_path / "alone.md"))
+    assert "## Beside" not in rep.report(str(tmp_path / "policies"), str(tmp_path / "alone.md"))
 
 
 def test_each_grid_beside_gets_its_own_section_and_finding(tmp_path):
@@ -248,7 +254,7 @@ def test_each_grid_beside_gets_its_own_section_and_finding(tmp_path):
         make_run(tmp_path / "policies", "sac", "dense", seed, (64, 58))
         make_run(tmp_path / "policies_thesis_method", "sac", "dense", seed, (61 + seed % 2, 44 + seed))
         make_run(tmp_path / "policies_initial_zero", "sac", "dense", seed, (64, 57 + seed % 2))
-    text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"),
+    text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"),
                           compare=[str(tmp_path / "policies_thesis_method"), str(tmp_path / "policies_initial_zero")])
     first = text.index("## Beside the grid in `policies_thesis_method/`")
     second = text.index("## Beside the grid in `policies_initial_zero/`")
@@ -266,7 +272,7 @@ def test_each_grid_beside_gets_its_own_section_and_finding(tmp_path):
 
 def test_report_without_runs_says_so(tmp_path):
     (tmp_path / "policies").mkdir()
-    text = results.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
+    text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
     assert text.count("No evaluations yet.") == 2
 
 
@@ -297,9 +303,9 @@ def test_a_goal_is_behind_a_wall_when_the_straight_line_crosses_one(tmp_path):
         ([5, -3, 0], [7, -3]),      # through the turned outer wall
         ([1, -1, 0], [5.5, 1]),     # diagonally across the east wall
     ])
-    blocked, n = results.goals_behind_walls(sdf, eps)
+    blocked, n = walls.goals_behind_walls(sdf, eps)
     assert n == 8 and blocked == {0, 5, 6, 7}
-    assert results.goals_behind_walls(sdf, eps, min_wall=20.0) == (set(), 8)
+    assert walls.goals_behind_walls(sdf, eps, min_wall=20.0) == (set(), 8)
 
 
 def test_successes_are_split_by_goals_behind_walls(tmp_path):
@@ -311,33 +317,27 @@ def test_successes_are_split_by_goals_behind_walls(tmp_path):
                                           for i in range(4)]
         (d / "eval_cluttered.json").write_text(json.dumps(summary))
     make_run(pol, "td3", "dense", 0, (4, 2))  # its summaries keep no episodes
-    cells, _ = results.collect(str(pol))
-    table = results.behind_walls_table(cells, {"sparse": (set(), 4), "cluttered": ({0, 2}, 4)})
+    cells, _ = collect.collect(str(pol))
+    table = walls.behind_walls_table(cells, {"sparse": (set(), 4), "cluttered": ({0, 2}, 4)})
     lines = table.splitlines()
     assert lines[0] == "| Algorithm | Cluttered: goal behind a wall (of 2) | Cluttered: the others (of 2) |"
     assert "| SAC-Dense | 1.0 (2, 0) | 2.0 (2, 2) |" in lines
     assert "| TD3-Dense | — | — |" in lines
     assert lines[-1] == "Cluttered: 1 of 1 learned combinations reach a smaller share of the goals behind a wall " \
         "than of the others."
-    assert results.behind_walls_table(cells, {"sparse": (set(), 4)}) is None
+    assert walls.behind_walls_table(cells, {"sparse": (set(), 4)}) is None
 
 
 def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
-    """docs/results.md, docs/results_thesis_method.md and docs/results_initial_zero.md are make results' output
-    for policies/, policies_thesis_method/ and policies_initial_zero/ as committed: nothing typed by hand."""
-    with open(os.path.join(REPO, "config", "rewards.yaml")) as f:
-        shipped = yaml.safe_load(f)
-    with open(os.path.join(REPO, "Makefile")) as f:
-        makefile = f.read()
-    titles = {name: re.search(r"^%s_TITLE := (.+)$" % name, makefile, re.M).group(1)
-             for name in ("THESIS_METHOD", "INITIAL_ZERO")}
-    for name, policies, compare, title in (
-            ("results", "policies", ["policies_thesis_method", "policies_initial_zero"], None),
-            ("results_thesis_method", "policies_thesis_method", [], titles["THESIS_METHOD"]),
-            ("results_initial_zero", "policies_initial_zero", ["policies_thesis_method"], titles["INITIAL_ZERO"])):
-        text = results.report(os.path.join(REPO, policies), str(tmp_path / "docs" / (name + ".md")),
-                              os.path.join(REPO, "docs", name + "_notes.md"), os.path.join(REPO, "worlds"), title,
-                              shipped, [os.path.join(REPO, c) for c in compare])
+    """docs/results.md, docs/results_thesis_method.md and docs/results_initial_zero.md are make results' output:
+    each grid's recipe (config/grids/<grid>.yaml) reported from results/grids/<grid>/ as committed, nothing typed by
+    hand."""
+    for grid in ("rest", "thesis_method", "initial_zero"):
+        recipe = load_recipe(os.path.join(REPO, "config", "grids", grid + ".yaml"))
+        out = recipe.report.out
+        text = rep.report(recipe.publish, str(tmp_path / os.path.basename(out)), recipe.report.notes,
+                          os.path.join(REPO, "worlds"), recipe.report.title or None, load_config(),
+                          recipe.report.compare, root=os.path.abspath(REPO))
         assert "## Goals behind a wall" in text
-        with open(os.path.join(REPO, "docs", name + ".md")) as f:
-            assert f.read() == text, "run make results and commit docs/%s.md" % name
+        with open(out) as f:
+            assert f.read() == text, "run make results and commit %s" % out

@@ -5,7 +5,7 @@ import subprocess
 
 import pytest
 
-from drl_nav import rosenv
+from drl_nav.ros import launch as rosenv
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-from drl_nav.teleop import Teleop
+from drl_nav.tools.teleop import Teleop
 
 
 def test_keys_step_and_clamp_the_command():

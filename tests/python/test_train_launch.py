@@ -7,7 +7,7 @@ import subprocess
 import pytest
 import yaml
 
-from drl_nav import rosenv
+from drl_nav.ros import launch as rosenv
 
 TINY = {"steps": 300, "start_steps": 150, "batch_size": 32, "hidden": [16, 16], "eval_every": 0,
         "checkpoint_every": 100, "buffer_size": 5000, "log_every_updates": 20,

@@ -17,9 +17,9 @@ from nav_msgs.msg import OccupancyGrid
 from nav_msgs.srv import GetMap
 from sensor_msgs.msg import LaserScan
 
-from drl_nav.mapper_client import MapperClient
+from drl_nav.ros.mapper_client import MapperClient
 from drl_nav.msg import MapGain
-from drl_nav.sim_client import SimClient
+from drl_nav.ros.sim_client import SimClient
 from drl_nav.srv import SaveMap
 
 START = (-7.0, 1.7, 0.0)  # open ground in the cluttered world, facing east along y = 1.7

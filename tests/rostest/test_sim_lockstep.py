@@ -11,7 +11,7 @@ import tf2_ros
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 
-from drl_nav.sim_client import SimClient, SimRefused
+from drl_nav.ros.sim_client import SimClient, SimRefused
 
 
 class LockstepTest(unittest.TestCase):

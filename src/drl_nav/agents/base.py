@@ -12,6 +12,8 @@ import os
 import numpy as np
 import torch
 
+from drl_nav.common.files import atomic_path
+
 
 class CheckpointError(RuntimeError):
     """A checkpoint that cannot be used: missing, corrupt, or of another agent."""
@@ -60,9 +62,8 @@ class Agent:
         meta = {"algorithm": self.name, "hyperparameters": self.hyperparameters(), "updates": self.updates,
                 "optimizer_groups": groups, "numpy_rng": self.rng.bit_generator.state, "extra": extra or {}}
         tensors["meta"] = torch.tensor(list(json.dumps(meta).encode()), dtype=torch.uint8)
-        tmp = path + ".tmp"
-        torch.save(tensors, tmp)
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:
+            torch.save(tensors, tmp)
 
     def load(self, path):
         tensors, meta = read_checkpoint(path)
@@ -102,20 +103,6 @@ def read_checkpoint(path):
     except Exception as e:  # torch raises several kinds for truncated or foreign files
         raise CheckpointError("%s: not a readable drl_nav checkpoint (%s)" % (path, e)) from e
     return tensors, meta
-
-
-def load_agent(path, **overrides):
-    """The agent a checkpoint holds, rebuilt from its own hyperparameters."""
-    from drl_nav.agents import ALGORITHMS
-
-    _, meta = read_checkpoint(path)
-    cls = ALGORITHMS.get(meta["algorithm"])
-    if cls is None:
-        raise CheckpointError("%s: unknown algorithm '%s'" % (path, meta["algorithm"]))
-    hp = dict(meta["hyperparameters"], **overrides)
-    agent = cls(**hp)
-    agent.load(path)
-    return agent
 
 
 def to_tensor(obs):

@@ -1,8 +1,9 @@
 """A uniform replay buffer in numpy arrays, saved and restored with the run."""
-import os
 
 import numpy as np
 import torch
+
+from drl_nav.common.files import atomic_path
 
 
 class ReplayBuffer:
@@ -32,11 +33,10 @@ class ReplayBuffer:
         return self.size
 
     def save(self, path):
-        tmp = path + ".tmp.npz"
         n = self.size
-        np.savez(tmp, obs=self.obs[:n], act=self.act[:n], rew=self.rew[:n], next_obs=self.next_obs[:n],
-                 terminal=self.terminal[:n], pos=np.array(self.pos), capacity=np.array(self.capacity))
-        os.replace(tmp, path)
+        with atomic_path(path, suffix=".npz") as tmp:  # np.savez adds .npz to a name without it
+            np.savez(tmp, obs=self.obs[:n], act=self.act[:n], rew=self.rew[:n], next_obs=self.next_obs[:n],
+                     terminal=self.terminal[:n], pos=np.array(self.pos), capacity=np.array(self.capacity))
 
     def load(self, path):
         with np.load(path) as d:

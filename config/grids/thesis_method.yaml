@@ -1,0 +1,7 @@
+# The reproduction (make retrain-thesis-method): the thesis's method (the true goal, the train world,
+# config/rewards.yaml) at config/train.yaml's budget, two at a time (about 12 hours on 2 cores).
+jobs: 2
+report:
+  out: docs/results_thesis_method.md
+  notes: docs/results_thesis_method_notes.md
+  title: "Results by the thesis's method: nine algorithm × reward combinations and a classical baseline"

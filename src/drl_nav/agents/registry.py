@@ -1,0 +1,20 @@
+"""The agents by name, and the agent a checkpoint holds."""
+from drl_nav.agents.base import CheckpointError, read_checkpoint
+from drl_nav.agents.sac import SAC
+from drl_nav.agents.td3 import DDPG, TD3
+from drl_nav.common.names import ALGORITHMS as NAMES
+
+ALGORITHMS = dict(zip(NAMES, (SAC, TD3, DDPG)))
+assert all(cls.name == name for name, cls in ALGORITHMS.items())
+
+
+def load_agent(path, **overrides):
+    """The agent a checkpoint holds, rebuilt from its own hyperparameters."""
+    _, meta = read_checkpoint(path)
+    cls = ALGORITHMS.get(meta["algorithm"])
+    if cls is None:
+        raise CheckpointError("%s: unknown algorithm '%s'" % (path, meta["algorithm"]))
+    hp = dict(meta["hyperparameters"], **overrides)
+    agent = cls(**hp)
+    agent.load(path)
+    return agent

@@ -1,0 +1,84 @@
+"""One table and one figure per metric across runs (algorithms x rewards x
+seeds): the mean over seeds with a 95 % confidence interval, from the
+summary.json files that evaluate_bag writes."""
+import json
+import math
+import os
+from collections import defaultdict
+
+import yaml
+
+from drl_nav.analysis.metrics import mean_ci95
+from drl_nav.common import files
+from drl_nav.common.names import BASELINE, BASELINE_LABEL
+
+METRICS = [("success_rate", "Success rate (%)", 100.0), ("mean_steps", "Steps", 1.0),
+           ("mean_path_length", "Path length (m)", 1.0), ("mean_time", "Time (s)", 1.0),
+           ("mean_linear_jerk", "Linear jerk (m/s³)", 1.0), ("mean_angular_jerk", "Angular jerk (rad/s³)", 1.0),
+           ("mean_reward", "Cumulative reward", 1.0)]
+
+
+def run_identity(bag_summary):
+    """(algorithm-reward, world, seed) from the policy's run directory, else from the file names."""
+    eps = bag_summary["episodes"]
+    world = eps[0]["world"] if eps else "?"
+    policy = eps[0]["policy"] if eps else ""
+    if policy == BASELINE:  # the classical baseline is deterministic: one "seed"
+        return BASELINE_LABEL, world, 0
+    config = os.path.join(os.path.dirname(policy), "config.yaml")
+    if policy and os.path.exists(config):
+        c = yaml.safe_load(open(config))
+        return "%s-%s" % (c["algorithm"].upper(), c["reward"].capitalize()), world, c.get("seed", 0)
+    name = os.path.basename(os.path.dirname(policy)) or os.path.splitext(os.path.basename(bag_summary["bag"]))[0]
+    return name, world, name
+
+
+def compare(summary_files):
+    groups = defaultdict(dict)  # (label, world) -> seed -> totals
+    for path in summary_files:
+        with open(path) as f:
+            for bag in json.load(f)["bags"]:
+                label, world, seed = run_identity(bag)
+                groups[(label, world)][seed] = bag["totals"]
+    return [dict(seed_statistics(runs), label=label, world=world) for (label, world), runs in sorted(groups.items())]
+
+
+def seed_statistics(runs):
+    """{seed: totals} -> seeds and (mean, 95 % CI half-width) of each metric across them."""
+    row = {"seeds": len(runs)}
+    for key, _, scale in METRICS:
+        row[key] = mean_ci95([scale * t[key] for t in runs.values()])
+    return row
+
+
+def fmt(mean, half):
+    return "%.2f" % mean if math.isnan(half) else "%.2f ± %.2f" % (mean, half)
+
+
+def write(rows, out_dir):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    os.makedirs(out_dir, exist_ok=True)
+    head = "| Algorithm | World | Seeds | " + " | ".join(title for _, title, _ in METRICS) + " |"
+    lines = [head, "|" + "---|" * (3 + len(METRICS))]
+    for r in rows:
+        lines.append("| %s | %s | %d | %s |" % (r["label"], r["world"], r["seeds"],
+                                               " | ".join(fmt(*r[k]) for k, _, _ in METRICS)))
+    table = "\n".join(lines) + "\n\nMean over seeds ± half-width of the 95 % confidence interval (Student t).\n"
+    files.write_text(os.path.join(out_dir, "comparison.md"), table)
+    files.write_json(os.path.join(out_dir, "comparison.json"), rows)
+    for key, title, _ in METRICS:
+        fig, ax = plt.subplots(figsize=(7, 3.8))
+        names = ["%s\n%s" % (r["label"], r["world"]) for r in rows]
+        means = [r[key][0] for r in rows]
+        errs = [0.0 if math.isnan(r[key][1]) else r[key][1] for r in rows]
+        ax.bar(names, means, yerr=errs, capsize=4)
+        ax.set(title=title + " (mean, 95 % CI across seeds)")
+        plt.setp(ax.get_xticklabels(), fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out_dir, "compare_%s.png" % key), dpi=80)
+        plt.close(fig)
+    return table

@@ -1,0 +1,22 @@
+"""Where the package's shipped files lie: found through rospkg (the devel or the install space), so that the
+nodes and tools run from either."""
+import functools
+import os
+
+
+@functools.lru_cache(maxsize=None)
+def package_root():
+    import rospkg  # rospkg reads the ROS package path; it talks to no master
+
+    return rospkg.RosPack().get_path("drl_nav")
+
+
+def package_path(*parts):
+    return os.path.join(package_root(), *parts)
+
+
+def world_files(world):
+    """(world.sdf, world.episodes.yaml) of a world name in worlds/ or of a path to an SDF file."""
+    if world.endswith(".sdf") or "/" in world:
+        return world, os.path.splitext(world)[0] + ".episodes.yaml"
+    return package_path("worlds", world + ".sdf"), package_path("worlds", world + ".episodes.yaml")

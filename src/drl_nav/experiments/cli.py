@@ -1,0 +1,151 @@
+"""`rosrun drl_nav experiments`: train, evaluate, publish, report and follow a grid, from a recipe
+(--grid config/grids/<grid>.yaml) or from flags; a flag given beside --grid wins over the recipe."""
+import argparse
+import os
+
+from drl_nav.analysis.report import report
+from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS
+from drl_nav.common.paths import package_path
+from drl_nav.experiments import __doc__ as grid_doc
+from drl_nav.experiments.console import log
+from drl_nav.experiments.pipeline import evaluate_all, publish
+from drl_nav.experiments.recipes import grid_root, load_recipe
+from drl_nav.experiments.scheduler import train
+from drl_nav.experiments.status import status
+from drl_nav.rl.config import load_train_file
+from drl_nav.rl.rewards import load_config
+
+DEFAULT_RUNS = os.path.join(os.getcwd(), "runs", "experiments")
+
+
+def recipe_defaults(path):
+    """The argparse defaults a recipe sets."""
+    r = load_recipe(path)
+    return {"runs": r.runs, "algorithms": r.algorithms, "rewards": r.rewards, "seeds": r.seeds, "steps": r.steps,
+            "jobs": r.jobs, "world": r.world, "guidance": r.guidance, "rewards_file": r.rewards_config,
+            "config_file": r.train_config, "publish": r.publish, "to": r.publish, "policies": r.publish,
+            "out": r.report.out, "notes": r.report.notes, "title": r.report.title, "compare": r.report.compare,
+            "root": grid_root(path)}
+
+
+def parser():
+    ap = argparse.ArgumentParser(prog="experiments", description=grid_doc.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    def common(p):
+        p.add_argument("--grid", default="", help="a recipe, config/grids/<grid>.yaml: its settings are the "
+                       "defaults of every other option")
+        p.add_argument("--runs", default=DEFAULT_RUNS)
+
+    def grid(p):
+        p.add_argument("--algorithms", nargs="+", default=list(ALGORITHMS), choices=ALGORITHMS)
+        p.add_argument("--rewards", nargs="+", default=list(REWARDS), choices=REWARDS)
+        p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
+        p.add_argument("--steps", type=int, default=0, help="env steps per run; 0: the training config's")
+
+    def report_options(p):
+        p.add_argument("--notes", default="")
+        p.add_argument("--worlds", default="", help="folder of the worlds' .sdf and .episodes.yaml; "
+                       "default: the package's worlds/")
+        p.add_argument("--title", default="", help="heading of a report on runs other than the shipped grid's "
+                       "(the thesis-method grid, a pilot)")
+        p.add_argument("--compare", nargs="+", default=[], help="other grids' folders, each set beside "
+                       "these in a section of its own")
+
+    for name, text in (("train", "train missing or unfinished runs (resuming checkpoints)"),
+                       ("all", "train, evaluating each run once trained; publish to --publish and write the "
+                        "report")):
+        p = sub.add_parser(name, help=text)
+        common(p)
+        grid(p)
+        p.add_argument("--jobs", type=int, default=1,
+                       help="trainings (and, with all, evaluations) at once: at most one per core")
+        p.add_argument("--world", default="train")
+        p.add_argument("--guidance", choices=GUIDANCE, default="direct",
+                       help="the state's goal: the true goal (the thesis's) or the path guide's (train.launch)")
+        p.add_argument("--rewards-file", default="", help="reward coefficients for new runs, over "
+                       "config/rewards.yaml's")
+        p.add_argument("--config-file", default="", help="training configuration for new runs, over "
+                       "config/train.yaml's (train.launch's config; --steps still sets the budget)")
+        if name == "all":
+            p.add_argument("--publish", default="")
+            p.add_argument("--out", default="")
+            report_options(p)
+    p = sub.add_parser("evaluate", help="evaluate finished runs and the baseline on both worlds")
+    common(p)
+    p.add_argument("--steps", type=int, default=0, help="a run is finished at this many steps; 0: config's")
+    p.add_argument("--only", nargs="+", default=None, help="run names (astar_dwa: the baseline)")
+    p.add_argument("--force", action="store_true")
+    p.add_argument("--no-baseline", action="store_true")
+    p.add_argument("--guidance", choices=GUIDANCE, default="",
+                   help="path: each policy's goal moved onto the global plan on the mapper's grid; "
+                   "default: as each run was trained")
+    p = sub.add_parser("status", help="where each run of a grid stands: training, validation, test worlds")
+    common(p)
+    grid(p)
+    p = sub.add_parser("publish", help="copy finished runs' small files into the grid's folder")
+    common(p)
+    p.add_argument("--to", required=False, default="")
+    p.add_argument("--steps", type=int, default=0)
+    p = sub.add_parser("report", help="write results.md from a grid's folder")
+    common(p)
+    p.add_argument("--policies", default="")
+    p.add_argument("--out", default="")
+    report_options(p)
+    return ap, sub
+
+
+def parse(argv):
+    ap, sub = parser()
+    first, _ = ap.parse_known_args(argv)
+    if getattr(first, "grid", ""):
+        defaults = recipe_defaults(first.grid)
+        sub.choices[first.command].set_defaults(**{k: v for k, v in defaults.items()
+                                                   if k in {a.dest for a in sub.choices[first.command]._actions}
+                                                   or k == "root"})
+        if first.command == "evaluate":  # the recipe's runs were trained with its guidance; evaluate as trained
+            sub.choices[first.command].set_defaults(guidance="")
+    args = ap.parse_args(argv)
+    for needed in {"publish": ("to",), "report": ("policies", "out")}.get(args.command, ()):
+        if not getattr(args, needed):
+            ap.error("%s needs --%s (or --grid)" % (args.command, needed))
+    return args
+
+
+def main(argv=None):
+    args = parse(argv)
+    root = getattr(args, "root", None)
+
+    def worlds_dir():
+        return getattr(args, "worlds", "") or package_path("worlds")
+
+    def budget(steps):
+        return steps or load_train_file(getattr(args, "config_file", "") or package_path("config", "train.yaml")).steps
+
+    def write_report(policies, out):
+        return report(policies, out, args.notes or None, worlds_dir(), args.title or None, load_config(),
+                      args.compare, root=root)
+
+    if args.command in ("train", "all"):
+        steps = budget(args.steps)
+        failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, args.world, args.jobs,
+                       args.guidance, args.rewards_file, evaluate_finished=args.command == "all",
+                       config_file=args.config_file)
+        if failed:
+            log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))
+            return 1
+        if args.command == "all":
+            evaluate_all(args.runs, min_steps=steps)
+            if args.publish:
+                publish(args.runs, args.publish, steps)
+            write_report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"))
+    elif args.command == "evaluate":
+        evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
+                     only=args.only, guidance=args.guidance)
+    elif args.command == "status":
+        print(status(args.runs, args.algorithms, args.rewards, args.seeds, budget(args.steps)))
+    elif args.command == "publish":
+        publish(args.runs, args.to, budget(args.steps))
+    elif args.command == "report":
+        print(write_report(args.policies, args.out))
+    return 0

@@ -1,0 +1,69 @@
+"""A grid's recipe (config/grids/<grid>.yaml): what `make retrain*` trains and `make results` reports, in one
+file instead of Makefile flags. Relative paths are the repository's: relative to the folder that holds config/."""
+import dataclasses
+import os
+from typing import List
+
+from drl_nav.common.config import choice, load_file
+from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS
+
+
+@dataclasses.dataclass
+class ReportRecipe:
+    out: str = ""                   # the report's markdown; its figures go to a folder of the same name
+    notes: str = ""                 # typed notes appended to it
+    title: str = ""                 # a heading other than the shipped grid's (which names make demo's policy)
+    compare: List[str] = dataclasses.field(default_factory=list)   # other grids, each set beside this one
+
+
+@dataclasses.dataclass
+class GridRecipe:
+    algorithms: List[str] = dataclasses.field(default_factory=lambda: list(ALGORITHMS))
+    rewards: List[str] = dataclasses.field(default_factory=lambda: list(REWARDS))
+    seeds: List[int] = dataclasses.field(default_factory=lambda: [0, 1, 2])
+    steps: int = 0                  # env steps per run; 0: config/train.yaml's
+    jobs: int = 2                   # trainings and evaluations at once: at most one per core
+    world: str = "train"            # the training world
+    guidance: str = choice("direct", GUIDANCE)
+    train_config: str = ""          # over config/train.yaml, for new runs
+    rewards_config: str = ""        # over config/rewards.yaml, for new runs
+    runs: str = ""                  # where the runs train; default runs/<grid>
+    publish: str = ""               # where finished runs are copied; default results/grids/<grid>
+    report: ReportRecipe = dataclasses.field(default_factory=ReportRecipe)
+
+    def validate(self):
+        for name, given, known in (("algorithms", self.algorithms, ALGORITHMS), ("rewards", self.rewards, REWARDS)):
+            unknown = [x for x in given if x not in known]
+            if unknown or not given:
+                return "%s: %s (choose from %s)" % (name, ", ".join(unknown) or "none", ", ".join(known))
+        if self.steps < 0 or self.jobs < 1:
+            return "need steps >= 0 and jobs >= 1"
+        return None
+
+
+def grid_root(path):
+    """The repository a recipe belongs to: the folder above its config/grids/."""
+    return os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(path))))
+
+
+def grid_file(root, name):
+    return os.path.join(root, "config", "grids", name + ".yaml")
+
+
+def _absolute(root, path):
+    return os.path.join(root, path) if path and not os.path.isabs(path) else path
+
+
+def load_recipe(path):
+    """The recipe with every path made absolute, and the defaults that depend on its name filled in; the grids of
+    report.compare become their publish folders."""
+    recipe = load_file(GridRecipe, path)
+    root, name = grid_root(path), os.path.splitext(os.path.basename(path))[0]
+    report = dataclasses.replace(recipe.report, out=_absolute(root, recipe.report.out),
+                                 notes=_absolute(root, recipe.report.notes),
+                                 compare=[load_recipe(grid_file(root, other)).publish
+                                          for other in recipe.report.compare])
+    return dataclasses.replace(
+        recipe, train_config=_absolute(root, recipe.train_config), rewards_config=_absolute(root, recipe.rewards_config),
+        runs=_absolute(root, recipe.runs or os.path.join("runs", name)),
+        publish=_absolute(root, recipe.publish or os.path.join("results", "grids", name)), report=report)

@@ -1,0 +1,163 @@
+"""The evaluator node of evaluate.launch: the deterministic policy (or the
+classical baseline, policy:=astar_dwa) on a world's fixed episodes through the
+lockstep simulator, with episode events and the applied commands published so
+that the recorded bag alone can be scored."""
+import os
+import time
+
+import rospy
+from geometry_msgs.msg import Pose2D, Twist
+
+from drl_nav.agents import CheckpointError, load_agent
+from drl_nav.common import files
+from drl_nav.common.names import BASELINE, EVENTS_TOPIC
+from drl_nav.common.paths import package_path, world_files
+from drl_nav.common.rundir import RunDir
+from drl_nav.msg import EpisodeEvent
+from drl_nav.planning.baseline import ClassicalPlanner, goal_in_map
+from drl_nav.planning.params import load_planner_params
+from drl_nav.rl.actions import from_velocity
+from drl_nav.rl.env import ACT_DIM, OBS_DIM, STATE_NAMES, NavEnv, load_episodes
+from drl_nav.rl.rewards import Reward, load_config
+from drl_nav.ros.guide import check_guidance, make_guide
+from drl_nav.ros.mapper_client import MapperClient, MapReader, wait_connected
+from drl_nav.ros.sim_client import SimClient
+
+
+class PolicyDriver:
+    """A trained agent, acting deterministically on the state vector."""
+
+    def __init__(self, agent):
+        self.agent = agent
+
+    def begin(self, env):
+        pass
+
+    def action(self, env, state):
+        return self.agent.act(state, deterministic=True)
+
+
+class PlannerDriver:
+    """The classical baseline on the mapper's grid and pose estimate."""
+
+    def __init__(self, params):
+        self.map = MapReader()
+        self.planner = ClassicalPlanner(params)
+
+    def begin(self, env):
+        o, pose = env.last_obs, env.last_gain.pose
+        self.planner.reset(goal_in_map((pose.x, pose.y, pose.theta), o.goal_distance, o.heading_error))
+
+    def action(self, env, state):
+        pose, o = env.last_gain.pose, env.last_obs
+        v, w = self.planner.command((pose.x, pose.y, pose.theta), o.command_linear, o.command_angular,
+                                    *self.map.grid())
+        return from_velocity(v, w)
+
+
+class StateTrace:
+    """evaluate.launch states:=<csv>: what the policy saw and did at every step (the state as the network gets
+    it, the action in [-1, 1] and the command it became), to tell why an episode failed; written whole at the
+    end, atomically."""
+
+    def __init__(self, path, state_names):
+        self.path, self.fields = path, ["episode", "step"] + state_names + ["action_linear", "action_angular",
+                                                                            "command_linear", "command_angular"]
+        self.rows = []
+
+    def add(self, episode, step, state, action, obs):
+        numbers = list(state) + list(action) + [obs.command_linear, obs.command_angular]
+        self.rows.append(dict(zip(self.fields, [episode, step] + ["%.6g" % v for v in numbers])))
+
+    def write(self):
+        files.write_csv(self.path, self.fields, self.rows)
+
+
+def resolve_policy(policy):
+    """A run directory: the agent the validation world picked, else the training world's best, else the last."""
+    return RunDir(policy).policy() if os.path.isdir(policy) else policy
+
+
+def main():
+    rospy.init_node("evaluator", disable_signals=True)
+    if not rospy.has_param("~policy"):
+        rospy.logfatal("evaluator: ~policy is not set (a run directory, a checkpoint or %s); "
+                       "evaluate.launch sets it", BASELINE)
+        return 2
+    policy = rospy.get_param("~policy")
+    world = rospy.get_param("~world", "sparse")
+    baseline_config = rospy.get_param("~baseline_config", package_path("config", "baseline.yaml"))
+    try:
+        if policy == BASELINE:
+            planner_params = load_planner_params(baseline_config)
+        else:
+            policy = resolve_policy(policy)
+            agent = load_agent(policy)
+            if (agent.obs_dim, agent.act_dim) != (OBS_DIM, ACT_DIM):
+                raise CheckpointError("%s: a policy for %d observations and %d actions; the robot has %d and %d" % (
+                    policy, agent.obs_dim, agent.act_dim, OBS_DIM, ACT_DIM))
+        # "": as the run was trained. The baseline plans by itself and sees the goal as it is.
+        guidance = check_guidance(rospy.get_param("~guidance", "") or
+                                  (RunDir.of_policy(policy).guidance() if policy != BASELINE else "direct"))
+        if policy == BASELINE and guidance != "direct":
+            raise ValueError("guidance:=%s: the classical baseline plans by itself (guidance:=direct)" % guidance)
+        _, episodes_file = world_files(world)
+        available = len(load_episodes(episodes_file))
+        guide = make_guide(guidance, baseline_config)  # waits for the mapper's grid: after the checks above
+    except (CheckpointError, OSError, ValueError) as e:
+        rospy.logfatal("evaluator: %s", e)
+        return 2
+    first = int(rospy.get_param("~first", 0))
+    if not 0 <= first < available:
+        rospy.logfatal("evaluator: first:=%d, but %s has episodes 0 to %d", first, episodes_file, available - 1)
+        return 2
+    count = min(int(rospy.get_param("~episodes", 64)), available - first)
+    reward = Reward(rospy.get_param("~reward", "dense"), load_config())
+    events = rospy.Publisher(EVENTS_TOPIC, EpisodeEvent, queue_size=1000)
+    cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1000)
+    # The baseline's planner does not read the state's previous action.
+    env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
+                 eval_episodes_file=episodes_file, guide=guide,
+                 initial_action=RunDir.of_policy(policy).initial_action() if policy != BASELINE else "zero")
+    driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)
+    rospy.loginfo("evaluator: %s on %s, guidance %s", policy, world, guidance)
+    recorder = rospy.get_param("~recorder", "")
+    if recorder:  # everything published before the recorder listens would be missing from the bag
+        wait_connected(recorder, [EVENTS_TOPIC, "/ground_truth/odom", "/cmd_vel", "/scan"], time.monotonic() + 60)
+    starts = load_episodes(episodes_file)
+    states_path = rospy.get_param("~states", "")
+    trace = StateTrace(states_path, STATE_NAMES) if states_path else None
+    outcomes = []
+    for i in range(first, first + count):
+        obs = env.reset_eval(i)
+        driver.begin(env)
+        o = env.last_obs
+        (sx, sy, syaw), (gx, gy) = starts[i]
+        events.publish(EpisodeEvent(stamp=o.stamp, index=i, event="start", world=world, policy=policy,
+                                    start=Pose2D(sx, sy, syaw), goal_x=gx, goal_y=gy))
+        done, total, steps, sums, info = False, 0.0, 0, {}, {}
+        while not done:
+            action = driver.action(env, obs)
+            state = obs
+            obs, r, terminated, truncated, info = env.step(action)
+            o = env.last_obs
+            if trace:
+                trace.add(i, steps, state, action, o)
+            t = Twist()
+            t.linear.x, t.angular.z = o.command_linear, o.command_angular
+            cmd.publish(t)
+            total, steps, done = total + r, steps + 1, terminated or truncated
+            for k, v in info["terms"].items():
+                sums[k] = sums.get(k, 0.0) + v
+        events.publish(EpisodeEvent(stamp=o.stamp, index=i, event="end", world=world, policy=policy,
+                                    start=Pose2D(sx, sy, syaw), goal_x=gx, goal_y=gy, outcome=info["outcome"],
+                                    steps=steps, reward=total, term_names=list(sums),
+                                    term_values=list(sums.values())))
+        outcomes.append(info["outcome"])
+        rospy.loginfo("episode %d: %s in %d steps, reward %.1f", i, info["outcome"], steps, total)
+    if trace:
+        trace.write()
+        rospy.loginfo("evaluator: every step's state and action in %s", states_path)
+    time.sleep(1.0)  # let the recorder write the last messages before roslaunch stops it
+    rospy.loginfo("evaluator: %d/%d goals on %s with %s", outcomes.count("goal"), count, world, policy)
+    return 0

@@ -1,0 +1,116 @@
+"""The trainer node: NavEnv over the lockstep simulator and the mapper, one of SAC/TD3/DDPG, one of the three
+rewards. Started by train.launch; the train_velodyne_<algorithm>.py scripts are thin entry points to main()."""
+import dataclasses
+import os
+import sys
+import time
+
+import rospy
+import yaml
+
+from drl_nav.common.config import ConfigError, as_dict
+from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS
+from drl_nav.common.paths import package_path, world_files
+from drl_nav.common.rundir import RunDir
+from drl_nav.rl.config import from_run, load_train_file
+from drl_nav.rl.env import ACT_DIM, OBS_DIM, NavEnv
+from drl_nav.rl.rewards import Reward, RewardError, load_config
+from drl_nav.rl.training import Trainer, make_agent
+from drl_nav.ros.guide import make_guide
+from drl_nav.ros.mapper_client import MapperClient
+from drl_nav.ros.sim_client import SimClient
+
+
+def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rewards_file, world, guidance="direct"):
+    """Everything checked before any run directory is touched: names, types, ranges. Returns the TrainConfig, the
+    Reward, the run directory and the resolved configuration its config.yaml records."""
+    if algorithm not in ALGORITHMS:
+        raise ConfigError("algorithm: unknown '%s' (choose from %s)" % (algorithm, ", ".join(sorted(ALGORITHMS))))
+    if reward_name not in REWARDS:
+        raise ConfigError("reward: unknown '%s' (choose from %s)" % (reward_name, ", ".join(REWARDS)))
+    if guidance not in GUIDANCE:
+        raise ConfigError("guidance: unknown '%s' (choose from %s)" % (guidance, ", ".join(GUIDANCE)))
+    if resume:
+        run_dir = resume
+        source = RunDir(resume).file("config.yaml")
+        with open(source) as f:
+            resolved = yaml.safe_load(f)
+        if resolved.get("algorithm") != algorithm or resolved.get("reward") != reward_name:
+            raise ConfigError("resume: %s was a %s-%s run, not %s-%s" % (
+                resume, resolved.get("algorithm"), resolved.get("reward"), algorithm, reward_name))
+        cfg = from_run(resolved, source)
+        if steps:
+            cfg = dataclasses.replace(cfg, steps=int(steps))
+        rewards_cfg = resolved["rewards"]
+        # The launch has already started the simulator in its world, and the mapper the path guide
+        # reads only for guidance:=path: a run resumes only as it began.
+        for arg, given, default, how in (("world", world, "train", "in world"),
+                                         ("guidance", guidance, "direct", "with guidance")):
+            trained = resolved.get(arg, default)
+            if trained != given:
+                raise ConfigError("resume: %s was trained %s %s, not %s (pass %s:=%s)" % (
+                    resume, how, trained, given, arg, trained))
+        rewards_source = source
+    else:
+        overrides = dict(seed=int(seed), **({"steps": int(steps)} if steps else {}))
+        cfg = load_train_file(config_file, **overrides)
+        rewards_cfg, rewards_source = load_config(rewards_file), rewards_file
+    reward = Reward(reward_name, rewards_cfg, source=rewards_source)
+    if not run_dir:
+        run_dir = os.path.join(os.getcwd(), "runs", "%s_%s_s%d_%s" % (algorithm, reward_name, cfg.seed,
+                                                                      time.strftime("%Y%m%d-%H%M%S")))
+    resolved = dict(cfg.without_env(), algorithm=algorithm, reward=reward_name, world=world, env=as_dict(cfg.env),
+                    rewards=rewards_cfg, guidance=guidance)
+    return cfg, reward, run_dir, resolved
+
+
+def main(algorithm=None):
+    rospy.init_node("trainer", disable_signals=True)  # Ctrl-C reaches the loop, which checkpoints
+    p = lambda name, default: rospy.get_param("~" + name, default)
+    algorithm = algorithm or p("algorithm", "sac")
+    try:
+        cfg, reward, run_dir, resolved = build(
+            algorithm, p("reward", "dense"), p("seed", 0), p("steps", 0), p("run_dir", ""), p("resume", ""),
+            p("config", package_path("config", "train.yaml")), p("rewards", package_path("config", "rewards.yaml")),
+            p("world", "train"), p("guidance", "direct"))
+    except (ConfigError, RewardError, OSError, KeyError, yaml.YAMLError) as e:
+        rospy.logfatal("trainer: %s", e)
+        return 2
+
+    world = resolved["world"]
+    sim = SimClient("/sim")
+    guided = resolved["guidance"] == "path"
+    mapper = MapperClient("/mapper") if reward.needs_gain or guided else None
+    resolution = rospy.get_param("/mapper/resolution", 0.05)
+    try:
+        guide = make_guide(resolved["guidance"], p("baseline_config", package_path("config", "baseline.yaml")))
+    except (OSError, ValueError) as e:
+        rospy.logfatal("trainer: %s", e)
+        return 2
+    env = NavEnv(sim, reward, mapper, max_steps=cfg.env.max_steps, eval_episodes_file=world_files(world)[1],
+                 curriculum_start=cfg.env.curriculum_start, curriculum_steps=cfg.env.curriculum_steps,
+                 cell_area=resolution ** 2, guide=guide, initial_action=cfg.env.initial_action)
+    agent = make_agent(algorithm, OBS_DIM, ACT_DIM, cfg)
+    try:
+        trainer = Trainer(env, agent, cfg, run_dir, resume=bool(p("resume", "")), term_names=reward.terms,
+                          resolved=resolved)
+    except Exception as e:  # a run directory in the way, or a checkpoint that does not fit
+        rospy.logfatal("trainer: %s", e)
+        return 2
+    env.total_steps = trainer.total_steps
+    rospy.loginfo("trainer: %s with the %s reward, seed %d, %d steps -> %s", algorithm, reward.name, cfg.seed,
+                  cfg.steps, run_dir)
+    t0 = time.time()
+    try:
+        result = trainer.run(progress=True)
+    except KeyboardInterrupt:
+        sys.stderr.write("\ninterrupted at step %d: checkpoint in %s (resume:=%s)\n" % (
+            trainer.total_steps, run_dir, run_dir))
+        return 130
+    except (rospy.ServiceException, rospy.ROSException, TimeoutError, ConnectionError) as e:
+        sys.stderr.write("\nthe simulator or the mapper stopped answering (%s) at step %d: checkpoint in %s "
+                         "(resume:=%s)\n" % (e, trainer.total_steps, run_dir, run_dir))
+        return 1
+    rospy.loginfo("trainer: done in %.0f s: success %.0f%% on %d fixed episodes of %s; %s",
+                  time.time() - t0, 100 * result["eval/success_rate"], env.eval_episodes, world, run_dir)
+    return 0

@@ -1,0 +1,182 @@
+"""Performance figures of drl_nav as one JSON line (a benchmark, not a test).
+
+    rosrun drl_nav bench [--steps N] [--world train]
+
+core_steps_per_s           the ROS-free core alone (physics, planar scan, odometry)
+mapper_update_ms(_p99)     grid + scan matcher per scan, on the scripted cluttered drive (ROS-free)
+octomap_insert_ms          one full cloud into the OctoMap, same drive
+slam_rmse_m/_deg, odom_rmse_m/_deg, map_f1   the mapper's accuracy on that drive
+lockstep_steps_per_s       step service round trips from a rospy client, training configuration
+                           (state scan only; nothing subscribed), sim and client on one core
+lockstep_2core_steps_per_s the same with sim and client free to use both cores
+lockstep_cloud_steps_per_s step round trips with the full 16-ring cloud published to a subscriber
+step_latency_ms_mean/_p99  per-step round trip in the training configuration
+cloud_ms                   cast and publish of one full cloud, from the cloud run
+train_env_steps_per_s      NavEnv steps through ROS (sim + mapper + dense reward), random actions
+updates_per_s              gradient updates per second for each algorithm, batch 256, 256x256 networks,
+                           one torch thread
+plan_ms                    one global plan (costmap and Dijkstra potential) across a 20 x 20 m map of 5 cm
+                           cells with 40 boxes: the path guide and the baseline make one every second
+"""
+import argparse
+import json
+import os
+import subprocess
+import time
+
+import numpy as np
+import rospy
+import torch
+from sensor_msgs.msg import PointCloud2
+
+from drl_nav.agents import ALGORITHMS, ReplayBuffer
+from drl_nav.common.paths import package_path
+from drl_nav.planning.costmap import CostMap
+from drl_nav.planning.params import PlannerParams
+from drl_nav.planning.potential import Potential
+from drl_nav.rl.env import NavEnv
+from drl_nav.rl.rewards import Reward, load_config
+from drl_nav.ros import launch as rosenv
+from drl_nav.ros.mapper_client import MapperClient
+from drl_nav.ros.sim_client import SimClient
+
+
+def devel_lib():
+    # catkin's devel space puts executables beside the package's libraries.
+    for path in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
+        candidate = os.path.join(path, "lib", "drl_nav")
+        if os.path.exists(os.path.join(candidate, "sim_node")):
+            return candidate
+    raise RuntimeError("sim_node not found on CMAKE_PREFIX_PATH: source catkin_ws/devel/setup.bash")
+
+
+def lockstep_run(libdir, world, steps, cloud, cpu, log_dir):
+    cmd = [os.path.join(libdir, "sim_node"), "__name:=sim", "_world:=" + world, "_lockstep:=true",
+           "_lidar/publish_cloud:=%s" % ("true" if cloud else "false")]
+    node = rosenv.start_node(cmd, os.path.join(log_dir, "bench_sim_%s.log" % ("cloud" if cloud else "state")), cpu)
+    try:
+        rosenv.wait_for_service("/sim/step", node)
+        received = [0]
+        sub = None
+        if cloud:
+            sub = rospy.Subscriber("/velodyne_points", PointCloud2, lambda m: received.__setitem__(0, received[0] + 1),
+                                   queue_size=1000)
+            deadline = time.time() + 10
+            while sub.get_num_connections() == 0 and time.time() < deadline:
+                time.sleep(0.05)
+        client = SimClient("/sim")
+        rng = np.random.default_rng(0)
+        actions = np.column_stack([rng.uniform(0, 1, steps), rng.uniform(-1.5, 1.5, steps)])
+        client.reset(seed=0)
+        lat = np.empty(steps)
+        t0 = time.perf_counter()
+        for i in range(steps):
+            a = time.perf_counter()
+            obs = client.step(actions[i, 0], actions[i, 1])
+            lat[i] = time.perf_counter() - a
+            if obs.collision or obs.step >= 500:
+                client.reset()
+        total = time.perf_counter() - t0
+        client.close()
+        if sub is not None:
+            time.sleep(0.5)
+            sub.unregister()
+        return {"steps_per_s": steps / total, "lat": lat, "clouds": received[0]}
+    finally:
+        rosenv.stop(node)
+
+
+def updates_per_s(algorithm, n=60):
+    torch.set_num_threads(1)
+    agent = ALGORITHMS[algorithm](25, 2, hidden=(256, 256))
+    buf, rng = ReplayBuffer(25, 2, 10000), np.random.default_rng(0)
+    for _ in range(10000):
+        buf.add(rng.random(25), rng.uniform(-1, 1, 2), rng.random(), rng.random(25), 0.0)
+    for _ in range(5):
+        agent.update(buf.sample(256, rng))
+    t0 = time.perf_counter()
+    for _ in range(n):
+        agent.update(buf.sample(256, rng))
+    return n / (time.perf_counter() - t0)
+
+
+def plan_ms(n=20):
+    """Median time of one global plan, as PathGuide and ClassicalPlanner make it, on a seeded map."""
+    res, rng = 0.05, np.random.default_rng(0)
+    occ = np.zeros((400, 400), np.int8)
+    occ[:2, :] = occ[-2:, :] = occ[:, :2] = occ[:, -2:] = 100
+    for _ in range(40):
+        (r, c), (h, w) = rng.integers(20, 370, 2), rng.integers(10, 30, 2)
+        occ[r:r + h, c:c + w] = 100
+    params, times = PlannerParams(), []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        Potential(CostMap(occ, res, (-10.0, -10.0), params), (9.0, 9.0), (-9.0, -9.0))
+        times.append(time.perf_counter() - t0)
+    return 1000.0 * float(np.median(times))
+
+
+def env_steps_per_s(libdir, log_dir, steps):
+    sim = rosenv.start_node([os.path.join(libdir, "sim_node"), "__name:=sim", "_world:=train", "_lockstep:=true",
+                             "_lidar/publish_cloud:=false"], os.path.join(log_dir, "bench_env_sim.log"))
+    mapper = rosenv.start_node([os.path.join(libdir, "mapper_node"), "__name:=mapper", "_octomap/enabled:=false"],
+                               os.path.join(log_dir, "bench_env_mapper.log"))
+    try:
+        rosenv.wait_for_service("/sim/step", sim)
+        rosenv.wait_for_service("/mapper/reset", mapper)
+        reward = Reward("dense", load_config())
+        env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=300)
+        rng = np.random.default_rng(0)
+        env.reset(seed=0)
+        t0 = time.perf_counter()
+        for i in range(steps):
+            _, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 2))
+            if terminated or truncated:
+                env.reset(seed=i)
+        return steps / (time.perf_counter() - t0)
+    finally:
+        rosenv.stop(mapper)
+        rosenv.stop(sim)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--steps", type=int, default=5000)
+    ap.add_argument("--world", default="train")
+    ap.add_argument("--log-dir", default=os.environ.get("ROS_LOG_DIR", "/tmp"))
+    args = ap.parse_args()
+
+    libdir = devel_lib()
+    world_file = package_path("worlds", args.world + ".sdf")
+    core = json.loads(subprocess.check_output([os.path.join(libdir, "sim_core_bench"), world_file,
+                                               str(args.steps)]).decode())
+    out = {"world": args.world, "steps": args.steps, "core_steps_per_s": round(core["core_steps_per_s"], 1),
+           "core_cloud_steps_per_s": round(core["core_cloud_steps_per_s"], 1)}
+    cluttered = package_path("worlds", "cluttered.sdf")
+    mapping = json.loads(subprocess.check_output([os.path.join(libdir, "mapper_eval"), cluttered, "5"]).decode())
+    out.update({k: mapping[k] for k in ("mapper_update_ms", "mapper_update_ms_p99", "octomap_insert_ms", "slam_rmse_m",
+                                        "slam_rmse_deg", "odom_rmse_m", "odom_rmse_deg", "map_f1")})
+    with rosenv.ros_master():
+        rospy.init_node("drl_nav_bench", anonymous=True, disable_signals=True)
+        os.sched_setaffinity(0, {0})
+        one = lockstep_run(libdir, args.world, args.steps, False, 0, args.log_dir)
+        os.sched_setaffinity(0, set(range(os.cpu_count())))
+        two = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir)
+        cloud_steps = max(500, args.steps // 5)
+        cloud = lockstep_run(libdir, args.world, cloud_steps, True, None, args.log_dir)
+        out["train_env_steps_per_s"] = round(env_steps_per_s(libdir, args.log_dir, max(500, args.steps // 2)), 1)
+        rospy.signal_shutdown("bench done")
+    out.update({
+        "lockstep_steps_per_s": round(one["steps_per_s"], 1),
+        "lockstep_2core_steps_per_s": round(two["steps_per_s"], 1),
+        "lockstep_cloud_steps_per_s": round(cloud["steps_per_s"], 1),
+        "clouds_received": cloud["clouds"],
+        "cloud_ms": round(1000.0 * (1.0 / cloud["steps_per_s"] - 1.0 / two["steps_per_s"]), 3),
+        "step_latency_ms_mean": round(1000.0 * float(one["lat"].mean()), 4),
+        "step_latency_ms_p99": round(1000.0 * float(np.percentile(one["lat"], 99)), 4),
+    })
+    out["updates_per_s"] = {a: round(updates_per_s(a, n=20 if args.steps < 1000 else 60), 1)
+                            for a in ("sac", "td3", "ddpg")}
+    out["plan_ms"] = round(plan_ms(), 2)
+    print(json.dumps(out))
+

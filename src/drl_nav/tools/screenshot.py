@@ -1,0 +1,123 @@
+"""A PNG of an evaluation rendered by rviz under Xvfb with Mesa's software GL:
+the map, the robot model, the scan, the goals and all trajectories of a bag,
+from the shipped rviz/evaluation.rviz (which opens in an interactive rviz too)."""
+import os
+import shutil
+import subprocess
+import threading
+import time
+
+import rosbag
+import rospy
+from geometry_msgs.msg import Point, TransformStamped
+from sensor_msgs.msg import JointState
+from std_msgs.msg import ColorRGBA
+from tf2_ros import StaticTransformBroadcaster
+from visualization_msgs.msg import Marker, MarkerArray
+
+from drl_nav.analysis.bags import score_bag
+from drl_nav.common import files
+from drl_nav.common.geometry import quaternion_to_yaw, yaw_to_quaternion
+from drl_nav.ros import launch as rosenv
+
+COLOURS = {"goal": (0.2, 0.8, 0.3), "collision": (0.9, 0.2, 0.2), "timeout": (1.0, 0.6, 0.1)}
+
+
+def _tf(parent, child, x, y, yaw, z=0.0):
+    t = TransformStamped()
+    t.header.frame_id, t.child_frame_id = parent, child
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = x, y, z
+    r = t.transform.rotation
+    r.x, r.y, r.z, r.w = yaw_to_quaternion(yaw)
+    return t
+
+
+def _last(bag_path, topic):
+    last = None
+    with rosbag.Bag(bag_path) as bag:
+        for _, msg, _ in bag.read_messages(topics=[topic]):
+            last = msg
+    return last
+
+
+def markers(trajectories):
+    arr = MarkerArray()
+    for i, (traj, outcome, start, goal) in enumerate(trajectories):
+        line = Marker(type=Marker.LINE_STRIP, action=Marker.ADD, id=i, ns="trajectories")
+        line.header.frame_id = "world"
+        line.scale.x = 0.04
+        line.pose.orientation.w = 1.0
+        line.color = ColorRGBA(*COLOURS.get(outcome, (0.3, 0.5, 1.0)), 0.9)
+        line.points = [Point(float(x), float(y), 0.02) for x, y in traj[::2]]
+        arr.markers.append(line)
+        for ns, (x, y), rgb, size in (("goals", goal, (0.7, 0.3, 1.0), 0.25), ("starts", start, (1, 1, 1), 0.15)):
+            m = Marker(type=Marker.SPHERE, action=Marker.ADD, id=i, ns=ns)
+            m.header.frame_id = "world"
+            m.pose.position = Point(x, y, 0.05)
+            m.pose.orientation.w = 1.0
+            m.scale.x = m.scale.y = m.scale.z = size
+            m.color = ColorRGBA(*rgb, 1.0)
+            arr.markers.append(m)
+    return arr
+
+
+def render(bag_path, png_path, rviz_config, urdf, seconds=10.0, display=None):
+    summary, trajectories = score_bag(bag_path)
+    if not trajectories:
+        raise RuntimeError("%s: no complete episode to draw" % bag_path)
+    grid, scan, truth = _last(bag_path, "/map"), _last(bag_path, "/scan"), _last(bag_path, "/ground_truth/odom")
+    last_start = trajectories[-1][2]
+    # The map of the last episode is anchored at that episode's start (the odometry origin).
+    start_yaw = summary["episodes"][-1].get("start_yaw", 0.0)
+    for tool in ("Xvfb", "rviz", "import"):
+        if not shutil.which(tool):
+            raise RuntimeError("%s is not installed (apt-get install xvfb rviz imagemagick)" % tool)
+    display = display or ":%d" % (90 + os.getpid() % 100)
+    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1100x900x24"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    procs = [xvfb]
+    try:
+        with rosenv.ros_master():
+            rospy.set_param("/robot_description", open(urdf).read())
+            rospy.init_node("drl_nav_screenshot", anonymous=True, disable_signals=True)
+            static = StaticTransformBroadcaster()
+            pose = truth.pose.pose
+            q = pose.orientation
+            yaw = quaternion_to_yaw(q.z, q.w, q.x, q.y)
+            static.sendTransform([_tf("world", "map", last_start[0], last_start[1], start_yaw),
+                                  _tf("world", "base_link", pose.position.x, pose.position.y, yaw),
+                                  _tf("base_link", "velodyne", 0.0, 0.0, 0.0, 0.32)])
+            pubs = []
+            for topic, cls, msg in (("/map", type(grid), grid), ("/scan", type(scan), scan),
+                                    ("/evaluation/markers", MarkerArray, markers(trajectories))):
+                if msg is None:
+                    continue
+                if hasattr(msg, "header"):
+                    msg.header.stamp = rospy.Time(0)
+                p = rospy.Publisher(topic, cls, queue_size=1, latch=True)
+                p.publish(msg)
+                pubs.append(p)
+            joints = rospy.Publisher("/joint_states", JointState, queue_size=1)
+            stop = threading.Event()
+
+            def spin_joints():
+                while not stop.is_set():
+                    joints.publish(JointState(name=["left_wheel_joint", "right_wheel_joint"], position=[0.0, 0.0]))
+                    time.sleep(0.1)
+
+            threading.Thread(target=spin_joints, daemon=True).start()
+            env = rosenv.loopback_env(int(os.environ["ROS_MASTER_URI"].rsplit(":", 1)[1]),
+                                      {"DISPLAY": display, "LIBGL_ALWAYS_SOFTWARE": "1"})
+            procs.append(subprocess.Popen(["rosrun", "robot_state_publisher", "robot_state_publisher"], env=env,
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                          start_new_session=True))
+            procs.append(subprocess.Popen(["rviz", "-d", rviz_config], env=env, stdout=subprocess.DEVNULL,
+                                          stderr=subprocess.DEVNULL, start_new_session=True))
+            time.sleep(seconds)
+            with files.atomic_path(png_path, suffix=".png") as tmp:
+                subprocess.run(["import", "-display", display, "-window", "root", tmp], check=True, timeout=60)
+            stop.set()
+    finally:
+        for p in reversed(procs):
+            rosenv.stop(p)
+    return png_path
