@@ -30,7 +30,7 @@ def test_mean_and_ci_across_seeds(tmp_path):
     sac = [r for r in rows if r["label"] == "SAC-Dense"][0]
     assert sac["seeds"] == 3
     assert sac["success_rate"][0] == pytest.approx(90.0)
-    assert sac["success_rate"][1] == pytest.approx(4.303 * 10.0 / math.sqrt(3))
+    assert sac["success_rate"][1] == pytest.approx(4.302653 * 10.0 / math.sqrt(3))
     assert sac["mean_steps"][0] == pytest.approx(120.0)
     assert "| SAC-Dense | sparse | 3 | 90.00 ± 24.84 |" in p.stdout
     assert "| TD3-Sparse | sparse | 1 | 50.00 |" in p.stdout  # one seed: no interval

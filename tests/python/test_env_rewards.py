@@ -75,10 +75,10 @@ def test_a_runs_initial_action_is_read_from_its_config_and_is_zero_before_the_ch
     run = tmp_path / "run"
     run.mkdir()
     (run / "config.yaml").write_text(yaml.safe_dump({"guidance": "path", "env": {"max_steps": 500}}))
-    assert run_initial_action(str(run)) == "zero"
+    assert RunDir(str(run)).initial_action() == "zero"
     (run / "config.yaml").write_text(yaml.safe_dump({"env": {"initial_action": "rest"}}))
-    assert run_initial_action(str(run)) == run_initial_action(str(run / "selected.pt")) == "rest"
-    assert run_initial_action(str(tmp_path / "bare.pt")) == "zero"
+    assert RunDir(str(run)).initial_action() == RunDir.of_policy(str(run / "selected.pt")).initial_action() == "rest"
+    assert RunDir.of_policy(str(tmp_path / "bare.pt")).initial_action() == "zero"
 
 
 class SteeringGuide:
@@ -181,7 +181,7 @@ def test_bad_input_is_refused_with_the_field():
         NavEnv(FakeSim(), Reward("dense", REWARDS))
     with pytest.raises(RewardError, match="unknown reward 'shaped'"):
         Reward("shaped", REWARDS)
-    with pytest.raises(RewardError, match="'goal' must be a number"):
+    with pytest.raises(RewardError, match="sparse.goal must be a number, got 'lots'"):
         Reward("sparse", dict(REWARDS, sparse=dict(REWARDS["sparse"], goal="lots")))
 
 

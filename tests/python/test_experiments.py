@@ -214,7 +214,7 @@ def test_an_evaluation_cut_short_is_not_counted_published_or_reported(tmp_path, 
         collect.collect(str(runs))
     # The grid evaluates that world again, and leaves the whole one be.
     calls = []
-    monkeypatch.setattr(ex, "evaluate", lambda run_dir, world, episodes=64, guidance="": calls.append(world) or
+    monkeypatch.setattr(pipeline, "evaluate", lambda run_dir, world, episodes=64, guidance="": calls.append(world) or
                         {"goal": 29, "episodes": 64})
     pipeline.evaluate_all(str(runs), baseline=False, min_steps=110000)
     assert calls == ["sparse"]
@@ -241,7 +241,7 @@ def test_an_evaluation_whose_launch_ended_early_writes_nothing(tmp_path, monkeyp
         with open(os.path.join(out, "summary.json"), "w") as f:
             json.dump({"bags": [{"bag": cmd[3], "episodes": [], "totals": {"episodes": 40, "goal": 12}}]}, f)
         return subprocess.CompletedProcess(cmd, 0, "", "")
-    monkeypatch.setattr(ex, "start_launch", start_launch)
+    monkeypatch.setattr(pipeline, "start_launch", start_launch)
     monkeypatch.setattr(pipeline.subprocess, "run", evaluate_bag)
     with pytest.raises(RuntimeError, match=r"ended after 40 of 64 episodes; nothing written(.|\n)*process has died"):
         pipeline.evaluate(str(run), "sparse")
@@ -377,8 +377,8 @@ def test_a_run_trained_past_its_pick_is_validated_again_before_its_tests(tmp_pat
     def evaluate(run_dir, world, episodes=64, guidance=""):
         calls.append(("evaluate", world))
         return {"goal": 64, "episodes": 64}
-    monkeypatch.setattr(ex, "validate", validate)
-    monkeypatch.setattr(ex, "evaluate", evaluate)
+    monkeypatch.setattr(pipeline, "validate", validate)
+    monkeypatch.setattr(pipeline, "evaluate", evaluate)
     pipeline.evaluate_all(str(runs), baseline=False, min_steps=120000)
     # Not afresh: the validator judges only the new agent. The old pick's test-world numbers are stale.
     assert calls[0][:2] == ("validate", False) and "eval_sparse.json" in calls[0][2]

@@ -5,10 +5,9 @@ import os
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 PACKAGE_VIEW = os.path.join(ROOT, "catkin_ws", "src", "drl_nav")
 # Repository entries that are not part of the catkin package.
-# out/ and runs/ are what make demo and training write (git ignores them); pilots/ holds trial runs beside the
-# grid, read by path like docs/, not shipped with the package as policies/ is.
-NOT_PACKAGE = {".git", ".ci", ".gitignore", "catkin_ws", "Makefile", "README.md", "docs", ".pytest_cache", "out", "runs",
-               "pilots"}
+# out/ and runs/ are what make demo and training write (git ignores them); results/ (the grids and the pilots) is
+# part of the package: evaluate.launch's default policy lies in it.
+NOT_PACKAGE = {".git", ".ci", ".gitignore", "catkin_ws", "Makefile", "README.md", "docs", ".pytest_cache", "out", "runs"}
 
 
 def test_every_package_entry_is_linked():

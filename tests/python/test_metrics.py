@@ -44,8 +44,12 @@ def test_a_velocity_step_gives_the_expected_spikes():
 
 def test_confidence_interval():
     m, h = mean_ci95([1.0, 2.0, 3.0])
-    assert m == 2.0 and h == pytest.approx(4.303 * 1.0 / math.sqrt(3))
+    assert m == 2.0 and h == pytest.approx(4.302653 * 1.0 / math.sqrt(3))
     assert math.isnan(mean_ci95([5.0])[1])
+    # Student t's 97.5 % quantile with 11 degrees of freedom is 2.200985: the hand-typed table this replaced said
+    # 2.1 for 11 to 30 seeds.
+    twelve = np.arange(12.0)
+    assert mean_ci95(twelve)[1] == pytest.approx(2.200985 * twelve.std(ddof=1) / math.sqrt(12), rel=1e-6)
 
 
 def test_the_difference_of_two_grids_means_has_welchs_interval():

@@ -130,10 +130,11 @@ def test_standing_still_for_stall_steps_turns_the_robot_onto_the_plan(monkeypatc
     assert planner.command(pose, 0.0, 0.0, occ, RES, (0.0, 0.0)) == (0.0, 0.0)  # facing it: DWA again
 
 
-def test_parameters_are_validated_by_name():
+def test_parameters_are_validated_by_name(caplog):
     assert PlannerParams.from_dict({"horizon": 2}).horizon == 2.0
-    with pytest.raises(ValueError, match="base.yaml: unknown parameter 'horizn'"):
-        PlannerParams.from_dict({"horizn": 2}, "base.yaml")
+    with caplog.at_level("WARNING"):  # warned about and ignored, as the C++ ParamReader does
+        assert PlannerParams.from_dict({"horizn": 2}, "base.yaml") == PlannerParams()
+    assert "base.yaml: unknown field 'horizn' ignored" in caplog.text
     with pytest.raises(ValueError, match="linear_accel must be positive"):
         PlannerParams.from_dict({"linear_accel": -1})
     with pytest.raises(ValueError, match="max_linear must be a number"):

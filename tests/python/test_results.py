@@ -27,7 +27,7 @@ def test_an_evaluation_redone_after_a_resume_counts_once(tmp_path):
     with open(d / "evals.csv", "a", newline="") as f:
         csv.writer(f).writerow([110000, 1400.0, 0.95])  # the final evaluation again, with the resumed wall time
     _, runs = collect.collect(str(tmp_path))
-    assert [r["total_steps"] for r in grid.read_evals(str(d))] == ["55000", "110000"]
+    assert [r["total_steps"] for r in RunDir(str(d)).evals()] == ["55000", "110000"]
     assert runs[0]["wall_min"] == pytest.approx(1400.0 / 60)
 
 
@@ -234,7 +234,7 @@ def test_a_second_grid_is_set_beside_with_the_difference_of_means(tmp_path):
     # Equal spreads, n = 3 on both sides: Welch's t has 4 degrees of freedom (2.776), se = sqrt(2/9).
     assert "| SAC-Dense | 64/64 | 63.67 ± 1.43 (64, 63, 64) | 61.33 ± 1.43 (61, 62, 61) | +2.33 ± 1.31 |" in sparse
     assert "| TD3-Slam | 63/64 | — | 47.00 (47) | — |" in sparse
-    assert "| SAC-Dense | 56/64 | 56.67 ± 6.25 (59, 57, 54) | 44.67 ± 31.46 (56, 47, 31) | +12.00 ± 29.9" \
+    assert "| SAC-Dense | 56/64 | 56.67 ± 6.25 (59, 57, 54) | 44.67 ± 31.45 (56, 47, 31) | +12.00 ± 29.9" \
         in cluttered
     said = text.split("## What the numbers say")[1]
     assert "- Sparse, against `policies_thesis_method/` (difference of mean successes): more in 1 (SAC-Dense +2.3), " \
