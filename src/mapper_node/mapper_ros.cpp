@@ -9,6 +9,7 @@
 
 #include "drl_nav/MapGain.h"
 #include "drl_nav/mapper/map_io.h"
+#include "drl_nav/ros_geometry.h"
 #include "drl_nav/ros_params.h"
 
 namespace drl_nav {
@@ -16,19 +17,12 @@ namespace {
 
 Pose2D planar(const geometry_msgs::Transform& t) {
   const auto& q = t.rotation;
-  return {t.translation.x, t.translation.y, std::atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))};
+  return {t.translation.x, t.translation.y, quaternionYaw(q.x, q.y, q.z, q.w)};
 }
 
 Transform full(const geometry_msgs::Transform& t) {
   const auto& q = t.rotation;
   return {Vec3(t.translation.x, t.translation.y, t.translation.z), Rot3::fromQuaternion(q.w, q.x, q.y, q.z)};
-}
-
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(0.5 * yaw);
-  q.w = std::cos(0.5 * yaw);
-  return q;
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {

@@ -1,5 +1,6 @@
 #include "drl_nav/sim/sim_ros.h"
 
+#include "drl_nav/ros_geometry.h"
 #include "drl_nav/ros_params.h"
 
 #include <nav_msgs/Odometry.h>
@@ -18,13 +19,6 @@ ros::Time stamp(std::int64_t ns) {
   ros::Time t;
   t.fromNSec(static_cast<std::uint64_t>(ns));
   return t;
-}
-
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(0.5 * yaw);
-  q.w = std::cos(0.5 * yaw);
-  return q;
 }
 
 geometry_msgs::Quaternion toQuaternion(const Rot3& R) {

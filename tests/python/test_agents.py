@@ -196,3 +196,27 @@ def test_bad_configuration_names_the_file_and_the_field(tmp_path, caplog):
     with pytest.raises(ConfigError, match="not empty"):
         train("td3", tmp_path / "run", steps=10)
     assert (tmp_path / "run" / "episodes.csv").read_text() == "precious\n"
+
+
+def test_the_shipped_training_config_holds_the_defaults_and_the_guided_one_only_its_changes(caplog):
+    """TrainConfig's defaults are the one place they live: config/train.yaml says the same with the reasons,
+    field for field, and config/train_guided.yaml over them gives the shipped grid's configuration."""
+    import dataclasses
+    import os
+
+    import yaml
+
+    from drl_nav.rl.config import TRAIN_FIELDS, load_train_file
+
+    config = os.path.join(os.path.dirname(__file__), "..", "..", "config")
+    with open(os.path.join(config, "train.yaml")) as f:
+        shipped = yaml.safe_load(f)
+    with caplog.at_level("WARNING"):
+        assert resolve_config(shipped, "train.yaml") == resolve_config({})
+    assert "unknown field" not in caplog.text and set(shipped) == set(TRAIN_FIELDS) | {"env"}
+    guided = load_train_file(os.path.join(config, "train_guided.yaml"), seed=2)
+    assert (guided.steps, guided.seed, guided.env.initial_action) == (150000, 2, "rest")
+    assert dataclasses.replace(guided, steps=110000, seed=0, env=dataclasses.replace(guided.env, initial_action="zero")) \
+        == resolve_config({})
+    with pytest.raises(ConfigError, match="train_guided.yaml: 'steps' must be >= 1"):
+        load_train_file(os.path.join(config, "train_guided.yaml"), steps=0)

@@ -103,10 +103,10 @@ def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(dict(TINY, batch_size="large")))
     out = launch(tmp_path, run_dir=tmp_path / "c", config=bad)
-    assert "'batch_size' must be a int" in out
+    assert "bad.yaml: batch_size must be a whole number, got 'large'" in out
     bad.write_text(yaml.safe_dump(dict(TINY, env=dict(TINY["env"], initial_action="moving"))))
     out = launch(tmp_path, run_dir=tmp_path / "e", config=bad)
-    assert "env: initial_action: unknown 'moving' (choose from zero, rest)" in out
+    assert "bad.yaml: env.initial_action: unknown 'moving' (choose from zero, rest)" in out
     assert not (tmp_path / "c").exists() and not (tmp_path / "e").exists()
 
 
