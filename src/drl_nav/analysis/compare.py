@@ -11,6 +11,7 @@ import yaml
 from drl_nav.analysis.metrics import mean_ci95
 from drl_nav.common import files
 from drl_nav.common.names import BASELINE, BASELINE_LABEL
+from drl_nav.common.plotting import pyplot
 
 METRICS = [("success_rate", "Success rate (%)", 100.0), ("mean_steps", "Steps", 1.0),
            ("mean_path_length", "Path length (m)", 1.0), ("mean_time", "Time (s)", 1.0),
@@ -56,10 +57,7 @@ def fmt(mean, half):
 
 
 def write(rows, out_dir):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     os.makedirs(out_dir, exist_ok=True)
     head = "| Algorithm | World | Seeds | " + " | ".join(title for _, title, _ in METRICS) + " |"

@@ -6,9 +6,12 @@ import os
 import xml.etree.ElementTree as ET
 
 import numpy as np
+from matplotlib.patches import Circle, Rectangle
+from matplotlib.transforms import Affine2D
 
 from drl_nav.analysis.bags import label
 from drl_nav.common import files
+from drl_nav.common.plotting import pyplot
 
 
 def _pose(el):
@@ -40,12 +43,7 @@ def world_footprints(sdf_path):
 
 
 def write_figures(summaries, out_dir, trajectories=None, world_sdf=None):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.patches import Circle, Rectangle
-    from matplotlib.transforms import Affine2D
+    plt = pyplot()
 
     written = []
 

@@ -4,6 +4,8 @@ the runs were trained, one figure per metric, and statements checked against the
 import math
 import os
 
+import numpy as np
+
 from drl_nav.analysis.collect import best_run, collect, rows_for
 from drl_nav.analysis.compare import METRICS
 from drl_nav.analysis.findings import findings
@@ -12,14 +14,11 @@ from drl_nav.analysis.tables import grids_table, outcomes_table, runs_table, wor
 from drl_nav.analysis.walls import behind_walls_table, goals_behind_walls
 from drl_nav.common import files
 from drl_nav.common.names import WORLDS
+from drl_nav.common.plotting import pyplot
 
 
 def figures(cells, out_dir):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
+    plt = pyplot()
 
     os.makedirs(out_dir, exist_ok=True)
     written = []

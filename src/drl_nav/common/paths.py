@@ -3,11 +3,11 @@ nodes and tools run from either."""
 import functools
 import os
 
+import rospkg  # reads the ROS package path; it talks to no master
+
 
 @functools.lru_cache(maxsize=None)
 def package_root():
-    import rospkg  # rospkg reads the ROS package path; it talks to no master
-
     return rospkg.RosPack().get_path("drl_nav")
 
 

@@ -10,6 +10,7 @@ import numpy as np
 
 from drl_nav.common import files
 from drl_nav.common import rundir as rd
+from drl_nav.common.plotting import pyplot
 
 EPISODE_FIELDS = ["episode", "total_steps", "return", "steps", "outcome", "success", "collision", "timeout", "wall_s"]
 UPDATE_FIELDS = ["update", "total_steps", "train/critic_loss", "train/actor_loss", "train/alpha", "train/q_mean",
@@ -71,10 +72,7 @@ class Progress:
 
 def write_curves(run_dir):
     """Learning curves as PNG: episode return and success, evaluation success, critic loss."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     run = rd.RunDir(run_dir)
     episodes, evals, updates = run.episodes(), files.read_csv(run.file(rd.EVALS)), files.read_csv(run.file(rd.UPDATES))

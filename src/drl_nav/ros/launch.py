@@ -8,6 +8,8 @@ import socket
 import subprocess
 import time
 
+import rosgraph  # the master's API: asking it needs no rospy
+
 
 def free_port():
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
@@ -87,8 +89,6 @@ def start_node(cmd, log_path=None, cpu=None):
 
 def wait_for_service(name, proc=None, timeout=30.0):
     """Blocks until the master knows the service `name`; raises if proc (its node) exits first."""
-    import rosgraph  # the master's API; rospy is not needed to ask it
-
     master = rosgraph.Master("/drl_nav_wait_for_service")
     deadline = time.time() + timeout
     while time.time() < deadline:
