@@ -3,7 +3,6 @@ goals behind walls and figures; and that the committed report is what the commit
 import csv
 import json
 import os
-import re
 import shutil
 import xml.etree.ElementTree as ET
 

@@ -6,12 +6,11 @@ import math
 import os
 from collections import defaultdict
 
-import yaml
-
 from drl_nav.analysis.metrics import mean_ci95
 from drl_nav.common import files
-from drl_nav.common.names import BASELINE, BASELINE_LABEL
+from drl_nav.common.names import BASELINE, BASELINE_LABEL, label
 from drl_nav.common.plotting import pyplot
+from drl_nav.common.rundir import CONFIG, RunDir
 
 METRICS = [("success_rate", "Success rate (%)", 100.0), ("mean_steps", "Steps", 1.0),
            ("mean_path_length", "Path length (m)", 1.0), ("mean_time", "Time (s)", 1.0),
@@ -26,10 +25,10 @@ def run_identity(bag_summary):
     policy = eps[0]["policy"] if eps else ""
     if policy == BASELINE:  # the classical baseline is deterministic: one "seed"
         return BASELINE_LABEL, world, 0
-    config = os.path.join(os.path.dirname(policy), "config.yaml")
-    if policy and os.path.exists(config):
-        c = yaml.safe_load(open(config))
-        return "%s-%s" % (c["algorithm"].upper(), c["reward"].capitalize()), world, c.get("seed", 0)
+    run = RunDir.of_policy(policy)
+    if policy and run.exists(CONFIG):
+        c = run.config()
+        return label(c["algorithm"], c["reward"]), world, c.get("seed", 0)
     name = os.path.basename(os.path.dirname(policy)) or os.path.splitext(os.path.basename(bag_summary["bag"]))[0]
     return name, world, name
 

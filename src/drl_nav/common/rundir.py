@@ -46,6 +46,11 @@ class RunDir:
         """The run a policy comes from: its directory, or the directory of a checkpoint in it."""
         return cls(policy if os.path.isdir(policy) else os.path.dirname(policy))
 
+    @staticmethod
+    def resolve_policy(policy):
+        """The checkpoint a policy argument names: a run directory's policy(), or the path itself."""
+        return RunDir(policy).policy() if os.path.isdir(policy) else policy
+
     def __fspath__(self):
         return self.path
 

@@ -152,7 +152,7 @@ def publish(runs, dest, min_steps):
         os.makedirs(out, exist_ok=True)
         # The evaluated agent only: selected.pt, or best.pt for a run that predates validation.
         policy = (BEST,) if not RunDir(src).exists(SELECTED) else ()
-        for f in PUBLISHED + policy + tuple("eval_%s.json" % w for w in WORLDS):
+        for f in PUBLISHED + policy + tuple(os.path.basename(RunDir(src).evaluation_path(w)) for w in WORLDS):
             if os.path.exists(os.path.join(src, f)):
                 shutil.copy2(os.path.join(src, f), os.path.join(out, f))
         log("published %s -> %s" % (name, out))

@@ -64,6 +64,7 @@ def load_recipe(path):
                                  compare=[load_recipe(grid_file(root, other)).publish
                                           for other in recipe.report.compare])
     return dataclasses.replace(
-        recipe, train_config=_absolute(root, recipe.train_config), rewards_config=_absolute(root, recipe.rewards_config),
+        recipe, train_config=_absolute(root, recipe.train_config),
+        rewards_config=_absolute(root, recipe.rewards_config),
         runs=_absolute(root, recipe.runs or os.path.join("runs", name)),
         publish=_absolute(root, recipe.publish or os.path.join("results", "grids", name)), report=report)

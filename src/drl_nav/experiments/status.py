@@ -2,7 +2,7 @@
 import os
 
 from drl_nav.common.names import BASELINE, WORLDS, run_name
-from drl_nav.common.rundir import SELECTED, RunDir, cut_short
+from drl_nav.common.rundir import BEST, SELECTED, RunDir, cut_short
 from drl_nav.rl.validation import DEFAULT_WORLDS, FROM_STEP, read_rows, read_world_results
 
 
@@ -36,7 +36,7 @@ def goals(run_dir, world):
 def is_trained(run_dir, min_steps):
     """Trained to min_steps with an agent to evaluate (a published run keeps only selected.pt)."""
     run = RunDir(run_dir)
-    return run.trained_steps() >= min_steps and any(run.exists(f) for f in ("best.pt", "selected.pt"))
+    return run.trained_steps() >= min_steps and any(run.exists(f) for f in (BEST, SELECTED))
 
 
 def validation_state(run_dir):

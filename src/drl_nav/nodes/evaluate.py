@@ -2,7 +2,6 @@
 classical baseline, policy:=astar_dwa) on a world's fixed episodes through the
 lockstep simulator, with episode events and the applied commands published so
 that the recorded bag alone can be scored."""
-import os
 import time
 
 import rospy
@@ -73,11 +72,6 @@ class StateTrace:
         files.write_csv(self.path, self.fields, self.rows)
 
 
-def resolve_policy(policy):
-    """A run directory: the agent the validation world picked, else the training world's best, else the last."""
-    return RunDir(policy).policy() if os.path.isdir(policy) else policy
-
-
 def main():
     rospy.init_node("evaluator", disable_signals=True)
     if not rospy.has_param("~policy"):
@@ -91,7 +85,7 @@ def main():
         if policy == BASELINE:
             planner_params = load_planner_params(baseline_config)
         else:
-            policy = resolve_policy(policy)
+            policy = RunDir.resolve_policy(policy)
             agent = load_agent(policy)
             if (agent.obs_dim, agent.act_dim) != (OBS_DIM, ACT_DIM):
                 raise CheckpointError("%s: a policy for %d observations and %d actions; the robot has %d and %d" % (

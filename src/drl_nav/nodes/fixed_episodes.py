@@ -1,8 +1,6 @@
 """Evaluates a trained policy on a world's fixed episodes through the lockstep
 simulator (the thesis code's test_velodyne_<algorithm>.py): deterministic
 actions, one line per episode and the totals."""
-import os
-
 import rospy
 
 from drl_nav.agents import CheckpointError, load_agent
@@ -17,8 +15,7 @@ from drl_nav.ros.sim_client import SimClient
 
 def main(algorithm=None):
     rospy.init_node("policy_test", disable_signals=True)
-    policy = rospy.get_param("~policy", "")
-    policy = RunDir(policy).policy() if os.path.isdir(policy) else policy
+    policy = RunDir.resolve_policy(rospy.get_param("~policy", ""))
     try:
         agent = load_agent(policy)
     except CheckpointError as e:

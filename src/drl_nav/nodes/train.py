@@ -11,7 +11,7 @@ import yaml
 from drl_nav.common.config import ConfigError, as_dict
 from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS
 from drl_nav.common.paths import package_path, world_files
-from drl_nav.common.rundir import RunDir
+from drl_nav.common.rundir import CONFIG, RunDir
 from drl_nav.rl.config import from_run, load_train_file
 from drl_nav.rl.env import ACT_DIM, OBS_DIM, NavEnv
 from drl_nav.rl.rewards import Reward, RewardError, load_config
@@ -32,7 +32,7 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
         raise ConfigError("guidance: unknown '%s' (choose from %s)" % (guidance, ", ".join(GUIDANCE)))
     if resume:
         run_dir = resume
-        source = RunDir(resume).file("config.yaml")
+        source = RunDir(resume).file(CONFIG)
         with open(source) as f:
             resolved = yaml.safe_load(f)
         if resolved.get("algorithm") != algorithm or resolved.get("reward") != reward_name:

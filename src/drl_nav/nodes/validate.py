@@ -6,7 +6,7 @@ import rospy
 
 from drl_nav.agents import CheckpointError, load_agent
 from drl_nav.common.paths import package_path, world_files
-from drl_nav.common.rundir import RunDir, digest
+from drl_nav.common.rundir import CONFIG, SELECTED, RunDir, digest
 from drl_nav.rl.env import NavEnv
 from drl_nav.rl.evaluation import evaluate
 from drl_nav.rl.rewards import Reward, load_config
@@ -43,7 +43,7 @@ def main():
     try:
         guide = make_guide(guidance, package_path("config", "baseline.yaml"))
     except (OSError, ValueError) as e:
-        rospy.logfatal("validator: %s: %s", os.path.join(run_dir, "config.yaml"), e)
+        rospy.logfatal("validator: %s: %s", RunDir(run_dir).file(CONFIG), e)
         return 2
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
                  eval_episodes_file=world_files(world)[1], guide=guide, initial_action=RunDir(run_dir).initial_action())
@@ -86,5 +86,5 @@ def main():
         return 0
     best = write_results(run_dir, combined, worlds)
     rospy.loginfo("validator: picked the agent at %d steps (%.0f%% on %s) -> %s", best["total_steps"],
-                  100 * best["eval/success_rate"], " and ".join(worlds), os.path.join(run_dir, "selected.pt"))
+                  100 * best["eval/success_rate"], " and ".join(worlds), RunDir(run_dir).file(SELECTED))
     return 0

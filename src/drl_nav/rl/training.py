@@ -64,7 +64,8 @@ class Trainer:
             os.makedirs(run_dir, exist_ok=True)
             self.rundir.write_config(resolved or as_dict(cfg))
         os.makedirs(os.path.dirname(self.rundir.eval_checkpoint(0)), exist_ok=True)
-        self.episodes_log = CsvLog(self.rundir.file(rd.EPISODES), EPISODE_FIELDS + ["reward/" + t for t in self.term_names])
+        self.episodes_log = CsvLog(self.rundir.file(rd.EPISODES),
+                                   EPISODE_FIELDS + ["reward/" + t for t in self.term_names])
         self.updates_log = CsvLog(self.rundir.file(rd.UPDATES), UPDATE_FIELDS)
         self.evals_log = CsvLog(self.rundir.file(rd.EVALS), EVAL_FIELDS)
 
