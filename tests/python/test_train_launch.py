@@ -14,12 +14,19 @@ TINY = {"steps": 300, "start_steps": 150, "batch_size": 32, "hidden": [16, 16], 
         "env": {"max_steps": 40, "curriculum_start": 3.0, "curriculum_steps": 1000}}
 
 
-def launch(tmp_path, **args):
+def launch(tmp_path, shell=None, **args):
+    """shell: the environment variables to set or (None) to unset on top of the loopback ones."""
     port = rosenv.free_port()
     cmd = ["roslaunch", "-p", str(port), "drl_nav", "train.launch"] + ["%s:=%s" % kv for kv in args.items()]
     log = tmp_path / ("launch_%d.log" % port)
+    env = rosenv.loopback_env(port)
+    for name, value in (shell or {}).items():
+        if value is None:
+            env.pop(name, None)
+        else:
+            env[name] = value
     with open(log, "w") as out:
-        subprocess.run(cmd, env=rosenv.loopback_env(port), stdout=out, stderr=subprocess.STDOUT, timeout=300)
+        subprocess.run(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, timeout=300)
     return log.read_text()
 
 
@@ -37,7 +44,11 @@ def rows(path):
 
 def test_short_run_writes_the_run_directory_and_resumes(tmp_path, tiny_config):
     run = tmp_path / "run"
-    out = launch(tmp_path, algorithm="td3", reward="dense", seed=3, run_dir=run, config=tiny_config)
+    # As `roslaunch` typed in a shell starts it: no BLAS thread variable, or one that asks for more threads.
+    out = launch(tmp_path, shell={"OPENBLAS_NUM_THREADS": None, "OMP_NUM_THREADS": "4"}, algorithm="td3",
+                 reward="dense", seed=3, run_dir=run, config=tiny_config)
+    # What the trainer's own OpenBLAS and torch report, from inside the node.
+    assert "trainer: threads: OpenBLAS 1, torch 1 (DRL_NAV_THREADS=1)" in out
     assert "mapper (drl_nav/mapper_node)" in out  # the dense reward reads the map's information gain
     for name in ("config.yaml", "episodes.csv", "updates.csv", "evals.csv", "checkpoint.pt", "best.pt", "buffer.npz",
                  "curves.png"):

@@ -8,7 +8,7 @@ import rospy
 from geometry_msgs.msg import Pose2D, Twist
 
 from drl_nav.agents import CheckpointError, load_agent
-from drl_nav.common import files
+from drl_nav.common import files, threads
 from drl_nav.common.names import BASELINE, EVENTS_TOPIC
 from drl_nav.common.paths import package_path, world_files
 from drl_nav.common.rundir import RunDir
@@ -74,6 +74,7 @@ class StateTrace:
 
 def main():
     rospy.init_node("evaluator", disable_signals=True)
+    rospy.loginfo("evaluator: threads: %s", threads.described())
     if not rospy.has_param("~policy"):
         rospy.logfatal("evaluator: ~policy is not set (a run directory, a checkpoint or %s); "
                        "evaluate.launch sets it", BASELINE)

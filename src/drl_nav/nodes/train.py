@@ -8,6 +8,7 @@ import time
 import rospy
 import yaml
 
+from drl_nav.common import threads
 from drl_nav.common.config import ConfigError, as_dict
 from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS
 from drl_nav.common.paths import package_path, world_files
@@ -66,6 +67,7 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
 
 def main(algorithm=None):
     rospy.init_node("trainer", disable_signals=True)  # Ctrl-C reaches the loop, which checkpoints
+    rospy.loginfo("trainer: threads: %s (%s=%d)", threads.described(), threads.VARIABLE, threads.wanted())
     p = lambda name, default: rospy.get_param("~" + name, default)
     algorithm = algorithm or p("algorithm", "sac")
     try:

@@ -5,6 +5,7 @@ import os
 import rospy
 
 from drl_nav.agents import CheckpointError, load_agent
+from drl_nav.common import threads
 from drl_nav.common.paths import package_path, world_files
 from drl_nav.common.rundir import CONFIG, SELECTED, RunDir, digest
 from drl_nav.rl.env import NavEnv
@@ -19,6 +20,7 @@ from drl_nav.ros.sim_client import SimClient
 
 def main():
     rospy.init_node("validator", disable_signals=True)
+    rospy.loginfo("validator: threads: %s", threads.described())
 
     run_dir = rospy.get_param("~run_dir", "")
     world = rospy.get_param("~world", DEFAULT_WORLDS[0])
