@@ -106,7 +106,11 @@ endif()
 
 # The install space (catkin_make install): the nodes, the tools, the libraries they load (the planner core is
 # loaded by name through ctypes from install/lib, which install/setup.bash puts on the library path), the Python
-# entry points (with their shebangs resolved) and every file the launches and nodes read.
+# entry points (with their shebangs resolved) and every file the launches and nodes read. The package's folders in
+# catkin_ws/src/drl_nav are links to the top level, which install() would copy as (dangling) links: the files are
+# installed from where the links point.
+get_filename_component(DRL_NAV_ROOT ${CMAKE_CURRENT_LIST_FILE} REALPATH)
+get_filename_component(DRL_NAV_ROOT ${DRL_NAV_ROOT} DIRECTORY)
 install(TARGETS sim_node mapper_node mapper_eval sim_core_bench
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core drl_nav_planner_core drl_nav_mapper_eval
@@ -114,9 +118,11 @@ install(TARGETS drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core drl_nav_pl
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_GLOBAL_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(DIRECTORY include/drl_nav/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-file(GLOB DRL_NAV_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*)
+install(DIRECTORY ${DRL_NAV_ROOT}/include/drl_nav/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+file(GLOB DRL_NAV_SCRIPTS ${DRL_NAV_ROOT}/scripts/*)
 catkin_install_python(PROGRAMS ${DRL_NAV_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY config launch models rviz urdf worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES ${DRL_NAV_ROOT}/package.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY ${DRL_NAV_ROOT}/config ${DRL_NAV_ROOT}/launch ${DRL_NAV_ROOT}/models ${DRL_NAV_ROOT}/rviz
+                  ${DRL_NAV_ROOT}/urdf ${DRL_NAV_ROOT}/worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The grids the launches default to; the pilots stay in the repository.
-install(DIRECTORY results/grids DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/results)
+install(DIRECTORY ${DRL_NAV_ROOT}/results/grids DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/results)
