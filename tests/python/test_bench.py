@@ -3,12 +3,14 @@ It asserts no speed: timing goals belong to the benchmark, not to tests."""
 import json
 import subprocess
 
+from drl_nav.rl.config import resolve_config
+
 KEYS = ["core_steps_per_s", "lockstep_steps_per_s", "lockstep_cloud_steps_per_s", "step_latency_ms_mean",
         "step_latency_ms_p99", "mapper_update_ms", "octomap_insert_ms"]
 
 
 def test_bench_prints_one_json_line_with_the_contract_keys(tmp_path):
-    out = subprocess.run(["rosrun", "drl_nav", "bench", "--steps", "300", "--log-dir", str(tmp_path)],
+    out = subprocess.run(["rosrun", "drl_nav", "bench", "--steps", "300", "--updates", "5", "--log-dir", str(tmp_path)],
                          check=True, capture_output=True, text=True, timeout=300).stdout
     lines = [l for l in out.splitlines() if l.strip()]
     assert len(lines) == 1, out
@@ -19,3 +21,15 @@ def test_bench_prints_one_json_line_with_the_contract_keys(tmp_path):
     assert figures["train_env_steps_per_s"] > 0 and figures["plan_ms"] > 0
     assert set(figures["updates_per_s"]) == {"sac", "td3", "ddpg"}
     assert figures["step_latency_ms_p99"] >= figures["step_latency_ms_mean"] * 0.5
+    assert figures["train_launch_steps_per_s"] > 0 and 0 < figures["lockstep_share_of_core"]
+    learner = figures["learner"]
+    assert learner["matmul_gflops"] > 0 and learner["torch_threads"] == 1
+    configured, large = learner["updates_configured"], learner["updates_256x256_batch256"]
+    shipped = resolve_config({})
+    assert (configured["hidden"], configured["batch"]) == (shipped.hidden, shipped.batch_size)
+    # The multiply-adds of a layer of m x n weights on a batch of b: m n b, forward and backward alike.
+    scale = 256 ** 3 / (shipped.hidden[0] ** 2 * shipped.batch_size)
+    for algorithm in ("sac", "td3", "ddpg"):
+        ratio = large[algorithm]["mflop_per_update"] / configured[algorithm]["mflop_per_update"]
+        assert 0.75 * scale < ratio <= scale  # the input and output layers scale less than the square one
+        assert 0 < large[algorithm]["share_of_matmul"]

@@ -14,31 +14,49 @@ step_latency_ms_mean/_p99  per-step round trip in the training configuration
 cloud_ms                   cast and publish of one full cloud, from the cloud run
 train_env_steps_per_s      NavEnv steps through ROS (sim + mapper + dense reward), random actions
 updates_per_s              gradient updates per second for each algorithm, batch 256, 256x256 networks,
-                           one torch thread
+                           one torch thread (learner's updates_256x256_batch256, kept under its old name)
+learner                    drl_nav.tools.bench_learner: this machine's matrix-multiply GFLOP/s (torch, one
+                           thread), and per algorithm at the training config's sizes and at 256x256 / batch 256:
+                           updates/s, MFLOP per update, and the share of the matrix-multiply rate that makes;
+                           with --peers, Stable-Baselines3's SAC update timed in turns with ours
+train_launch_steps_per_s   roslaunch drl_nav train.launch (SAC, dense reward: simulator, mapper and learner
+                           together, the training config's sizes), steps per second once it learns
+lockstep_share_of_core     lockstep_2core_steps_per_s / core_steps_per_s: how much of the core's rate gets
+                           through ROS, side by side in this run
+
+--peers PYTHON: the interpreter of a venv that has Stable-Baselines3 beside Debian's torch, for example
+    /usr/bin/python3 -m venv --system-site-packages ~/sb3
+    ~/sb3/bin/pip install --no-deps stable-baselines3==2.3.2 gymnasium==0.29.1 cloudpickle farama-notifications
+    apt-get install python3-pandas
+    rosrun drl_nav bench --peers ~/sb3/bin/python
 plan_ms                    one global plan (costmap and Dijkstra potential) across a 20 x 20 m map of 5 cm
                            cells with 40 boxes: the path guide and the baseline make one every second
 """
 import argparse
 import json
 import os
+import shutil
 import subprocess
+import tempfile
 import time
 
 import numpy as np
 import rospy
-import torch
+import yaml
 from sensor_msgs.msg import PointCloud2
 
-from drl_nav.agents import ALGORITHMS, ReplayBuffer
+from drl_nav.common import files
 from drl_nav.common.paths import package_path
 from drl_nav.planning.costmap import CostMap
 from drl_nav.planning.params import PlannerParams
 from drl_nav.planning.potential import Potential
+from drl_nav.rl.config import load_train_file
 from drl_nav.rl.env import NavEnv
 from drl_nav.rl.rewards import Reward, load_config
 from drl_nav.ros import launch as rosenv
 from drl_nav.ros.mapper_client import MapperClient
 from drl_nav.ros.sim_client import SimClient
+from drl_nav.tools.bench_learner import learner_figures
 
 
 def devel_lib():
@@ -86,18 +104,34 @@ def lockstep_run(libdir, world, steps, cloud, cpu, log_dir):
         rosenv.stop(node)
 
 
-def updates_per_s(algorithm, n=60):
-    torch.set_num_threads(1)
-    agent = ALGORITHMS[algorithm](25, 2, hidden=(256, 256))
-    buf, rng = ReplayBuffer(25, 2, 10000), np.random.default_rng(0)
-    for _ in range(10000):
-        buf.add(rng.random(25), rng.uniform(-1, 1, 2), rng.random(), rng.random(25), 0.0)
-    for _ in range(5):
-        agent.update(buf.sample(256, rng))
-    t0 = time.perf_counter()
-    for _ in range(n):
-        agent.update(buf.sample(256, rng))
-    return n / (time.perf_counter() - t0)
+def train_launch_steps_per_s(log_dir, steps=1500, timeout=300):
+    """Steps per second of a real train.launch (SAC, dense reward, the shipped config's sizes), measured over
+    `steps` steps once the random-action phase has ended, from the rows its trainer logs; the launch is stopped
+    there."""
+    run_dir = tempfile.mkdtemp(prefix="drl_nav_bench_", dir=log_dir)
+    config = os.path.join(run_dir, "config_override.yaml")
+    start = 500
+    with open(config, "w") as f:
+        yaml.safe_dump({"start_steps": start, "eval_every": 0, "checkpoint_every": 0, "steps": 10 ** 6}, f)
+    updates = os.path.join(run_dir, "run", "updates.csv")
+    with open(os.path.join(log_dir, "bench_train_launch.log"), "w") as out:
+        launch = rosenv.start_launch(["train.launch", "algorithm:=sac", "reward:=dense", "config:=" + config,
+                                      "run_dir:=" + os.path.join(run_dir, "run")], out)
+        try:
+            marks, deadline = [], time.monotonic() + timeout
+            while time.monotonic() < deadline and launch.poll() is None:
+                rows = files.read_csv(updates)
+                if rows:
+                    done = int(rows[-1]["total_steps"])
+                    if not marks and done >= start + 200:
+                        marks.append((time.monotonic(), done))
+                    elif marks and done >= marks[0][1] + steps:
+                        return (done - marks[0][1]) / (time.monotonic() - marks[0][0])
+                time.sleep(0.1)
+            raise RuntimeError("train.launch did not train %d steps within %d s (see %s)" % (steps, timeout, out.name))
+        finally:
+            rosenv.stop(launch, grace=20)
+            shutil.rmtree(run_dir, ignore_errors=True)
 
 
 def plan_ms(n=20):
@@ -139,11 +173,24 @@ def env_steps_per_s(libdir, log_dir, steps):
         rosenv.stop(sim)
 
 
+def peers(python, n):
+    """peer_ratio in the interpreter that has Stable-Baselines3, this package on its path."""
+    code = ("import json; from drl_nav.tools.bench_learner import peer_ratio; "
+            "print(json.dumps(peer_ratio((256, 256), 256, %d)))" % n)
+    p = subprocess.run([python, "-c", code], capture_output=True, text=True)
+    if p.returncode != 0:
+        return "%s could not time Stable-Baselines3: %s" % (python, (p.stderr.strip().splitlines() or ["?"])[-1])
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--steps", type=int, default=5000)
     ap.add_argument("--world", default="train")
     ap.add_argument("--log-dir", default=os.environ.get("ROS_LOG_DIR", "/tmp"))
+    ap.add_argument("--peers", default="", metavar="PYTHON",
+                    help="an interpreter that can import Stable-Baselines3 (see above): time its SAC update too")
+    ap.add_argument("--updates", type=int, default=60, help="updates per timed learner figure")
     args = ap.parse_args()
 
     libdir = devel_lib()
@@ -175,8 +222,15 @@ def main():
         "step_latency_ms_mean": round(1000.0 * float(one["lat"].mean()), 4),
         "step_latency_ms_p99": round(1000.0 * float(np.percentile(one["lat"], 99)), 4),
     })
-    out["updates_per_s"] = {a: round(updates_per_s(a, n=20 if args.steps < 1000 else 60), 1)
-                            for a in ("sac", "td3", "ddpg")}
+    out["train_launch_steps_per_s"] = round(train_launch_steps_per_s(args.log_dir, 300 if args.steps < 1000 else 1500),
+                                            1)
+    out["lockstep_share_of_core"] = round(two["steps_per_s"] / core["core_steps_per_s"], 3)
+    shipped = load_train_file(package_path("config", "train.yaml"))
+    out["learner"] = learner_figures((shipped.hidden, shipped.batch_size), args.updates)
+    out["updates_per_s"] = {a: f["updates_per_s"] for a, f in out["learner"]["updates_256x256_batch256"].items()
+                            if isinstance(f, dict)}
+    if args.peers:
+        out["learner"]["peers"] = peers(args.peers, args.updates)
     out["plan_ms"] = round(plan_ms(), 2)
     print(json.dumps(out))
 
