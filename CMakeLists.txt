@@ -67,7 +67,7 @@ add_library(drl_nav_ros_common src/ros_common/ros_params.cpp)
 target_link_libraries(drl_nav_ros_common ${catkin_LIBRARIES})
 
 # ROS wrapper and its main.
-add_library(drl_nav_sim_ros src/sim_node/sim_ros.cpp)
+add_library(drl_nav_sim_ros src/sim_node/sim_ros.cpp src/sim_node/step_socket.cpp)
 target_link_libraries(drl_nav_sim_ros drl_nav_sim_core drl_nav_ros_common ${catkin_LIBRARIES})
 add_dependencies(drl_nav_sim_ros ${PROJECT_NAME}_generate_messages_cpp)
 add_executable(sim_node src/sim_node/main.cpp)

@@ -5,6 +5,8 @@
 
 world: cluttered          # a name in worlds/ (train, sparse, cluttered) or a path to an SDF file
 lockstep: false           # true: time advances only through ~step (training); false: free-running
+step_socket: true         # lockstep: ~step also on a Unix socket in a folder of mode 0700 (~step_socket_path), with less
+                          # overhead than rospy's service call; drl_nav.ros.sim_client steps through it when it is there
 real_time_factor: 1.0     # free-running speed; 0 = as fast as possible
 cmd_timeout: 0.5          # s of sim time without cmd_vel before the robot brakes (free-running)
 seed: 0                   # seeds placement, sensor noise, odometry noise and ODE

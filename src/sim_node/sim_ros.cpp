@@ -49,6 +49,7 @@ void readParameters(const ros::NodeHandle& pnh, SimNodeOptions& o, SimConfig& c)
   o.worlds_dir = ros::package::getPath("drl_nav") + "/worlds";
   p.get("worlds_dir", o.worlds_dir);
   p.get("lockstep", o.lockstep);
+  p.get("step_socket", o.step_socket);
   p.get("real_time_factor", o.real_time_factor);
   p.get("cmd_timeout", o.cmd_timeout);
   p.get("start", o.start);
@@ -127,6 +128,13 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   mount.transform.translation.z = config.lidar.mount.p.z;
   mount.transform.rotation.w = 1.0;
   static_tf_.sendTransform(mount);
+
+  if (options_.lockstep && options_.step_socket) {
+    step_socket_ = std::make_unique<StepSocket>([this](double v, double w) { return socketStep(v, w); });
+    pnh_.setParam("step_socket_path", step_socket_->path());
+    ROS_INFO("lockstep: %s also steps on the Unix socket %s", pnh_.resolveName("step").c_str(),
+             step_socket_->path().c_str());
+  }
 }
 
 void SimNode::initialReset() {
@@ -154,7 +162,7 @@ void SimNode::run() {
   ROS_INFO("free-running at real-time factor %g", options_.real_time_factor);
   ros::WallTime next = ros::WallTime::now();
   while (ros::ok()) {
-    ros::spinOnce();
+    ros::spinOnce();  // free-running has no socket thread: the simulator is this loop's alone
     const Observation& now = sim_->observation();
     const bool stale = cmd_time_ns_ < 0 || (now.time_ns - cmd_time_ns_) * 1e-9 > options_.cmd_timeout;
     try {
@@ -191,6 +199,7 @@ bool SimNode::onStep(Step::Request& req, Step::Response& res) {
     ROS_WARN_ONCE("%s", res.message.c_str());
     return true;
   }
+  std::lock_guard<std::mutex> lock(sim_mutex_);
   try {
     const Observation& obs = sim_->step(req.linear, req.angular);
     publish(obs);
@@ -204,7 +213,20 @@ bool SimNode::onStep(Step::Request& req, Step::Response& res) {
   return true;
 }
 
+std::pair<bool, std::vector<std::uint8_t>> SimNode::socketStep(double linear, double angular) {
+  Step::Request req;
+  Step::Response res;
+  req.linear = linear, req.angular = angular;
+  onStep(req, res);
+  if (!res.success) return {false, std::vector<std::uint8_t>(res.message.begin(), res.message.end())};
+  std::vector<std::uint8_t> bytes(ros::serialization::serializationLength(res.observation));
+  ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  ros::serialization::serialize(out, res.observation);
+  return {true, std::move(bytes)};
+}
+
 bool SimNode::onReset(Reset::Request& req, Reset::Response& res) {
+  std::lock_guard<std::mutex> lock(sim_mutex_);
   ResetOptions r;
   if (!req.random_start) r.start = Pose2D{req.start.x, req.start.y, req.start.theta};
   if (!req.random_goal) r.goal = std::array<double, 2>{req.goal_x, req.goal_y};

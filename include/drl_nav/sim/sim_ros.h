@@ -8,11 +8,13 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "drl_nav/Reset.h"
 #include "drl_nav/Step.h"
 #include "drl_nav/sim/simulator.h"
+#include "drl_nav/sim/step_socket.h"
 
 namespace drl_nav {
 
@@ -20,6 +22,7 @@ struct SimNodeOptions {
   std::string world = "cluttered";
   std::string worlds_dir;
   bool lockstep = false;
+  bool step_socket = true;        // lockstep: also serve ~step on a Unix socket (~step_socket_path)
   double real_time_factor = 1.0;  // free-running only; 0 runs as fast as possible
   bool publish_cloud = true;
   double cmd_timeout = 0.5;       // s of sim time without cmd_vel before the robot stops
@@ -39,6 +42,8 @@ class SimNode {
 
  private:
   bool onStep(Step::Request& req, Step::Response& res);
+  // The socket's step: the service's, serialised as the service's StepObservation.
+  std::pair<bool, std::vector<std::uint8_t>> socketStep(double linear, double angular);
   bool onReset(Reset::Request& req, Reset::Response& res);
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
   void publish(const Observation& obs);
@@ -57,6 +62,10 @@ class SimNode {
   std::int64_t cmd_time_ns_ = -1;
   std::vector<CloudPoint> cloud_;
   std::size_t refused_commands_ = 0;
+  // The socket steps on a thread of its own; this keeps it and the ROS callbacks from touching the simulator
+  // at once.
+  std::mutex sim_mutex_;
+  std::unique_ptr<StepSocket> step_socket_;
 };
 
 }  // namespace drl_nav

@@ -6,9 +6,11 @@ core_steps_per_s           the ROS-free core alone (physics, planar scan, odomet
 mapper_update_ms(_p99)     grid + scan matcher per scan, on the scripted cluttered drive (ROS-free)
 octomap_insert_ms          one full cloud into the OctoMap, same drive
 slam_rmse_m/_deg, odom_rmse_m/_deg, map_f1   the mapper's accuracy on that drive
-lockstep_steps_per_s       step service round trips from a rospy client, training configuration
-                           (state scan only; nothing subscribed), sim and client on one core
+lockstep_steps_per_s       lockstep steps from drl_nav.ros.sim_client, as training steps (the simulator's step
+                           socket), training configuration (state scan only; nothing subscribed), sim and client
+                           on one core
 lockstep_2core_steps_per_s the same with sim and client free to use both cores
+lockstep_service_2core_steps_per_s  the same through the ~step service (rospy's service call)
 lockstep_cloud_steps_per_s step round trips with the full 16-ring cloud published to a subscriber
 step_latency_ms_mean/_p99  per-step round trip in the training configuration
 cloud_ms                   cast and publish of one full cloud, from the cloud run
@@ -21,8 +23,8 @@ learner                    drl_nav.tools.bench_learner: this machine's matrix-mu
                            with --peers, Stable-Baselines3's SAC update timed in turns with ours
 train_launch_steps_per_s   roslaunch drl_nav train.launch (SAC, dense reward: simulator, mapper and learner
                            together, the training config's sizes), steps per second once it learns
-lockstep_share_of_core     lockstep_2core_steps_per_s / core_steps_per_s: how much of the core's rate gets
-                           through ROS, side by side in this run
+lockstep_share_of_core     lockstep_2core_steps_per_s / the core's rate measured just before and after it: how
+                           much of the core's rate gets through ROS (lockstep_service_share_of_core: the service's)
 
 --peers PYTHON: the interpreter of a venv that has Stable-Baselines3 beside Debian's torch, for example
     /usr/bin/python3 -m venv --system-site-packages ~/sb3
@@ -68,7 +70,7 @@ def devel_lib():
     raise RuntimeError("sim_node not found on CMAKE_PREFIX_PATH: source catkin_ws/devel/setup.bash")
 
 
-def lockstep_run(libdir, world, steps, cloud, cpu, log_dir):
+def lockstep_run(libdir, world, steps, cloud, cpu, log_dir, use_socket=True):
     cmd = [os.path.join(libdir, "sim_node"), "__name:=sim", "_world:=" + world, "_lockstep:=true",
            "_lidar/publish_cloud:=%s" % ("true" if cloud else "false")]
     node = rosenv.start_node(cmd, os.path.join(log_dir, "bench_sim_%s.log" % ("cloud" if cloud else "state")), cpu)
@@ -82,7 +84,7 @@ def lockstep_run(libdir, world, steps, cloud, cpu, log_dir):
             deadline = time.time() + 10
             while sub.get_num_connections() == 0 and time.time() < deadline:
                 time.sleep(0.05)
-        client = SimClient("/sim")
+        client = SimClient("/sim", use_socket=use_socket)
         rng = np.random.default_rng(0)
         actions = np.column_stack([rng.uniform(0, 1, steps), rng.uniform(-1.5, 1.5, steps)])
         client.reset(seed=0)
@@ -102,6 +104,11 @@ def lockstep_run(libdir, world, steps, cloud, cpu, log_dir):
         return {"steps_per_s": steps / total, "lat": lat, "clouds": received[0]}
     finally:
         rosenv.stop(node)
+
+
+def core_rate(libdir, world_file, steps):
+    return json.loads(subprocess.check_output([os.path.join(libdir, "sim_core_bench"), world_file,
+                                               str(steps)]).decode())["core_steps_per_s"]
 
 
 def train_launch_steps_per_s(log_dir, steps=1500, timeout=300):
@@ -197,6 +204,7 @@ def main():
     world_file = package_path("worlds", args.world + ".sdf")
     core = json.loads(subprocess.check_output([os.path.join(libdir, "sim_core_bench"), world_file,
                                                str(args.steps)]).decode())
+    core_before = core["core_steps_per_s"]
     out = {"world": args.world, "steps": args.steps, "core_steps_per_s": round(core["core_steps_per_s"], 1),
            "core_cloud_steps_per_s": round(core["core_cloud_steps_per_s"], 1)}
     cluttered = package_path("worlds", "cluttered.sdf")
@@ -208,7 +216,10 @@ def main():
         os.sched_setaffinity(0, {0})
         one = lockstep_run(libdir, args.world, args.steps, False, 0, args.log_dir)
         os.sched_setaffinity(0, set(range(os.cpu_count())))
+        # The machine's speed drifts: the core is timed again between the lockstep runs, for the shares.
         two = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir)
+        core_between = core_rate(libdir, world_file, args.steps)
+        service = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir, use_socket=False)
         cloud_steps = max(500, args.steps // 5)
         cloud = lockstep_run(libdir, args.world, cloud_steps, True, None, args.log_dir)
         out["train_env_steps_per_s"] = round(env_steps_per_s(libdir, args.log_dir, max(500, args.steps // 2)), 1)
@@ -224,7 +235,10 @@ def main():
     })
     out["train_launch_steps_per_s"] = round(train_launch_steps_per_s(args.log_dir, 300 if args.steps < 1000 else 1500),
                                             1)
-    out["lockstep_share_of_core"] = round(two["steps_per_s"] / core["core_steps_per_s"], 3)
+    beside = (core_before + core_between) / 2
+    out["lockstep_service_2core_steps_per_s"] = round(service["steps_per_s"], 1)
+    out["lockstep_share_of_core"] = round(two["steps_per_s"] / beside, 3)
+    out["lockstep_service_share_of_core"] = round(service["steps_per_s"] / beside, 3)
     shipped = load_train_file(package_path("config", "train.yaml"))
     out["learner"] = learner_figures((shipped.hidden, shipped.batch_size), args.updates)
     out["updates_per_s"] = {a: f["updates_per_s"] for a, f in out["learner"]["updates_256x256_batch256"].items()
