@@ -1,6 +1,6 @@
 """A thin client of the simulator's lockstep services. Where the simulator also serves its step on a Unix socket
 (its ~step_socket_path parameter, drl_nav/sim/step_socket.h), step() goes through it: the same step and the same
-StepObservation bytes as the ~step service's, a third of the service call's overhead."""
+StepObservation bytes as the ~step service's, with about half the service call's overhead (rosrun drl_nav bench)."""
 import socket
 import struct
 
