@@ -31,7 +31,7 @@ def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=11000
             for at in (steps // 2, steps):
                 rate = picked[1] if at == picked[0] else 0.1
                 w.writerow([at, rate] + [rate] * len(validation_worlds) + [int(at == picked[0])])
-    (d / "buffer.npz").write_bytes(b"big")
+    (d / "buffer_0110000.npz").write_bytes(b"big")
     if evaluations:
         write_evaluations(d, goals, jerk)
     return d

@@ -38,7 +38,7 @@ def test_each_agent_learns_point_goal(algorithm, tmp_path):
     agent, result = train(algorithm, tmp_path / "run")
     assert result["eval/mean_return"] >= THRESHOLD, result
     assert result["eval/success_rate"] == 1.0
-    for name in ("config.yaml", "episodes.csv", "updates.csv", "evals.csv", "checkpoint.pt", "buffer.npz",
+    for name in ("config.yaml", "episodes.csv", "updates.csv", "evals.csv", "checkpoint.pt", "buffer_0004000.npz",
                  "curves.png"):
         assert os.path.getsize(tmp_path / "run" / name) > 0, name
     # The agent of every evaluation (here only the final one) is kept for the validation world to pick from.
@@ -142,14 +142,14 @@ def test_a_resume_after_a_hard_kill_drops_what_was_logged_past_the_checkpoint(tm
         save(trainer)
         if not kept.exists():
             kept.mkdir()
-            for name in ("checkpoint.pt", "buffer.npz"):
+            for name in ("checkpoint.pt", "buffer_0000600.npz"):
                 shutil.copy(run / name, kept / name)
     monkeypatch.setattr(Trainer, "save", save_and_keep_the_first)
     env = PointGoal(0)
     Trainer(env, make_agent("td3", env.obs_dim, env.act_dim, cfg), cfg, str(run)).run(progress=False)
     monkeypatch.setattr(Trainer, "save", save)
     before = open(run / "episodes.csv").read().splitlines()
-    for name in ("checkpoint.pt", "buffer.npz"):  # killed: all past step 600 is in the logs only
+    for name in ("checkpoint.pt", "buffer_0000600.npz"):  # killed: all past step 600 is in the logs only
         shutil.copy(kept / name, run / name)
 
     trainer = Trainer(env, make_agent("td3", env.obs_dim, env.act_dim, cfg), cfg, str(run), resume=True)
@@ -220,3 +220,42 @@ def test_the_shipped_training_config_holds_the_defaults_and_the_guided_one_only_
         == resolve_config({})
     with pytest.raises(ConfigError, match="train_guided.yaml: 'steps' must be >= 1"):
         load_train_file(os.path.join(config, "train_guided.yaml"), steps=0)
+
+
+def test_a_kill_between_the_buffer_and_the_checkpoint_leaves_a_consistent_pair(tmp_path, monkeypatch):
+    """kill -9 after the buffer of step 600 is written but before its checkpoint: the checkpoint of step 300
+    and the buffer it names stand, the resume takes that pair, and what the kill left behind goes."""
+    run = tmp_path / "run"
+    cfg = resolve_config(dict(SMALL, steps=900, start_steps=100, eval_every=0, checkpoint_every=300))
+    save, saves = Trainer.save, []
+
+    class Killed(BaseException):
+        pass
+
+    def killed_at_the_second(trainer):
+        saves.append(trainer.total_steps)
+        if len(saves) == 2:
+            trainer.buffer.save(trainer.rundir.buffer_file(trainer.total_steps))  # the first of the two writes
+            (run / "checkpoint.pt.tmp").write_bytes(b"half a checkpoint")
+        if len(saves) >= 2:  # dead: not even the trainer's last-gasp save on the way out runs
+            raise Killed()
+        save(trainer)
+    monkeypatch.setattr(Trainer, "save", killed_at_the_second)
+    env = PointGoal(0)
+    with pytest.raises(Killed):
+        Trainer(env, make_agent("sac", env.obs_dim, env.act_dim, cfg), cfg, str(run)).run(progress=False)
+    assert saves[:2] == [300, 600] and (run / "buffer_0000600.npz").exists()
+    monkeypatch.setattr(Trainer, "save", save)
+    trainer = Trainer(env, make_agent("sac", env.obs_dim, env.act_dim, cfg), cfg, str(run), resume=True)
+    assert trainer.total_steps == 300 and len(trainer.buffer) == 300
+    assert sorted(f for f in os.listdir(run) if "buffer" in f or ".tmp" in f) == ["buffer_0000300.npz"]
+    trainer.run(progress=False)
+    assert sorted(f for f in os.listdir(run) if "buffer" in f) == ["buffer_0000900.npz"]
+    # A checkpoint whose buffer has gone is refused with both names, not resumed with an empty buffer.
+    os.remove(run / "buffer_0000900.npz")
+    with pytest.raises(ConfigError, match="checkpoint.pt names its replay buffer .*buffer_0000900.npz, which is "
+                                          "missing"):
+        Trainer(env, make_agent("sac", env.obs_dim, env.act_dim, cfg), cfg, str(run), resume=True)
+    (run / "buffer_0000900.npz").write_bytes(b"not a buffer")
+    with pytest.raises(ValueError, match="buffer_0000900.npz: not a readable replay buffer"):
+        Trainer(env, make_agent("sac", env.obs_dim, env.act_dim, cfg), cfg, str(run), resume=True)

@@ -176,7 +176,7 @@ def test_publish_copies_the_small_files_of_finished_evaluated_runs_only(tmp_path
     got = set(os.listdir(dest / "sac_dense_s0"))
     assert {"selected.pt", "validation.csv", "config.yaml", "evals.csv", "eval_sparse.json",
             "eval_cluttered.json"} <= got
-    assert "buffer.npz" not in got and "best.pt" not in got
+    assert not [f for f in got if f.startswith("buffer")] and "best.pt" not in got
     make_run(runs, "sac", "dense", 1, (64, 50))  # trained before validation: its best.pt is the policy
     pipeline.publish(str(runs), str(dest), 110000)
     assert "best.pt" in os.listdir(dest / "sac_dense_s1") and "selected.pt" not in os.listdir(dest / "sac_dense_s1")

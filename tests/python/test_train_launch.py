@@ -50,8 +50,8 @@ def test_short_run_writes_the_run_directory_and_resumes(tmp_path, tiny_config):
     # What the trainer's own OpenBLAS and torch report, from inside the node.
     assert "trainer: threads: OpenBLAS 1, torch 1 (DRL_NAV_THREADS=1)" in out
     assert "mapper (drl_nav/mapper_node)" in out  # the dense reward reads the map's information gain
-    for name in ("config.yaml", "episodes.csv", "updates.csv", "evals.csv", "checkpoint.pt", "best.pt", "buffer.npz",
-                 "curves.png"):
+    for name in ("config.yaml", "episodes.csv", "updates.csv", "evals.csv", "checkpoint.pt", "best.pt",
+                 "buffer_0000300.npz", "curves.png"):
         assert (run / name).exists(), name
     resolved = yaml.safe_load((run / "config.yaml").read_text())
     assert (resolved["algorithm"], resolved["reward"], resolved["seed"]) == ("td3", "dense", 3)
@@ -158,4 +158,4 @@ def test_ctrl_c_leaves_a_loadable_checkpoint(tmp_path, tiny_config):
     agent = load_agent(str(run / "checkpoint.pt"))
     _, meta = read_checkpoint(str(run / "checkpoint.pt"))
     assert agent.name == "sac" and meta["extra"]["total_steps"] > 0
-    assert (run / "buffer.npz").exists()
+    assert (run / meta["extra"]["buffer"]).exists() and meta["extra"]["buffer"].startswith("buffer_")

@@ -6,6 +6,10 @@ import torch
 from drl_nav.common.files import atomic_path
 
 
+class BufferMismatch(ValueError):
+    """A saved buffer of another size or observation than this one."""
+
+
 class ReplayBuffer:
     def __init__(self, obs_dim, act_dim, capacity):
         self.capacity = int(capacity)
@@ -39,11 +43,16 @@ class ReplayBuffer:
                      terminal=self.terminal[:n], pos=np.array(self.pos), capacity=np.array(self.capacity))
 
     def load(self, path):
-        with np.load(path) as d:
-            if int(d["capacity"]) != self.capacity or d["obs"].shape[1] != self.obs.shape[1]:
-                raise ValueError("%s: a buffer of capacity %d and %d-dim observations, not %d and %d" % (
-                    path, int(d["capacity"]), d["obs"].shape[1], self.capacity, self.obs.shape[1]))
-            n = len(d["rew"])
-            for k in ("obs", "act", "rew", "next_obs", "terminal"):
-                getattr(self, k)[:n] = d[k]
-            self.size, self.pos = n, int(d["pos"])
+        try:
+            with np.load(path) as d:
+                if int(d["capacity"]) != self.capacity or d["obs"].shape[1] != self.obs.shape[1]:
+                    raise BufferMismatch("%s: a buffer of capacity %d and %d-dim observations, not %d and %d" % (
+                        path, int(d["capacity"]), d["obs"].shape[1], self.capacity, self.obs.shape[1]))
+                n = len(d["rew"])
+                for k in ("obs", "act", "rew", "next_obs", "terminal"):
+                    getattr(self, k)[:n] = d[k]
+                self.size, self.pos = n, int(d["pos"])
+        except BufferMismatch:
+            raise
+        except Exception as e:  # numpy raises several kinds for a truncated or foreign file
+            raise ValueError("%s: not a readable replay buffer (%s: %s)" % (path, type(e).__name__, e)) from e

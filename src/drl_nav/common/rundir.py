@@ -2,7 +2,7 @@
 fallbacks for runs written by older versions.
 
 A trainer's run directory holds config.yaml (everything resolved), episodes.csv, updates.csv, evals.csv,
-checkpoint.pt with buffer.npz (to resume), best.pt (the best evaluation on the training world), curves.png, and
+checkpoint.pt with the replay buffer it names, buffer_<steps>.npz (buffer.npz before; to resume), best.pt (the best evaluation on the training world), curves.png, and
 evals/<steps>.pt, the agent at every evaluation. The validator adds validation/<world>.csv (and its .partial.csv
 while it runs), validation.csv and selected.pt, the pick; the grid adds eval_<world>.json, each test world's
 scored evaluation, and validate.log. A published run keeps the small files of these."""
@@ -96,6 +96,25 @@ class RunDir:
             if self.exists(name):
                 return self.file(name)
         return self.path
+
+    def buffer_file(self, steps):
+        """The replay buffer saved with the checkpoint of `steps`. Each checkpoint names its own buffer file, and
+        the buffer is written first: a trainer killed between the two writes leaves the last checkpoint with
+        the buffer it names, never a pair from two different steps."""
+        return self.file("buffer_%07d.npz" % steps)
+
+    def stale_files(self, keep=()):
+        """What a trainer killed outright leaves behind: temporary files of interrupted writes, and buffers that
+        no checkpoint names (keep: the one that does)."""
+        out = []
+        for folder in (self.path, self.file("evals"), self.file("validation")):
+            for name in sorted(os.listdir(folder)) if os.path.isdir(folder) else ():
+                path = os.path.join(folder, name)
+                old_buffer = folder == self.path and (name == BUFFER or
+                                                      (name.startswith("buffer_") and name.endswith(".npz")))
+                if (".tmp" in name or old_buffer) and path not in keep:
+                    out.append(path)
+        return out
 
     def eval_checkpoint(self, steps):
         """Where the trainer keeps the agent of the evaluation at `steps`."""

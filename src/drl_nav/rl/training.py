@@ -45,7 +45,7 @@ class Trainer:
         self.resumed_eval_step = None  # the last evaluation before a resume, if any
         self.recent = deque(maxlen=50)
         self.rundir = rd.RunDir(run_dir)
-        self.ckpt, self.buffer_path = self.rundir.file(rd.CHECKPOINT), self.rundir.file(rd.BUFFER)
+        self.ckpt = self.rundir.file(rd.CHECKPOINT)
         if resume:
             extra = agent.load(self.ckpt)
             self.total_steps, self.episode = extra["total_steps"], extra["episode"]
@@ -54,8 +54,7 @@ class Trainer:
             self.resumed_eval_step = extra.get("last_eval_step", -1)
             self.recent.extend(extra.get("recent", []))
             self.rng.bit_generator.state = extra["trainer_rng"]
-            if os.path.exists(self.buffer_path):
-                self.buffer.load(self.buffer_path)
+            self._load_buffer(extra)
             self._record_budget(cfg.steps)
             self._drop_rows_past_checkpoint(extra.get("last_eval_step", self.total_steps))
         else:
@@ -82,12 +81,31 @@ class Trainer:
         if stored and stored.get("steps") != steps:
             self.rundir.write_config(dict(stored, steps=steps))
 
+    def _load_buffer(self, extra):
+        """The buffer the checkpoint names (buffer.npz for a checkpoint from before they were named); then what a
+        kill left behind goes: temporaries, and the buffer of a checkpoint that was never written."""
+        path = self.rundir.file(extra.get("buffer", rd.BUFFER))
+        if os.path.exists(path):
+            self.buffer.load(path)
+        elif "buffer" in extra:
+            raise ConfigError("%s names its replay buffer %s, which is missing: the run cannot resume as it was"
+                              % (self.ckpt, path))
+        for stale in self.rundir.stale_files(keep=(path,)):
+            sys.stderr.write("resume: removing %s, left by a trainer stopped mid-write\n" % stale)
+            os.remove(stale)
+
     def save(self):
+        # The buffer first, under a name of its own: the checkpoint's atomic rename is what switches the pair.
+        buffer_path = self.rundir.buffer_file(self.total_steps)
+        self.buffer.save(buffer_path)
         extra = {"total_steps": self.total_steps, "episode": self.episode, "best_eval": self.best_eval,
                  "recent": list(self.recent), "trainer_rng": self.rng.bit_generator.state,
-                 "wall_s": self.wall_s(), "last_eval_step": self.last_eval_step}
+                 "wall_s": self.wall_s(), "last_eval_step": self.last_eval_step,
+                 "buffer": os.path.basename(buffer_path)}
         self.agent.save(self.ckpt, extra)
-        self.buffer.save(self.buffer_path)
+        for stale in self.rundir.stale_files(keep=(buffer_path,)):
+            if os.path.basename(stale).startswith("buffer"):
+                os.remove(stale)
 
     def wall_s(self):
         return self.wall_before + time.time() - self.wall_start
