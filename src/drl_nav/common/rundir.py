@@ -2,8 +2,8 @@
 fallbacks for runs written by older versions.
 
 A trainer's run directory holds config.yaml (everything resolved), episodes.csv, updates.csv, evals.csv,
-checkpoint.pt with the replay buffer it names, buffer_<steps>.npz (buffer.npz before; to resume), best.pt (the best evaluation on the training world), curves.png, and
-evals/<steps>.pt, the agent at every evaluation. The validator adds validation/<world>.csv (and its .partial.csv
+checkpoint.pt with the replay buffer it names, buffer_<steps>.npz (buffer.npz before; to resume), best.pt (the
+best evaluation on the training world), curves.png, and evals/<steps>.pt, the agent at every evaluation. The validator adds validation/<world>.csv (and its .partial.csv
 while it runs), validation.csv and selected.pt, the pick; the grid adds eval_<world>.json, each test world's
 scored evaluation, and validate.log. A published run keeps the small files of these."""
 import glob
