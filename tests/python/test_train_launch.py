@@ -2,6 +2,7 @@
 directory it writes, refusals that leave nothing behind, and resume."""
 import csv
 import os
+import shutil
 import subprocess
 
 import pytest
@@ -119,6 +120,31 @@ def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
     out = launch(tmp_path, run_dir=tmp_path / "e", config=bad)
     assert "bad.yaml: env.initial_action: unknown 'moving' (choose from zero, rest)" in out
     assert not (tmp_path / "c").exists() and not (tmp_path / "e").exists()
+    # Arguments checked where they enter, each named with its value. plain.sdf: a world without fixed episodes.
+    shutil.copy(os.path.join(os.path.dirname(__file__), "..", "..", "worlds", "sparse.sdf"), tmp_path / "plain.sdf")
+    for args, said in ((dict(steps="abc"), "steps:='abc': expected a whole number >= 0"),
+                       (dict(steps=-5), "steps:=-5: expected a whole number >= 0 (0: the training config's)"),
+                       (dict(resume="true"), "resume:=True: expected the path of a run directory"),
+                       (dict(resume=tmp_path / "nowhere"), "resume:=%s: not a run directory" % (tmp_path / "nowhere")),
+                       (dict(world=tmp_path / "plain.sdf"), "no fixed episodes for its evaluations (%s is missing)"
+                        % (tmp_path / "plain.episodes.yaml"))):
+        out = launch(tmp_path, run_dir=tmp_path / "f", config=tiny_config, **args)
+        assert said in out and "Traceback" not in out, out
+    assert not (tmp_path / "f").exists()
+
+
+def test_a_run_stopped_before_its_first_checkpoint_starts_again_in_place(tmp_path, tiny_config):
+    run = tmp_path / "run"
+    out = launch(tmp_path, algorithm="td3", reward="sparse", run_dir=run, config=tiny_config, steps=60)
+    assert (run / "checkpoint.pt").exists()
+    (run / "checkpoint.pt").unlink()  # as if killed before its first checkpoint
+    out = launch(tmp_path, algorithm="td3", reward="sparse", run_dir=run, config=tiny_config)
+    assert "pass resume:=%s to go on with it" % run in out
+    out = launch(tmp_path, algorithm="td3", reward="sparse", resume=run, steps=120)
+    assert "has no checkpoint yet (stopped at step 60 of its logs, before the first): starting it again from step 0 " \
+        "in place" in out
+    episodes = rows(run / "episodes.csv")
+    assert int(episodes[-1]["total_steps"]) == 120 and int(episodes[0]["total_steps"]) <= 40
 
 
 def test_an_existing_run_is_not_overwritten(tmp_path, tiny_config):

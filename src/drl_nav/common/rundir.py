@@ -176,6 +176,15 @@ class RunDir:
         files.write_csv(self.file(VALIDATION), fields + ["selected"],
                         [dict({k: r[k] for k in fields}, selected=int(r is best)) for r in rows])
 
+    def clear(self):
+        """Empties the directory (a run that starts again in place)."""
+        for name in os.listdir(self.path):
+            path = self.file(name)
+            if os.path.isdir(path) and not os.path.islink(path):
+                shutil.rmtree(path)
+            else:
+                os.remove(path)
+
     def remove_world_validations(self):
         shutil.rmtree(self.file("validation"), ignore_errors=True)
 

@@ -12,7 +12,7 @@ from drl_nav.common import threads
 from drl_nav.common.config import ConfigError, as_dict
 from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS
 from drl_nav.common.paths import package_path, world_files
-from drl_nav.common.rundir import CONFIG, RunDir
+from drl_nav.common.rundir import CHECKPOINT, CONFIG, RunDir
 from drl_nav.rl.config import from_run, load_train_file
 from drl_nav.rl.env import ACT_DIM, OBS_DIM, NavEnv
 from drl_nav.rl.rewards import Reward, RewardError, load_config
@@ -31,7 +31,20 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
         raise ConfigError("reward: unknown '%s' (choose from %s)" % (reward_name, ", ".join(REWARDS)))
     if guidance not in GUIDANCE:
         raise ConfigError("guidance: unknown '%s' (choose from %s)" % (guidance, ", ".join(GUIDANCE)))
+    # roslaunch hands each argument over as YAML: steps:=abc arrives as a string, resume:=true as a bool.
+    for name, value in (("seed", seed), ("steps", steps)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise ConfigError("%s:=%r: expected a whole number >= 0%s" % (
+                name, value, " (0: the training config's)" if name == "steps" else ""))
+    for name, value in (("resume", resume), ("run_dir", run_dir)):
+        if not isinstance(value, str):
+            raise ConfigError("%s:=%r: expected the path of a run directory" % (name, value))
+    episodes = world_files(world)[1]
+    if not os.path.exists(episodes):
+        raise ConfigError("world:=%s: no fixed episodes for its evaluations (%s is missing)" % (world, episodes))
     if resume:
+        if not os.path.isdir(resume) or not RunDir(resume).exists(CONFIG):
+            raise ConfigError("resume:=%s: not a run directory of this trainer (no %s)" % (resume, CONFIG))
         run_dir = resume
         source = RunDir(resume).file(CONFIG)
         with open(source) as f:
@@ -93,9 +106,16 @@ def main(algorithm=None):
                  curriculum_start=cfg.env.curriculum_start, curriculum_steps=cfg.env.curriculum_steps,
                  cell_area=resolution ** 2, guide=guide, initial_action=cfg.env.initial_action)
     agent = make_agent(algorithm, OBS_DIM, ACT_DIM, cfg)
+    resume = bool(p("resume", ""))
+    if resume and not RunDir(run_dir).exists(CHECKPOINT):
+        # Stopped before its first checkpoint: nothing to go on from, and its logs describe steps no agent
+        # kept. It starts again from step 0 in place, with the configuration it began with.
+        rospy.logwarn("trainer: %s has no checkpoint yet (stopped at step %d of its logs, before the first): "
+                      "starting it again from step 0 in place", run_dir, RunDir(run_dir).steps_so_far())
+        RunDir(run_dir).clear()
+        resume = False
     try:
-        trainer = Trainer(env, agent, cfg, run_dir, resume=bool(p("resume", "")), term_names=reward.terms,
-                          resolved=resolved)
+        trainer = Trainer(env, agent, cfg, run_dir, resume=resume, term_names=reward.terms, resolved=resolved)
     except Exception as e:  # a run directory in the way, or a checkpoint that does not fit
         rospy.logfatal("trainer: %s", e)
         return 2

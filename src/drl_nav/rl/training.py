@@ -59,7 +59,9 @@ class Trainer:
             self._drop_rows_past_checkpoint(extra.get("last_eval_step", self.total_steps))
         else:
             if not self.rundir.is_empty():
-                raise ConfigError("run directory %s exists and is not empty: pass resume, or another run_dir" % run_dir)
+                raise ConfigError("run directory %s exists and is not empty: pass resume:=%s to go on with it (one "
+                                  "stopped before its first checkpoint starts again from step 0), or another run_dir"
+                                  % (run_dir, run_dir))
             os.makedirs(run_dir, exist_ok=True)
             self.rundir.write_config(resolved or as_dict(cfg))
         os.makedirs(os.path.dirname(self.rundir.eval_checkpoint(0)), exist_ok=True)
