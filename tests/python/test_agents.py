@@ -98,6 +98,15 @@ def test_checkpoints_that_do_not_fit_are_refused(tmp_path):
         load_agent(str(broken))
     with pytest.raises(CheckpointError, match="no such checkpoint"):
         load_agent(str(tmp_path / "missing.pt"))
+    (tmp_path / "empty.pt").write_bytes(b"")
+    with pytest.raises(CheckpointError, match=r"empty.pt: not a readable drl_nav checkpoint \(EOFError: the file is "
+                                              r"empty or cut short\)"):
+        load_agent(str(tmp_path / "empty.pt"))
+    # A pickle that would run code is refused, and the user is not told to load it with weights_only=False.
+    torch.save({"meta": os.system}, str(tmp_path / "evil.pt"))
+    with pytest.raises(CheckpointError, match="evil.pt: .*holds more than tensors") as refused:
+        load_agent(str(tmp_path / "evil.pt"))
+    assert "weights_only" not in str(refused.value)
 
 
 def test_resume_continues_the_run(tmp_path):

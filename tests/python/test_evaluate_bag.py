@@ -92,3 +92,6 @@ def test_an_existing_summary_is_not_overwritten(tmp_path):
     code, _, err = run(tmp_path / "eval.bag", "--out", tmp_path / "r")
     assert code == 2 and "exists" in err
     assert (tmp_path / "r" / "summary.json").read_text() == "{}"
+    (tmp_path / "plain").write_text("a file")
+    code, _, err = run(tmp_path / "eval.bag", "--out", tmp_path / "plain")
+    assert code == 2 and "--out %s: a file, not a folder" % (tmp_path / "plain") in err and "Traceback" not in err

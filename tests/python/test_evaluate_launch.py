@@ -107,6 +107,15 @@ def test_a_bad_baseline_config_is_refused_by_name(tmp_path):
     assert "baseline.yaml: horizon must be positive" in out
 
 
+def test_bad_counts_are_refused_by_name(tmp_path):
+    for args, said in ((dict(episodes=-3), "episodes:=-3: expected a whole number >= 1"),
+                       (dict(episodes="abc"), "episodes:='abc': expected a whole number >= 1"),
+                       (dict(max_steps=-1), "max_steps:=-1: expected a whole number >= 1"),
+                       (dict(first=99), "first:=99, but")):
+        out = launch(tmp_path, world="sparse", policy="astar_dwa", bag=tmp_path / "x.bag", **args)
+        assert said in out and "Traceback" not in out, out
+
+
 def test_a_policy_of_another_state_size_is_refused(tmp_path):
     from drl_nav.agents import TD3
 

@@ -411,6 +411,18 @@ def test_status_tells_how_far_each_run_has_got(tmp_path):
                          "both test worlds.")
 
 
+@pytest.mark.parametrize("argv, said", [
+    (["train", "--jobs", "0"], "argument --jobs: 0: must be >= 1"),
+    (["train", "--seeds", "-1"], "-1: must be >= 0"),
+    (["status", "--steps", "many"], "'many' is not a whole number"),
+    (["publish"], "publish needs --to (or --grid)"),
+])
+def test_bad_arguments_are_refused_with_their_value(argv, said, capsys):
+    with pytest.raises(SystemExit) as e:
+        cli.parse(argv)
+    assert e.value.code == 2 and said in capsys.readouterr().err
+
+
 @pytest.mark.parametrize("name", ["train", "evaluate", "status", "publish", "report", "all"])
 def test_every_subcommand_has_help(name, capsys):
     with pytest.raises(SystemExit) as e:

@@ -39,7 +39,7 @@ def trajectory(client, actions):
     out = []
     for linear, angular in actions:
         obs = client.step(linear, angular)
-        stamp, obs.stamp = obs.stamp, rospy.Time(0)  # sim time runs on across resets and clients
+        obs.stamp = rospy.Time(0)  # sim time runs on across resets and clients
         buf = io.BytesIO()
         obs.serialize(buf)
         out.append(buf.getvalue())

@@ -101,8 +101,17 @@ def read_checkpoint(path):
         tensors = torch.load(path, map_location="cpu", weights_only=True)
         meta = json.loads(bytes(tensors["meta"].tolist()).decode())
     except Exception as e:  # torch raises several kinds for truncated or foreign files
-        raise CheckpointError("%s: not a readable drl_nav checkpoint (%s)" % (path, e)) from e
+        raise CheckpointError("%s: not a readable drl_nav checkpoint (%s)" % (path, load_failure(e))) from e
     return tensors, meta
+
+
+def load_failure(error):
+    """Why torch.load refused a file, in words fit for a user: an empty file's EOFError has no message, and
+    torch's advice to load with weights_only=False is advice to run whatever a foreign file holds."""
+    text = str(error)
+    if "WeightsUnpickler error:" in text:
+        return "it holds more than tensors (%s), and is not run" % text.split("WeightsUnpickler error:")[-1].strip()
+    return text or "%s: the file is empty or cut short" % type(error).__name__
 
 
 def to_tensor(obs):

@@ -18,6 +18,19 @@ from drl_nav.rl.rewards import load_config
 DEFAULT_RUNS = os.path.join(os.getcwd(), "runs", "experiments")
 
 
+def at_least(minimum):
+    """An argparse type: a whole number >= minimum, refused with the value otherwise."""
+    def whole(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError("%r is not a whole number" % text) from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError("%d: must be >= %d" % (value, minimum))
+        return value
+    return whole
+
+
 def recipe_defaults(path):
     """The argparse defaults a recipe sets."""
     r = load_recipe(path)
@@ -40,8 +53,8 @@ def parser():
     def grid(p):
         p.add_argument("--algorithms", nargs="+", default=list(ALGORITHMS), choices=ALGORITHMS)
         p.add_argument("--rewards", nargs="+", default=list(REWARDS), choices=REWARDS)
-        p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
-        p.add_argument("--steps", type=int, default=0, help="env steps per run; 0: the training config's")
+        p.add_argument("--seeds", nargs="+", type=at_least(0), default=[0, 1, 2])
+        p.add_argument("--steps", type=at_least(0), default=0, help="env steps per run; 0: the training config's")
 
     def report_options(p):
         p.add_argument("--notes", default="")
@@ -58,7 +71,7 @@ def parser():
         p = sub.add_parser(name, help=text)
         common(p)
         grid(p)
-        p.add_argument("--jobs", type=int, default=1,
+        p.add_argument("--jobs", type=at_least(1), default=1,
                        help="trainings (and, with all, evaluations) at once: at most one per core")
         p.add_argument("--world", default="train")
         p.add_argument("--guidance", choices=GUIDANCE, default="direct",
@@ -73,7 +86,7 @@ def parser():
             report_options(p)
     p = sub.add_parser("evaluate", help="evaluate finished runs and the baseline on both worlds")
     common(p)
-    p.add_argument("--steps", type=int, default=0, help="a run is finished at this many steps; 0: config's")
+    p.add_argument("--steps", type=at_least(0), default=0, help="a run is finished at this many steps; 0: config's")
     p.add_argument("--only", nargs="+", default=None, help="run names (astar_dwa: the baseline)")
     p.add_argument("--force", action="store_true")
     p.add_argument("--no-baseline", action="store_true")
@@ -86,7 +99,7 @@ def parser():
     p = sub.add_parser("publish", help="copy finished runs' small files into the grid's folder")
     common(p)
     p.add_argument("--to", required=False, default="")
-    p.add_argument("--steps", type=int, default=0)
+    p.add_argument("--steps", type=at_least(0), default=0)
     p = sub.add_parser("report", help="write results.md from a grid's folder")
     common(p)
     p.add_argument("--policies", default="")

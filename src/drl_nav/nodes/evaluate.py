@@ -18,6 +18,7 @@ from drl_nav.planning.params import load_planner_params
 from drl_nav.rl.actions import from_velocity
 from drl_nav.rl.env import ACT_DIM, OBS_DIM, STATE_NAMES, NavEnv, load_episodes
 from drl_nav.rl.rewards import Reward, load_config
+from drl_nav.ros import params
 from drl_nav.ros.guide import check_guidance, make_guide
 from drl_nav.ros.mapper_client import MapperClient, MapReader, wait_connected
 from drl_nav.ros.sim_client import SimClient
@@ -102,16 +103,22 @@ def main():
     except (CheckpointError, OSError, ValueError) as e:
         rospy.logfatal("evaluator: %s", e)
         return 2
-    first = int(rospy.get_param("~first", 0))
-    if not 0 <= first < available:
+    try:
+        first = params.whole("first", rospy.get_param("~first", 0))
+        wanted = params.whole("episodes", rospy.get_param("~episodes", 64), minimum=1)
+        max_steps = params.whole("max_steps", rospy.get_param("~max_steps", 500), minimum=1)
+    except ValueError as e:
+        rospy.logfatal("evaluator: %s", e)
+        return 2
+    if first >= available:
         rospy.logfatal("evaluator: first:=%d, but %s has episodes 0 to %d", first, episodes_file, available - 1)
         return 2
-    count = min(int(rospy.get_param("~episodes", 64)), available - first)
+    count = min(wanted, available - first)
     reward = Reward(rospy.get_param("~reward", "dense"), load_config())
     events = rospy.Publisher(EVENTS_TOPIC, EpisodeEvent, queue_size=1000)
     cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1000)
     # The baseline's planner does not read the state's previous action.
-    env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
+    env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=max_steps,
                  eval_episodes_file=episodes_file, guide=guide,
                  initial_action=RunDir.of_policy(policy).initial_action() if policy != BASELINE else "zero")
     driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)

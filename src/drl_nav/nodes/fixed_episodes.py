@@ -9,6 +9,7 @@ from drl_nav.common.rundir import RunDir
 from drl_nav.rl.env import NavEnv
 from drl_nav.rl.evaluation import evaluate
 from drl_nav.rl.rewards import Reward, load_config
+from drl_nav.ros import params
 from drl_nav.ros.mapper_client import MapperClient
 from drl_nav.ros.sim_client import SimClient
 
@@ -27,7 +28,7 @@ def main(algorithm=None):
     world = rospy.get_param("~world", "train")
     reward = Reward(rospy.get_param("~reward", "dense"), load_config())
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper") if reward.needs_gain else None,
-                 max_steps=rospy.get_param("~max_steps", 500),
+                 max_steps=params.whole("max_steps", rospy.get_param("~max_steps", 500), minimum=1),
                  eval_episodes_file=world_files(world)[1], initial_action=RunDir.of_policy(policy).initial_action())
     result = evaluate(env, agent)
     for e in result["episodes"]:

@@ -17,6 +17,7 @@ from drl_nav.rl.config import from_run, load_train_file
 from drl_nav.rl.env import ACT_DIM, OBS_DIM, NavEnv
 from drl_nav.rl.rewards import Reward, RewardError, load_config
 from drl_nav.rl.training import Trainer, make_agent
+from drl_nav.ros import params
 from drl_nav.ros.guide import make_guide
 from drl_nav.ros.mapper_client import MapperClient
 from drl_nav.ros.sim_client import SimClient
@@ -31,14 +32,10 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
         raise ConfigError("reward: unknown '%s' (choose from %s)" % (reward_name, ", ".join(REWARDS)))
     if guidance not in GUIDANCE:
         raise ConfigError("guidance: unknown '%s' (choose from %s)" % (guidance, ", ".join(GUIDANCE)))
-    # roslaunch hands each argument over as YAML: steps:=abc arrives as a string, resume:=true as a bool.
-    for name, value in (("seed", seed), ("steps", steps)):
-        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-            raise ConfigError("%s:=%r: expected a whole number >= 0%s" % (
-                name, value, " (0: the training config's)" if name == "steps" else ""))
-    for name, value in (("resume", resume), ("run_dir", run_dir)):
-        if not isinstance(value, str):
-            raise ConfigError("%s:=%r: expected the path of a run directory" % (name, value))
+    params.whole("seed", seed)
+    params.whole("steps", steps, note=" (0: the training config's)")
+    params.path("resume", resume)
+    params.path("run_dir", run_dir)
     episodes = world_files(world)[1]
     if not os.path.exists(episodes):
         raise ConfigError("world:=%s: no fixed episodes for its evaluations (%s is missing)" % (world, episodes))

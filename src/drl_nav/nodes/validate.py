@@ -13,6 +13,7 @@ from drl_nav.rl.evaluation import evaluate
 from drl_nav.rl.rewards import Reward, load_config
 from drl_nav.rl.validation import DEFAULT_WORLDS, FROM_STEP, StaleValidation, candidates, combine, judged_before, \
     parse_worlds, read_world_results, remove_pick, world_results_path, write_results, write_world_results
+from drl_nav.ros import params
 from drl_nav.ros.guide import make_guide
 from drl_nav.ros.mapper_client import MapperClient
 from drl_nav.ros.sim_client import SimClient
@@ -22,11 +23,12 @@ def main():
     rospy.init_node("validator", disable_signals=True)
     rospy.loginfo("validator: threads: %s", threads.described())
 
-    run_dir = rospy.get_param("~run_dir", "")
     world = rospy.get_param("~world", DEFAULT_WORLDS[0])
-    from_step = int(rospy.get_param("~from_step", FROM_STEP))
-    episodes = int(rospy.get_param("~episodes", 0))  # 0: all of the world's fixed episodes
     try:
+        run_dir = params.path("run_dir", rospy.get_param("~run_dir", ""))
+        from_step = params.whole("from_step", rospy.get_param("~from_step", FROM_STEP))
+        episodes = params.whole("episodes", rospy.get_param("~episodes", 0), note=" (0: all of the world's)")
+        max_steps = params.whole("max_steps", rospy.get_param("~max_steps", 500), minimum=1)
         worlds = parse_worlds(rospy.get_param("~worlds", " ".join(DEFAULT_WORLDS)))
     except ValueError as e:
         rospy.logfatal("validator: %s", e)
@@ -47,7 +49,7 @@ def main():
     except (OSError, ValueError) as e:
         rospy.logfatal("validator: %s: %s", RunDir(run_dir).file(CONFIG), e)
         return 2
-    env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=rospy.get_param("~max_steps", 500),
+    env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=max_steps,
                  eval_episodes_file=world_files(world)[1], guide=guide, initial_action=RunDir(run_dir).initial_action())
     remove_pick(run_dir)
     name = os.path.basename(run_dir.rstrip("/"))

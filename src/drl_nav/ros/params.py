@@ -1,0 +1,17 @@
+"""A node's private parameters as roslaunch hands them over: YAML-typed, so that episodes:=abc arrives as a
+string and resume:=true as a bool. Checked where they enter, each refusal naming the argument and its value."""
+from drl_nav.common.config import ConfigError
+
+
+def whole(name, value, minimum=0, note=""):
+    """value, a whole number >= minimum; else ConfigError naming name:=value."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise ConfigError("%s:=%r: expected a whole number >= %d%s" % (name, value, minimum, note))
+    return value
+
+
+def path(name, value):
+    """value, a path (a string; "" for none); else ConfigError naming name:=value."""
+    if not isinstance(value, str):
+        raise ConfigError("%s:=%r: expected a path" % (name, value))
+    return value
