@@ -79,6 +79,10 @@ add_dependencies(drl_nav_mapper_ros ${PROJECT_NAME}_generate_messages_cpp)
 add_executable(mapper_node src/mapper_node/main.cpp)
 target_link_libraries(mapper_node drl_nav_mapper_ros)
 
+# Preloaded into every node the launches start: wildcard binds (roscpp's XML-RPC server) go to loopback.
+add_library(drl_nav_loopback SHARED src/loopback/loopback_bind.cpp)
+target_link_libraries(drl_nav_loopback ${CMAKE_DL_LIBS})
+
 # Core benchmark, without ROS.
 add_executable(sim_core_bench src/sim_core/bench_main.cpp)
 target_link_libraries(sim_core_bench drl_nav_sim_core)
@@ -114,7 +118,7 @@ get_filename_component(DRL_NAV_ROOT ${DRL_NAV_ROOT} DIRECTORY)
 install(TARGETS sim_node mapper_node mapper_eval sim_core_bench
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core drl_nav_planner_core drl_nav_mapper_eval
-                drl_nav_ros_common drl_nav_sim_ros drl_nav_mapper_ros
+                drl_nav_ros_common drl_nav_sim_ros drl_nav_mapper_ros drl_nav_loopback
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_GLOBAL_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

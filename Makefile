@@ -4,7 +4,7 @@ SHELL := /bin/bash
 .SHELLFLAGS := -eo pipefail -c
 # The pyenv python3 on PATH cannot see ROS; Debian's can.
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
-export ROS_HOSTNAME := 127.0.0.1
+export ROS_HOSTNAME := localhost
 export OPENBLAS_NUM_THREADS := 1
 export PYTHONDONTWRITEBYTECODE := 1
 

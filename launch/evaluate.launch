@@ -2,6 +2,8 @@
        roslaunch drl_nav evaluate.launch policy:=<run dir or checkpoint> world:=sparse
      Score it with rosrun drl_nav evaluate_bag, giving the bag and an output folder. -->
 <launch>
+  <arg name="loopback" default="true"/>        <!-- every node's sockets on 127.0.0.1 only (README, Security) -->
+  <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
   <arg name="policy" default="$(find drl_nav)/results/grids/rest/sac_dense_s1"/>  <!-- or astar_dwa: the classical baseline -->
   <arg name="world" default="sparse"/>                 <!-- a name in worlds/ or a path to an SDF file -->
   <arg name="episodes" default="64"/>
@@ -22,6 +24,7 @@
   </node>
   <!-- A /map every 5 s of sim time keeps the bag of 64 episodes small. -->
   <include file="$(find drl_nav)/launch/mapping.launch">
+    <arg name="loopback" value="$(arg loopback)"/>
     <arg name="octomap" value="false"/>
     <arg name="map_publish_interval" value="5.0"/>
   </include>

@@ -4,6 +4,8 @@
      publishes /map, /map_metadata, tf map -> odom, ~gain and the OctoMap's
      projection. Parameters: config/mapper.yaml. -->
 <launch>
+  <arg name="loopback" default="true"/>        <!-- every node's sockets on 127.0.0.1 only (README, Security) -->
+  <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
   <arg name="octomap" default="true"/>
   <arg name="rviz" default="false"/>
   <arg name="map_publish_interval" default="1.0"/>  <!-- s of sim time between /map messages -->

@@ -2,6 +2,8 @@
        roslaunch drl_nav sim.launch world:=cluttered
      Parameters: config/sim.yaml; any of them can be overridden with the args below. -->
 <launch>
+  <arg name="loopback" default="true"/>        <!-- every node's sockets on 127.0.0.1 only (README, Security) -->
+  <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
   <arg name="world" default="cluttered"/>            <!-- name in worlds/ or path to an SDF file -->
   <arg name="real_time_factor" default="1.0"/>       <!-- 0: as fast as possible -->
   <arg name="lockstep" default="false"/>

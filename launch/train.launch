@@ -2,6 +2,8 @@
        roslaunch drl_nav train.launch algorithm:=sac reward:=dense seed:=0
      Ctrl-C leaves a loadable checkpoint in the run directory; resume:=<run dir> continues it. -->
 <launch>
+  <arg name="loopback" default="true"/>        <!-- every node's sockets on 127.0.0.1 only (README, Security) -->
+  <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
   <arg name="algorithm" default="sac"/>        <!-- sac | td3 | ddpg -->
   <arg name="reward" default="dense"/>         <!-- sparse | slam | dense -->
   <arg name="seed" default="0"/>
@@ -28,6 +30,7 @@
     <param name="lidar/publish_cloud" value="false"/>  <!-- the state needs the planar scan only -->
   </node>
   <include if="$(arg mapping)" file="$(find drl_nav)/launch/mapping.launch">
+    <arg name="loopback" value="$(arg loopback)"/>
     <arg name="octomap" value="false"/>
   </include>
   <node pkg="drl_nav" type="train" name="trainer" output="screen" required="true">

@@ -10,6 +10,8 @@
      has not judged over as many episodes (by checkpoint digest), so an interrupted validation goes on where it
      stopped (<run_dir>/validation/<world>.partial.csv); delete <run_dir>/validation to judge all anew. -->
 <launch>
+  <arg name="loopback" default="true"/>        <!-- every node's sockets on 127.0.0.1 only (README, Security) -->
+  <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
   <arg name="run_dir"/>
   <arg name="world" default="validation"/>  <!-- the world this launch judges the agents in -->
   <arg name="worlds" default="validation validation_open"/>  <!-- the worlds whose episodes the pick pools -->
@@ -25,6 +27,7 @@
     <param name="lidar/publish_cloud" value="false"/>
   </node>
   <include file="$(find drl_nav)/launch/mapping.launch">
+    <arg name="loopback" value="$(arg loopback)"/>
     <arg name="octomap" value="false"/>
   </include>
   <node pkg="drl_nav" type="validate" name="validator" output="screen" required="true">

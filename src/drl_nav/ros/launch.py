@@ -11,6 +11,9 @@ import time
 import rosgraph  # the master's API: asking it needs no rospy
 
 
+LOOPBACK_LIBRARY = "libdrl_nav_loopback.so"  # src/loopback: wildcard binds go to loopback
+
+
 def free_port():
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind(("127.0.0.1", 0))
@@ -20,8 +23,14 @@ def free_port():
 def loopback_env(port, extra=None):
     env = dict(os.environ)
     env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
-    env["ROS_HOSTNAME"] = "127.0.0.1"
+    # localhost (not 127.0.0.1): so roscpp binds TCPROS and UDPROS to loopback; its XML-RPC server the launches'
+    # preload keeps there (src/loopback).
+    env["ROS_HOSTNAME"] = "localhost"
     env.pop("ROS_IP", None)
+    # The launches preload it into the nodes they declare; roslaunch's own rosout and the master are started
+    # before that, and get it from here.
+    if LOOPBACK_LIBRARY not in env.get("LD_PRELOAD", "").split():
+        env["LD_PRELOAD"] = " ".join([LOOPBACK_LIBRARY] + env.get("LD_PRELOAD", "").split())
     # Debian's torch and numpy start an OpenBLAS thread pool that fights the simulator for the two cores.
     env.setdefault("OPENBLAS_NUM_THREADS", "1")
     env.update(extra or {})

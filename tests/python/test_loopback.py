@@ -1,0 +1,86 @@
+"""Nothing the project starts is reachable from the network: every socket that the simulator, the mapper, the
+trainer and the recorder listen on, TCP and UDP, is bound to loopback (ss, from the kernel's own tables)."""
+import os
+import subprocess
+import time
+
+import yaml
+
+from drl_nav.ros import launch as rosenv
+
+TINY = {"steps": 100000, "start_steps": 100, "batch_size": 16, "hidden": [8, 8], "eval_every": 0,
+        "checkpoint_every": 0, "buffer_size": 1000, "env": {"max_steps": 40}}
+
+
+def descendants(root):
+    """root and every process below it (roslaunch puts its nodes in sessions of their own)."""
+    parent = {}
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open("/proc/%s/stat" % pid) as f:
+                parent[int(pid)] = int(f.read().rsplit(")", 1)[1].split()[1])  # field 4 of stat, the parent
+        except OSError:
+            continue
+    out, todo = [], [root]
+    while todo:
+        pid = todo.pop()
+        out.append(pid)
+        todo += [child for child, p in parent.items() if p == pid]
+    return out
+
+
+def listening(pids):
+    """(protocol, local address, process) of every listening TCP and bound UDP socket of the processes."""
+    out = subprocess.run(["ss", "-H", "-ltunp"], capture_output=True, text=True, check=True).stdout
+    rows = []
+    for line in out.splitlines():
+        parts = line.split()
+        owners = [p for p in pids if "pid=%d," % p in line]
+        if owners:
+            rows.append((parts[0], parts[4], line.split("((")[-1].split(",")[0]))
+    return rows
+
+
+def test_the_training_launch_listens_on_loopback_only(tmp_path):
+    config = tmp_path / "tiny.yaml"
+    config.write_text(yaml.safe_dump(TINY))
+    port = rosenv.free_port()
+    with open(tmp_path / "launch.log", "w") as log:
+        launch = subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav", "train.launch", "reward:=dense",
+                                   "run_dir:=%s" % (tmp_path / "run"), "config:=%s" % config],
+                                  env=rosenv.loopback_env(port), stdout=log, stderr=subprocess.STDOUT,
+                                  start_new_session=True)
+    try:
+        deadline, rows = time.time() + 120, []
+        while time.time() < deadline and launch.poll() is None:
+            rows = listening(descendants(launch.pid))
+            names = {r[2] for r in rows}
+            if {'"sim_node"', '"mapper_node"'} <= names and len(names) >= 4:
+                break
+            time.sleep(0.5)
+        names = {r[2] for r in rows}
+        assert {'"sim_node"', '"mapper_node"', '"rosmaster"'} <= names, (rows, (tmp_path / "launch.log").read_text())
+        exposed = [r for r in rows if not r[1].startswith(("127.0.0.1:", "[::1]:", "[::ffff:127.0.0.1]:"))]
+        assert not exposed, exposed
+    finally:
+        rosenv.stop(launch, grace=20)
+
+
+def test_the_preload_is_what_keeps_roscpps_xmlrpc_off_the_network(tmp_path):
+    """Without it (loopback:=false, and nothing preloaded by the caller), roscpp's XML-RPC server listens on every
+    interface whatever ROS_HOSTNAME says: the check above can fail."""
+    port = rosenv.free_port()
+    env = rosenv.loopback_env(port)
+    env.pop("LD_PRELOAD")
+    with open(tmp_path / "launch.log", "w") as log:
+        launch = subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav", "sim.launch", "loopback:=false",
+                                   "lockstep:=true"], env=env, stdout=log,
+                                  stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        deadline, rows = time.time() + 60, []
+        while time.time() < deadline and not any(r[2] == '"sim_node"' for r in rows):
+            rows = listening(descendants(launch.pid))
+            time.sleep(0.5)
+        assert [r for r in rows if r[2] == '"sim_node"' and r[1].startswith(("0.0.0.0:", "*:", "[::]:"))], rows
+    finally:
+        rosenv.stop(launch, grace=20)
