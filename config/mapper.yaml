@@ -41,3 +41,4 @@ octomap:                  # /velodyne_points into an octomap::OcTree from the sa
   publish_interval: 2.0   # s between ~octomap_projected_map updates
   project_min_z: 0.05     # m, occupied voxels in this band make the 2D projection
   project_max_z: 2.0
+save_dir: ""               # the only folder ~save_map and ~save_octomap write in; "": $ROS_HOME/drl_nav_maps

@@ -1,6 +1,8 @@
 #include "drl_nav/mapper/map_io.h"
 
 #include <cstdio>
+#include <filesystem>
+#include <stdexcept>
 #include <fstream>
 
 namespace drl_nav {
@@ -54,6 +56,27 @@ bool saveMapPgm(const Grid& grid, const std::string& prefix, std::string* error)
     return [&b](std::ostream& out) { return static_cast<bool>(out.write(b.data(), static_cast<std::streamsize>(b.size()))); };
   };
   return writeAtomically(prefix + ".pgm", bytes(pgm), error) && writeAtomically(prefix + ".yaml", bytes(yaml_text), error);
+}
+
+std::string savePathInside(const std::string& folder, const std::string& requested,
+                           const std::vector<std::string>& suffixes, bool overwrite) {
+  namespace fs = std::filesystem;
+  if (requested.empty()) throw std::invalid_argument("no path given");
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(folder), ec);
+  if (ec) throw std::invalid_argument("save_dir " + folder + ": " + ec.message());
+  fs::path wanted(requested);
+  const fs::path target = fs::weakly_canonical(wanted.is_absolute() ? wanted : root / wanted, ec);
+  if (ec) throw std::invalid_argument(requested + ": " + ec.message());
+  const auto rel = target.lexically_relative(root);
+  if (rel.empty() || *rel.begin() == ".." || target == root)
+    throw std::invalid_argument(requested + " lies outside save_dir " + root.string() +
+                                " (name a file inside it, or start the mapper with another save_dir)");
+  if (!overwrite)
+    for (const auto& suffix : suffixes)
+      if (fs::exists(target.string() + suffix))
+        throw std::invalid_argument(target.string() + suffix + " exists (pass overwrite: true to replace it)");
+  return target.string();
 }
 
 }  // namespace drl_nav

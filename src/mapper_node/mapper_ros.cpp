@@ -5,7 +5,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 #include "drl_nav/MapGain.h"
 #include "drl_nav/mapper/map_io.h"
@@ -42,6 +44,11 @@ MapperSettings readParameters(const ros::NodeHandle& pnh) {
   p.get("frames/base", o.base_frame);
   p.get("map_publish_interval", o.map_publish_interval);
   p.get("tf_timeout", o.tf_timeout);
+  const char* ros_home = std::getenv("ROS_HOME");
+  const char* home = std::getenv("HOME");
+  p.get("save_dir", o.save_dir);
+  if (o.save_dir.empty())
+    o.save_dir = std::string(ros_home ? ros_home : std::string(home ? home : "/tmp") + "/.ros") + "/drl_nav_maps";
   p.get("resolution", c.grid.resolution);
   p.get("initial_size", c.grid.initial_size);
   p.get("grow_margin", c.grid.grow_margin);
@@ -117,6 +124,7 @@ MapperNode::MapperNode(ros::NodeHandle nh, ros::NodeHandle pnh, const MapperSett
     if (cloud_gate_) cloud_gate_->drain();
   });
   publishMap(ros::Time(0));
+  pnh_.setParam("save_dir_resolved", options_.save_dir);  // where a client finds what it saved
   ROS_INFO("mapper: %.3f m grid, frames %s -> %s -> %s%s", mapper_.config().grid.resolution,
            options_.map_frame.c_str(), options_.odom_frame.c_str(), options_.base_frame.c_str(),
            options_.octomap_enabled ? ", OctoMap on" : "");
@@ -312,17 +320,29 @@ bool MapperNode::onGetMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response
 }
 
 bool MapperNode::onSaveMap(SaveMap::Request& req, SaveMap::Response& res) {
-  std::string error;
-  res.success = saveMapPgm(mapper_.grid(), req.path, &error);
-  res.message = res.success ? "wrote " + req.path + ".pgm and " + req.path + ".yaml" : error;
+  std::string error, prefix;
+  try {
+    std::filesystem::create_directories(options_.save_dir);
+    prefix = savePathInside(options_.save_dir, req.path, {".pgm", ".yaml"}, req.overwrite);
+    res.success = saveMapPgm(mapper_.grid(), prefix, &error);
+  } catch (const std::exception& e) {
+    res.success = false, error = e.what();
+  }
+  res.message = res.success ? "wrote " + prefix + ".pgm and " + prefix + ".yaml" : error;
   if (!res.success) ROS_ERROR("save_map: %s; the map is kept", error.c_str());
   return true;
 }
 
 bool MapperNode::onSaveOctomap(SaveMap::Request& req, SaveMap::Response& res) {
-  std::string error;
-  res.success = octo_.saveBinary(req.path, &error);
-  res.message = res.success ? "wrote " + req.path : error;
+  std::string error, path;
+  try {
+    std::filesystem::create_directories(options_.save_dir);
+    path = savePathInside(options_.save_dir, req.path, {""}, req.overwrite);
+    res.success = octo_.saveBinary(path, &error);
+  } catch (const std::exception& e) {
+    res.success = false, error = e.what();
+  }
+  res.message = res.success ? "wrote " + path : error;
   if (!res.success) ROS_ERROR("save_octomap: %s; the OctoMap is kept", error.c_str());
   return true;
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "drl_nav/mapper/evaluation.h"
@@ -193,6 +194,32 @@ TEST(MapIo, SavesMapSaverFilesAndRefusesUnwritablePaths) {
   EXPECT_FALSE(saveMapPgm(g, "/nonexistent/dir/map", &error));
   EXPECT_NE(error.find("/nonexistent/dir/map"), std::string::npos);
   EXPECT_EQ(g.occupiedCount(), 1);  // the map is intact
+}
+
+TEST(MapIo, SavesOnlyInsideTheSaveFolderAndNeverOverAFileUnlessAsked) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(testing::TempDir()) / "drl_nav_saves";
+  fs::remove_all(root);
+  fs::create_directories(root / "sub");
+  EXPECT_EQ(savePathInside(root.string(), "map", {".pgm"}, false), (root / "map").string());
+  EXPECT_EQ(savePathInside(root.string(), (root / "sub/x.bt").string(), {""}, false), (root / "sub/x.bt").string());
+  std::ofstream((root / "map.pgm").string()) << "P5";
+  auto refusal = [&](const std::string& path, bool overwrite) {
+    try {
+      savePathInside(root.string(), path, {".pgm", ".yaml"}, overwrite);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refusal("map", false).find("map.pgm exists"), std::string::npos);
+  EXPECT_EQ(refusal("map", true), "");
+  for (const std::string path : {"../escape", "/etc/passwd", "sub/../../escape", ""})
+    EXPECT_NE(refusal(path, true), "") << path;
+  EXPECT_NE(refusal("/etc/passwd", true).find("lies outside save_dir"), std::string::npos);
+  fs::create_directory_symlink("/tmp", root / "link");  // a link out of the folder is outside it too
+  EXPECT_NE(refusal("link/x", true).find("lies outside"), std::string::npos);
+  fs::remove_all(root);
 }
 
 TEST(OctoMap, InsertSaveAndReadBack) {

@@ -86,25 +86,35 @@ class MapperLockstepTest(unittest.TestCase):
         self.assertLessEqual(set(grid.data), {-1, 0, 100})
         save = rospy.ServiceProxy("/mapper/save_map", SaveMap)
         save_octo = rospy.ServiceProxy("/mapper/save_octomap", SaveMap)
-        out = tempfile.mkdtemp()
+        out = rospy.get_param("/mapper/save_dir_resolved")  # the launch gives it a folder of this test's own
         try:
-            res = save(os.path.join(out, "map"))
+            res = save("map", False)
             self.assertTrue(res.success, res.message)
             with open(os.path.join(out, "map.pgm"), "rb") as f:
                 self.assertEqual(f.read(2), b"P5")
             self.assertIn("image: map.pgm", open(os.path.join(out, "map.yaml")).read())
-            bad = save("/nonexistent/dir/map")
-            self.assertFalse(bad.success)
-            self.assertIn("/nonexistent/dir/map", bad.message)
-            res = save_octo(os.path.join(out, "cluttered.bt"))
+            again = save("map", False)  # an existing map is not replaced unless asked
+            self.assertFalse(again.success)
+            self.assertIn("map.pgm exists (pass overwrite: true", again.message)
+            self.assertTrue(save(os.path.join(out, "map"), True).success)
+            # Nothing outside the folder, however it is named.
+            victim = tempfile.NamedTemporaryFile(delete=False)
+            victim.write(b"precious")
+            victim.close()
+            for path in (victim.name, "../outside", "/nonexistent/dir/map"):
+                bad = save_octo(path, True)
+                self.assertFalse(bad.success)
+                self.assertIn("lies outside save_dir", bad.message)
+            self.assertEqual(open(victim.name, "rb").read(), b"precious")
+            os.remove(victim.name)
+            res = save_octo("cluttered.bt", False)
             self.assertTrue(res.success, res.message)
             self.assertGreater(os.path.getsize(os.path.join(out, "cluttered.bt")), 1000)
             if shutil.which("convert_octree"):  # Debian's octomap-tools read it
                 subprocess.run(["convert_octree", os.path.join(out, "cluttered.bt"), os.path.join(out, "c.ot")],
                                check=True, capture_output=True, timeout=60)
-            self.assertFalse(save_octo("/nonexistent/dir/x.bt").success)
         finally:
-            shutil.rmtree(out)
+            shutil.rmtree(out, ignore_errors=True)
 
     def test_bad_scan_is_counted_and_not_written(self):
         _, obs, last = self.episode(steps=5)

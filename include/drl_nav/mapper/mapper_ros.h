@@ -32,6 +32,7 @@ struct MapperNodeOptions {
   int octomap_insert_every = 1;       // insert every n-th cloud
   double octomap_publish_interval = 2.0;
   double tf_timeout = 1.0;            // s (wall) a message waits for its tf before it is dropped
+  std::string save_dir;               // the only folder ~save_map and ~save_octomap write in ($ROS_HOME/drl_nav_maps)
 };
 
 // Holds messages, in arrival order, until tf can place them; a message whose tf
