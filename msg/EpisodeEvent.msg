@@ -2,7 +2,8 @@
 # so that a bag alone is enough to score an evaluation.
 time stamp                  # sim time of the event
 uint32 index                # the episode's index in the world's fixed episodes
-string event                # "start" or "end"
+string event                # "start" or "end" of an episode; "complete" once after the last episode's end (index:
+                            # the count of episodes run), so that a bag cut short can be told from a whole one
 string world
 string policy               # checkpoint path
 geometry_msgs/Pose2D start  # the episode's start pose (world frame)

@@ -29,7 +29,7 @@ def odom(t, x, y, v, w):
     return m
 
 
-def write_bag(path, cut_third=False):
+def write_bag(path, cut_third=False, complete=False):
     with rosbag.Bag(str(path), "w") as bag:
         # Episode 0: 5 s straight at 0.8 m/s; a goal.
         bag.write("/evaluation/events", event(0, "start", 1.0), rospy.Time.from_sec(1.0))
@@ -43,6 +43,9 @@ def write_bag(path, cut_third=False):
             t, s = 10.0 + k * DT, k * DT
             bag.write("/ground_truth/odom", odom(t, s ** 3 / 3, 0.0, s ** 2, 0.0), rospy.Time.from_sec(t))
         bag.write("/evaluation/events", event(1, "end", 12.0, "collision", 20, -100.0), rospy.Time.from_sec(12.0))
+        if complete:  # the evaluator's last word after the last episode's end
+            bag.write("/evaluation/events", event(2, "complete", 13.0), rospy.Time.from_sec(13.0))
+            return
         # Episode 2 starts and the recording stops.
         bag.write("/evaluation/events", event(2, "start", 20.0), rospy.Time.from_sec(20.0))
 
@@ -65,8 +68,13 @@ def test_scores_known_trajectories(tmp_path):
     assert e0["linear_jerk"] == pytest.approx(0.0, abs=1e-6) and e0["t_start"] == 1.0 and e0["t_end"] == 6.0
     assert e1["outcome"] == "collision" and e1["linear_jerk"] == pytest.approx(2.0, rel=1e-6)
     assert s["totals"]["goal"] == 1 and s["totals"]["episodes"] == 2 and s["totals"]["success_rate"] == 0.5
-    assert "| x | 1/2 | 50.00 |" in out  # table row, labelled by the policy's run directory
+    # Cut short: the table says so, beside the episodes that ended.
+    assert "| x (incomplete: cut short) | 1/2 | 50.00 |" in out and s["complete"] is False
+    assert "no 'evaluation complete' event: the evaluation was cut short, and only the 2 episodes" in err
     assert (tmp_path / "report" / "episodes.csv").read_text().count("\n") == 3
+    write_bag(tmp_path / "whole.bag", complete=True)
+    code, out, err = run(tmp_path / "whole.bag", "--out", tmp_path / "whole")
+    assert code == 0 and "| x | 1/2 | 50.00 |" in out and "cut short" not in err + out
 
 
 def test_bad_bags_are_reported_and_the_rest_scored(tmp_path):
@@ -81,6 +89,7 @@ def test_bad_bags_are_reported_and_the_rest_scored(tmp_path):
     assert code == 1  # some bags failed; the good one is scored
     assert "noevents.bag: no episode events" in err
     assert "garbage.bag" in err and "truncated.bag" in err
+    assert "rosbag reindex %s" % (tmp_path / "truncated.bag") in err
     bags = [b["bag"] for b in json.load(open(tmp_path / "r" / "summary.json"))["bags"]]
     assert str(tmp_path / "good.bag") in bags
 

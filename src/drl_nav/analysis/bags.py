@@ -24,7 +24,11 @@ def read_bag(path):
     events, truth, warnings = [], [], []
     try:
         bag = rosbag.Bag(path)
-    except Exception as e:  # rosbag raises its own kinds for unindexed, truncated or foreign files
+    except rosbag.ROSBagUnindexedException as e:
+        raise BagError("%s: cannot be opened as a bag (%s): a recording cut short leaves its index unwritten; "
+                       "`rosbag reindex %s` recovers what it holds (it keeps the original as .orig.bag)"
+                       % (path, e, path)) from e
+    except Exception as e:  # rosbag raises its own kinds for truncated or foreign files
         raise BagError("%s: cannot be opened as a bag (%s)" % (path, e)) from e
     try:
         for topic, msg, _ in bag.read_messages(topics=[EVENTS_TOPIC, TRUTH_TOPIC]):
@@ -68,7 +72,14 @@ def score_bag(path, dt=0.1):
                              reward=float(end.reward), terms=dict(zip(end.term_names, end.term_values)),
                              world=start.world, policy=start.policy, start_yaw=start.start.theta))
         trajectories.append((a[:, 1:3], end.outcome, (start.start.x, start.start.y), (start.goal_x, start.goal_y)))
-    summary = {"bag": path, "episodes": episodes, "totals": totals(episodes), "warnings": warnings}
+    done = [e for e in events if e.event == "complete"]
+    complete = bool(done) and done[-1].index == len(starts) == len(episodes)
+    if not complete:
+        warnings.append("%s: no 'evaluation complete' event%s: the evaluation was cut short, and only the %d "
+                        "episodes that ended are scored" % (path, "" if not done else " for all its episodes",
+                                                            len(episodes)))
+    summary = {"bag": path, "episodes": episodes, "totals": totals(episodes), "warnings": warnings,
+               "complete": complete}
     return summary, trajectories
 
 
@@ -112,7 +123,7 @@ def write_reports(summaries, out_dir, force=False):
     for s in summaries:
         t = s["totals"]
         lines.append("| %s | %d/%d | %.2f | %.1f | %.2f | %.1f | %.2f | %.2f | %.1f |" % (
-            label(s), t["goal"], t["episodes"], 100 * t["success_rate"], t["mean_steps"], t["mean_path_length"],
+            label(s) + ("" if s.get("complete", True) else " (incomplete: cut short)"), t["goal"], t["episodes"], 100 * t["success_rate"], t["mean_steps"], t["mean_path_length"],
             t["mean_time"], t["mean_linear_jerk"], t["mean_angular_jerk"], t["mean_reward"]))
     table = "\n".join(lines) + "\n"
     files.write_text(os.path.join(out_dir, "table.md"), table)

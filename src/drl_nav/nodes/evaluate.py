@@ -160,6 +160,8 @@ def main():
     if trace:
         trace.write()
         rospy.loginfo("evaluator: every step's state and action in %s", states_path)
+    events.publish(EpisodeEvent(stamp=env.last_obs.stamp, index=len(outcomes), event="complete", world=world,
+                                policy=policy))
     time.sleep(1.0)  # let the recorder write the last messages before roslaunch stops it
     rospy.loginfo("evaluator: %d/%d goals on %s with %s", outcomes.count("goal"), count, world, policy)
     return 0
