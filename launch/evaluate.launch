@@ -28,8 +28,6 @@
     <arg name="octomap" value="false"/>
     <arg name="map_publish_interval" value="5.0"/>
   </include>
-  <node pkg="rosbag" type="record" name="recorder"
-        args="-O $(arg bag) /evaluation/events /ground_truth/odom /odom /cmd_vel /scan /map /tf /tf_static /clock"/>
   <node pkg="drl_nav" type="evaluate" name="evaluator" output="screen" required="true">
     <param name="policy" value="$(arg policy)"/>
     <param name="world" value="$(arg world)"/>
@@ -40,6 +38,6 @@
     <param name="guidance" value="$(arg guidance)"/>
     <param name="baseline_config" value="$(arg baseline_config)"/>
     <param name="states" value="$(arg states)"/>
-    <param name="recorder" value="/recorder"/>
+    <param name="bag" value="$(arg bag)"/>  <!-- recorded by the evaluator; an existing bag is never replaced -->
   </node>
 </launch>

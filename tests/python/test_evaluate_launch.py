@@ -6,6 +6,7 @@ import json
 import os
 import shutil
 import subprocess
+import time
 import xml.etree.ElementTree as ET
 
 import yaml
@@ -105,6 +106,31 @@ def test_a_bad_baseline_config_is_refused_by_name(tmp_path):
     out = launch(tmp_path, world="sparse", episodes=1, policy="astar_dwa", bag=tmp_path / "x.bag",
                  baseline_config=bad)
     assert "baseline.yaml: horizon must be positive" in out
+
+
+def test_a_bag_is_never_replaced_and_one_cut_short_is_kept_beside_it(tmp_path):
+    bag = tmp_path / "sparse.bag"
+    bag.write_bytes(b"a finished evaluation")
+    out = launch(tmp_path, world="sparse", episodes=1, bag=bag)
+    assert "bag:=%s exists: an evaluation never replaces a bag" % bag in out
+    assert bag.read_bytes() == b"a finished evaluation"
+    bag.unlink()
+    port = rosenv.free_port()
+    proc = subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav", "evaluate.launch", "world:=sparse",
+                             "bag:=%s" % bag], env=rosenv.loopback_env(port), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        deadline = time.time() + 60
+        while time.time() < deadline and not list(tmp_path.glob(".recording_*/sparse.bag.active")):
+            time.sleep(0.2)
+        time.sleep(3.0)  # some episodes in
+    finally:
+        rosenv.stop(proc, grace=60)  # Ctrl-C
+    assert not bag.exists() and not list(tmp_path.glob(".recording_*"))
+    cut = tmp_path / "sparse.incomplete.bag"
+    p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", str(cut), "--out", str(tmp_path / "r")],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and "cut short" in p.stdout and "no 'evaluation complete' event" in p.stderr
 
 
 def test_bad_counts_are_refused_by_name(tmp_path):

@@ -21,6 +21,7 @@ from drl_nav.rl.rewards import Reward, load_config
 from drl_nav.ros import params
 from drl_nav.ros.guide import check_guidance, make_guide
 from drl_nav.ros.mapper_client import MapperClient, MapReader, wait_connected
+from drl_nav.ros.recorder import BagExists, BagRecorder
 from drl_nav.ros.sim_client import SimClient
 
 
@@ -73,6 +74,10 @@ class StateTrace:
         files.write_csv(self.path, self.fields, self.rows)
 
 
+# What the bag holds: the events and ground truth it is scored from, and what rviz and a reader want beside them.
+BAG_TOPICS = [EVENTS_TOPIC, "/ground_truth/odom", "/odom", "/cmd_vel", "/scan", "/map", "/tf", "/tf_static", "/clock"]
+
+
 def main():
     rospy.init_node("evaluator", disable_signals=True)
     rospy.loginfo("evaluator: threads: %s", threads.described())
@@ -123,9 +128,33 @@ def main():
                  initial_action=RunDir.of_policy(policy).initial_action() if policy != BASELINE else "zero")
     driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)
     rospy.loginfo("evaluator: %s on %s, guidance %s", policy, world, guidance)
-    recorder = rospy.get_param("~recorder", "")
-    if recorder:  # everything published before the recorder listens would be missing from the bag
-        wait_connected(recorder, [EVENTS_TOPIC, "/ground_truth/odom", "/cmd_vel", "/scan"], time.monotonic() + 60)
+    bag = rospy.get_param("~bag", "")
+    try:
+        recorder = BagRecorder(params.path("bag", bag), BAG_TOPICS) if bag else None
+    except (BagExists, ValueError, OSError) as e:
+        rospy.logfatal("evaluator: %s", e)
+        return 2
+    complete = False
+    try:
+        if recorder:  # everything published before the recorder listens would be missing from the bag
+            wait_connected(recorder.node, [EVENTS_TOPIC, "/ground_truth/odom", "/cmd_vel", "/scan"],
+                           time.monotonic() + 60)
+        outcomes = run_episodes(env, driver, events, cmd, world, policy, episodes_file, first, count)
+        time.sleep(1.0)  # let the recorder write the last messages before it is stopped
+        complete = True
+    finally:
+        if recorder:
+            placed = recorder.finish(complete)
+            if not complete:
+                rospy.logwarn("evaluator: stopped before the end; what was recorded is in %s", placed)
+    rospy.loginfo("evaluator: %d/%d goals on %s with %s; bag %s", outcomes.count("goal"), count, world, policy,
+                  recorder.target if recorder else "not recorded")
+    return 0
+
+
+def run_episodes(env, driver, events, cmd, world, policy, episodes_file, first, count):
+    """The fixed episodes first .. first + count - 1, each framed by its start and end events and closed by the
+    'complete' event; every applied command on /cmd_vel; every step's state in ~states' CSV when asked."""
     starts = load_episodes(episodes_file)
     states_path = rospy.get_param("~states", "")
     trace = StateTrace(states_path, STATE_NAMES) if states_path else None
@@ -162,6 +191,4 @@ def main():
         rospy.loginfo("evaluator: every step's state and action in %s", states_path)
     events.publish(EpisodeEvent(stamp=env.last_obs.stamp, index=len(outcomes), event="complete", world=world,
                                 policy=policy))
-    time.sleep(1.0)  # let the recorder write the last messages before roslaunch stops it
-    rospy.loginfo("evaluator: %d/%d goals on %s with %s", outcomes.count("goal"), count, world, policy)
-    return 0
+    return outcomes
