@@ -262,6 +262,13 @@ void Simulator::buildRobot(const Pose2D& start) {
 
 void Simulator::checkFree(const char* what, double x, double y, bool include_movable) const {
   if (!std::isfinite(x) || !std::isfinite(y)) throw SimError(std::string(what) + " is not finite");
+  const auto b = world_.bounds();  // the walls' extent; a world without obstacles has none
+  if (std::isfinite(b[0]) && (x < b[0] || x > b[2] || y < b[1] || y > b[3])) {
+    std::ostringstream m;
+    m << what << " (" << x << ", " << y << ") lies outside the world, whose obstacles span [" << b[0] << ", " << b[2]
+      << "] x [" << b[1] << ", " << b[3] << "] m";
+    throw SimError(m.str());
+  }
   std::string nearest;
   const double d = world_.clearance(x, y, &nearest, include_movable);
   if (d < config_.robot.radius) {
@@ -345,6 +352,11 @@ void Simulator::placeMovables(const Pose2D& start, const std::array<double, 2>& 
 }
 
 const Observation& Simulator::reset(const ResetOptions& request) {
+  if (!(request.max_goal_distance >= 0) || !std::isfinite(request.max_goal_distance)) {
+    std::ostringstream m;
+    m << "max_goal_distance must be >= 0 m (0: reset/max_goal_distance's), got " << request.max_goal_distance;
+    throw SimError(m.str());
+  }
   if (request.seed) reseed(*request.seed);
   // Movables are placed after start and goal, so they are judged against the fixed obstacles only here.
   auto fixedFree = [&](const char* what, double x, double y) { checkFree(what, x, y, !world_.randomizer.enabled); };

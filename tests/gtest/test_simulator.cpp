@@ -92,6 +92,20 @@ TEST(Simulator, RefusesPosesInsideObstacles) {
   }
   EXPECT_THROW(sim.reset(at(0, 0, 0, -4.95, 0)), SimError);
   EXPECT_FALSE(sim.ready());
+  auto why = [&](const ResetOptions& r) {
+    try {
+      sim.reset(r);
+    } catch (const SimError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // Beyond the walls is no free space: a reset there would drop the robot outside the world.
+  EXPECT_NE(why(at(1e6, 1e6, 0)).find("lies outside the world"), std::string::npos);
+  ResetOptions negative;
+  negative.max_goal_distance = -2.0;
+  EXPECT_NE(why(negative).find("max_goal_distance must be >= 0 m"), std::string::npos);
+  EXPECT_FALSE(sim.ready());
 }
 
 TEST(Simulator, DetectsCollisionWithTheWall) {

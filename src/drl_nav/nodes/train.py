@@ -123,8 +123,11 @@ def main(algorithm=None):
     try:
         result = trainer.run(progress=True)
     except KeyboardInterrupt:
-        sys.stderr.write("\ninterrupted at step %d: checkpoint in %s (resume:=%s)\n" % (
-            trainer.total_steps, run_dir, run_dir))
+        # roslaunch stops every node with SIGINT when a required one ends (the simulator or the mapper dying):
+        # the trainer cannot tell that from a Ctrl-C, and roslaunch's output says which node it was.
+        sys.stderr.write("\ninterrupted at step %d (Ctrl-C, or roslaunch stopping because a required node ended: "
+                         "its output says which): checkpoint in %s (resume:=%s)\n" % (
+                             trainer.total_steps, run_dir, run_dir))
         return 130
     except (rospy.ServiceException, rospy.ROSException, TimeoutError, ConnectionError) as e:
         sys.stderr.write("\nthe simulator or the mapper stopped answering (%s) at step %d: checkpoint in %s "
