@@ -5,9 +5,10 @@ start_steps: 2000         # uniform random actions before the policy acts
 batch_size: 128
 updates_per_step: 1
 buffer_size: 300000
-hidden: [128, 128]        # both hidden layers, actor and critics. The thesis code's 256 x 256 costs four times
-                          # as much per update on this CPU (11 GFLOP/s per core: bench's updates_per_s), too
-                          # slow for the 30-minute goal; 128 x 128 learns the task
+hidden: [128, 128]        # both hidden layers, actor and critics. With one BLAS thread SAC makes 60-100 updates/s
+                          # here at 128 x 128 / batch 128 and 30-70 at the thesis code's 256 x 256 / 256 (bench's
+                          # learner); the validation worlds rated both alike (results/pilots/nets_256), so the
+                          # cheaper one stays
 lr: 3.0e-4
 gamma: 0.99
 tau: 0.005
