@@ -98,9 +98,9 @@ def load(cls, values, source):
     return _load(cls, values, source)
 
 
-def load_file(cls, path, base=None):
-    """cls from a YAML file, over base (a mapping, e.g. the shipped defaults file's) when given."""
-    return load(cls, merge(base or {}, read_yaml(path)), path)
+def load_file(cls, path):
+    """cls from a YAML file of the fields it changes over cls's defaults."""
+    return load(cls, read_yaml(path), path)
 
 
 def choice(default, choices):

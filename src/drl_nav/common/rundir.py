@@ -3,9 +3,10 @@ fallbacks for runs written by older versions.
 
 A trainer's run directory holds config.yaml (everything resolved), episodes.csv, updates.csv, evals.csv,
 checkpoint.pt with the replay buffer it names, buffer_<steps>.npz (buffer.npz before; to resume), best.pt (the
-best evaluation on the training world), curves.png, and evals/<steps>.pt, the agent at every evaluation. The validator adds validation/<world>.csv (and its .partial.csv
-while it runs), validation.csv and selected.pt, the pick; the grid adds eval_<world>.json, each test world's
-scored evaluation, and validate.log. A published run keeps the small files of these."""
+best evaluation on the training world), curves.png, and evals/<steps>.pt, the agent at every evaluation. The
+validator adds validation/<world>.csv (and its .partial.csv while it runs), validation.csv and selected.pt, the
+pick; the grid adds eval_<world>.json, each test world's scored evaluation, and validate.log.
+A published run keeps the small files of these."""
 import glob
 import hashlib
 import json
@@ -103,18 +104,18 @@ class RunDir:
         the buffer it names, never a pair from two different steps."""
         return self.file("buffer_%07d.npz" % steps)
 
-    def stale_files(self, keep=()):
+    def old_buffers(self, keep):
+        """The replay buffers in the directory other than `keep`, the one the checkpoint names."""
+        names = os.listdir(self.path) if os.path.isdir(self.path) else ()
+        return [self.file(n) for n in sorted(names)
+                if (n == BUFFER or (n.startswith("buffer_") and n.endswith(".npz"))) and self.file(n) != keep]
+
+    def stale_files(self, keep):
         """What a trainer killed outright leaves behind: temporary files of interrupted writes, and buffers that
         no checkpoint names (keep: the one that does)."""
-        out = []
-        for folder in (self.path, self.file("evals"), self.file("validation")):
-            for name in sorted(os.listdir(folder)) if os.path.isdir(folder) else ():
-                path = os.path.join(folder, name)
-                old_buffer = folder == self.path and (name == BUFFER or
-                                                      (name.startswith("buffer_") and name.endswith(".npz")))
-                if (".tmp" in name or old_buffer) and path not in keep:
-                    out.append(path)
-        return out
+        temporaries = [os.path.join(folder, name) for folder in (self.path, self.file("evals"), self.file("validation"))
+                       if os.path.isdir(folder) for name in sorted(os.listdir(folder)) if ".tmp" in name]
+        return temporaries + self.old_buffers(keep)
 
     def eval_checkpoint(self, steps):
         """Where the trainer keeps the agent of the evaluation at `steps`."""

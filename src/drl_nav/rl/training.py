@@ -92,7 +92,7 @@ class Trainer:
         elif "buffer" in extra:
             raise ConfigError("%s names its replay buffer %s, which is missing: the run cannot resume as it was"
                               % (self.ckpt, path))
-        for stale in self.rundir.stale_files(keep=(path,)):
+        for stale in self.rundir.stale_files(keep=path):
             sys.stderr.write("resume: removing %s, left by a trainer stopped mid-write\n" % stale)
             os.remove(stale)
 
@@ -105,9 +105,8 @@ class Trainer:
                  "wall_s": self.wall_s(), "last_eval_step": self.last_eval_step,
                  "buffer": os.path.basename(buffer_path)}
         self.agent.save(self.ckpt, extra)
-        for stale in self.rundir.stale_files(keep=(buffer_path,)):
-            if os.path.basename(stale).startswith("buffer"):
-                os.remove(stale)
+        for old in self.rundir.old_buffers(keep=buffer_path):
+            os.remove(old)
 
     def wall_s(self):
         return self.wall_before + time.time() - self.wall_start
