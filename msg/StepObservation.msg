@@ -16,3 +16,7 @@ float64 goal_x
 float64 goal_y
 float64 goal_distance            # eq. 1 (m)
 float64 heading_error            # eq. 2, wrapped to [-pi, pi] (rad)
+# What the simulator refused since it started, by kind; the first of each kind is also logged.
+uint32 refused_cmd_vel           # cmd_vel messages with a value that is not finite, ignored
+uint32 refused_steps             # step requests refused (a command that is not finite, a step before reset)
+uint32 refused_resets            # reset requests refused (a pose in an obstacle or outside the world, ...)

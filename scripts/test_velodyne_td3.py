@@ -4,7 +4,7 @@
 beside a lockstep simulator and mapper (roslaunch drl_nav sim.launch lockstep:=true world:=train; mapping.launch)."""
 import sys
 
-from drl_nav.nodes.fixed_episodes import main
+from drl_nav.nodes import entry
 
 if __name__ == "__main__":
-    sys.exit(main("td3"))
+    sys.exit(entry.run("fixed_episodes", "td3"))

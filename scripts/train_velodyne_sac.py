@@ -3,7 +3,7 @@
     roslaunch drl_nav train.launch algorithm:=sac reward:=dense seed:=0"""
 import sys
 
-from drl_nav.nodes.train import main
+from drl_nav.nodes import entry
 
 if __name__ == "__main__":
-    sys.exit(main("sac"))
+    sys.exit(entry.run("train", "sac"))

@@ -394,11 +394,11 @@ const Observation& Simulator::reset(const ResetOptions& request) {
 }
 
 const Observation& Simulator::step(double linear, double angular) {
-  if (!ready_) throw SimError("step before reset: call reset first");
+  if (!ready_) throw SimError("step before reset: call reset first", "step_before_reset");
   if (!std::isfinite(linear) || !std::isfinite(angular)) {
     std::ostringstream m;
     m << "command (" << linear << ", " << angular << ") is not finite; refused";
-    throw SimError(m.str());
+    throw SimError(m.str(), "nonfinite_command");
   }
   const RobotConfig& rc = config_.robot;
   const double v = std::clamp(linear, 0.0, rc.max_linear);

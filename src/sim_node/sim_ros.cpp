@@ -183,9 +183,10 @@ void SimNode::run() {
 
 void SimNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg) {
   if (!std::isfinite(msg->linear.x) || !std::isfinite(msg->angular.z)) {
-    if (refused_commands_++ == 0)
-      ROS_WARN("cmd_vel (%g, %g) is not finite: ignored (logged once; later ones are counted)", msg->linear.x,
-               msg->angular.z);
+    ++refused_cmd_vel_;
+    if (countRefusal("cmd_vel"))
+      ROS_WARN("cmd_vel (%g, %g) is not finite: ignored (logged once; later ones are counted in %s's "
+               "refused_cmd_vel)", msg->linear.x, msg->angular.z, observation_pub_.getTopic().c_str());
     return;
   }
   cmd_ = *msg;
@@ -208,7 +209,10 @@ bool SimNode::onStep(Step::Request& req, Step::Response& res) {
   } catch (const SimError& e) {
     res.success = false;
     res.message = e.what();
-    if (refused_commands_++ == 0) ROS_WARN("step refused: %s (logged once; later ones are counted)", e.what());
+    ++refused_steps_;
+    if (countRefusal(e.kind()))
+      ROS_WARN("step refused: %s (logged once for %s; later ones are counted in %s's refused_steps)", e.what(),
+               e.kind().c_str(), observation_pub_.getTopic().c_str());
   }
   return true;
 }
@@ -244,10 +248,14 @@ bool SimNode::onReset(Reset::Request& req, Reset::Response& res) {
   } catch (const SimError& e) {
     res.success = false;
     res.message = e.what();
-    ROS_WARN("reset refused: %s", e.what());
+    ++refused_resets_;
+    countRefusal(e.kind());
+    ROS_WARN("reset refused: %s", e.what());  // rare, and each names what to change: every one is logged
   }
   return true;
 }
+
+bool SimNode::countRefusal(const std::string& kind) { return refusals_[kind]++ == 0; }
 
 void SimNode::fill(const Observation& obs, StepObservation& out) const {
   out.stamp = stamp(obs.time_ns);
@@ -268,6 +276,9 @@ void SimNode::fill(const Observation& obs, StepObservation& out) const {
   out.goal_x = obs.goal_x, out.goal_y = obs.goal_y;
   out.goal_distance = obs.goal_distance;
   out.heading_error = obs.heading_error;
+  out.refused_cmd_vel = refused_cmd_vel_;
+  out.refused_steps = refused_steps_;
+  out.refused_resets = refused_resets_;
 }
 
 void SimNode::publish(const Observation& obs) {

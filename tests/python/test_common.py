@@ -90,6 +90,18 @@ def test_a_run_directory_falls_back_for_older_layouts(tmp_path):
     assert [s for s, _ in run.candidates(50000)] == [50000, 60000]
 
 
+def test_what_a_kill_leaves_in_a_run_directory_is_named_once_each(tmp_path):
+    run = RunDir(tmp_path / "run")
+    os.makedirs(run.file("evals"))
+    for name in ("checkpoint.pt", "buffer_0000100.npz", "buffer_0000120.npz", "buffer_0000140.npz.tmp.npz",
+                 "checkpoint.pt.tmp", "evals/0000100.pt.tmp", "episodes.csv"):
+        (tmp_path / "run" / name).write_bytes(b"x")
+    keep = run.buffer_file(100)
+    assert sorted(run.stale_files(keep)) == sorted(run.file(n) for n in (
+        "buffer_0000120.npz", "buffer_0000140.npz.tmp.npz", "checkpoint.pt.tmp", "evals/0000100.pt.tmp"))
+    assert run.old_buffers(keep) == [run.file("buffer_0000120.npz")]
+
+
 def test_yaw_and_quaternion_round_trip():
     for yaw in (0.0, 1.0, -2.5, math.pi - 1e-9):
         x, y, z, w = yaw_to_quaternion(yaw)

@@ -74,12 +74,22 @@ def test_no_module_imports_a_node_module():
                 if layer(n) == "nodes" and n != "drl_nav.nodes"]
 
 
-def test_the_scripts_take_only_main_from_a_node_module():
+def test_the_scripts_start_a_node_only_through_its_main():
+    """A script takes main from a node module, or names the module to drl_nav.nodes.entry.run, which imports
+    it inside its Ctrl-C guard: each module named has a main()."""
     for name in os.listdir(SCRIPTS):
         tree = ast.parse(open(os.path.join(SCRIPTS, name)).read())
         for node in ast.walk(tree):
-            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("drl_nav.nodes"):
+            if isinstance(node, ast.ImportFrom) and node.module == "drl_nav.nodes":
+                assert [a.name for a in node.names] == ["entry"], name
+            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("drl_nav.nodes."):
                 assert [a.name for a in node.names] == ["main"], name
+            elif (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "run"
+                  and getattr(node.func.value, "id", "") == "entry"):
+                module = "drl_nav.nodes." + node.args[0].value
+                assert module in GRAPH, (name, module)
+                assert any(isinstance(d, ast.FunctionDef) and d.name == "main"
+                           for d in ast.parse(open(MODULES[module]).read()).body), (name, module)
 
 
 def test_there_is_no_import_cycle():

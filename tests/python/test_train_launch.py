@@ -125,6 +125,8 @@ def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
     for args, said in ((dict(steps="abc"), "steps:='abc': expected a whole number >= 0"),
                        (dict(steps=-5), "steps:=-5: expected a whole number >= 0 (0: the training config's)"),
                        (dict(resume="true"), "resume:=True: expected a path"),
+                       # The simulator refuses it first, and roslaunch stops the trainer while it is importing torch.
+                       (dict(seed=-1), "/sim/seed must be >= 0"),
                        (dict(resume=tmp_path / "nowhere"), "resume:=%s: not a run directory" % (tmp_path / "nowhere")),
                        (dict(world=tmp_path / "plain.sdf"), "no fixed episodes for its evaluations (%s is missing)"
                         % (tmp_path / "plain.episodes.yaml"))):

@@ -2,12 +2,14 @@
 """Wiring of the lockstep simulator: step and reset services, refusals,
 determinism through ROS, topics and tf published per step."""
 import math
+import time
 import unittest
 
 import numpy as np
 import rospy
 import rostest
 import tf2_ros
+from geometry_msgs.msg import Twist, Vector3
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 
@@ -42,21 +44,34 @@ class LockstepTest(unittest.TestCase):
         self.assertFalse(obs.collision)
 
     def test_bad_commands_are_refused_and_the_node_survives(self):
-        self.sim.reset(start=(0.0, -8.0, 0.0), goal=(0.0, 8.0))
+        before = self.sim.reset(start=(0.0, -8.0, 0.0), goal=(0.0, 8.0))
         for bad in ((float("nan"), 0.0), (0.0, float("inf"))):
             with self.assertRaises(SimRefused) as ctx:
                 self.sim.step(*bad)
             self.assertIn("not finite", str(ctx.exception))
+        # Non-finite cmd_vel, which the lockstep node also listens to, is ignored and counted as well.
+        pub = rospy.Publisher("/cmd_vel", Twist, queue_size=10)
+        deadline = time.time() + 10
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        for _ in range(3):
+            pub.publish(Twist(linear=Vector3(float("nan"), 0, 0)))
+        time.sleep(0.5)
         obs = self.sim.step(5.0, -5.0)
+        # Every refusal is counted in the observation, not only the first, which alone is logged.
+        self.assertEqual(obs.refused_steps - before.refused_steps, 2)
+        self.assertEqual(obs.refused_cmd_vel - before.refused_cmd_vel, 3)
         self.assertTrue(obs.command_clamped)
         self.assertAlmostEqual(obs.command_linear, 1.0)
         self.assertAlmostEqual(obs.command_angular, -math.pi / 2, places=6)
 
     def test_reset_inside_an_obstacle_is_refused(self):
+        before = self.sim.reset(start=(0.0, -8.0, 0.0), goal=(0.0, 8.0))
         with self.assertRaises(SimRefused) as ctx:
             self.sim.reset(start=(0.0, 10.1, 0.0), goal=(0.0, 0.0))
         self.assertIn("wall_north", str(ctx.exception))
-        self.sim.reset(start=(0.0, -8.0, 0.0), goal=(0.0, 8.0))  # still serving
+        obs = self.sim.reset(start=(0.0, -8.0, 0.0), goal=(0.0, 8.0))  # still serving
+        self.assertEqual(obs.refused_resets - before.refused_resets, 1)
 
     def rollout(self, seed):
         rng = np.random.default_rng(4)

@@ -7,6 +7,7 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -61,7 +62,11 @@ class SimNode {
   geometry_msgs::Twist cmd_;
   std::int64_t cmd_time_ns_ = -1;
   std::vector<CloudPoint> cloud_;
-  std::size_t refused_commands_ = 0;
+  // Counts of refused requests by SimError kind ("cmd_vel", "nonfinite_command", ...): each kind is logged the
+  // first time, and the totals travel in every StepObservation, so later refusals are seen, not lost.
+  bool countRefusal(const std::string& kind);
+  std::map<std::string, std::uint32_t> refusals_;
+  std::uint32_t refused_cmd_vel_ = 0, refused_steps_ = 0, refused_resets_ = 0;
   // The socket steps on a thread of its own; this keeps it and the ROS callbacks from touching the simulator
   // at once.
   std::mutex sim_mutex_;

@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "drl_nav/sim/geometry.h"
@@ -18,10 +19,16 @@
 
 namespace drl_nav {
 
-// A refused request (NaN command, step before reset, pose inside an obstacle).
+// A refused request (NaN command, step before reset, pose inside an obstacle). `kind` names the sort of
+// refusal in a word, so that a node can count each sort and log the first of each.
 class SimError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SimError(const std::string& what, std::string kind = "request")
+      : std::runtime_error(what), kind_(std::move(kind)) {}
+  const std::string& kind() const { return kind_; }
+
+ private:
+  std::string kind_;
 };
 
 struct RobotConfig {

@@ -107,8 +107,8 @@ class RunDir:
     def old_buffers(self, keep):
         """The replay buffers in the directory other than `keep`, the one the checkpoint names."""
         names = os.listdir(self.path) if os.path.isdir(self.path) else ()
-        return [self.file(n) for n in sorted(names)
-                if (n == BUFFER or (n.startswith("buffer_") and n.endswith(".npz"))) and self.file(n) != keep]
+        return [self.file(n) for n in sorted(names) if (n == BUFFER or (n.startswith("buffer_") and n.endswith(".npz")))
+                and ".tmp" not in n and self.file(n) != keep]
 
     def stale_files(self, keep):
         """What a trainer killed outright leaves behind: temporary files of interrupted writes, and buffers that

@@ -2,6 +2,7 @@
 rewards. Started by train.launch; the train_velodyne_<algorithm>.py scripts are thin entry points to main()."""
 import dataclasses
 import os
+import signal
 import sys
 import time
 
@@ -117,11 +118,16 @@ def main(algorithm=None):
         rospy.logfatal("trainer: %s", e)
         return 2
     env.total_steps = trainer.total_steps
-    rospy.loginfo("trainer: %s with the %s reward, seed %d, %d steps -> %s", algorithm, reward.name, cfg.seed,
-                  cfg.steps, run_dir)
+    rospy.loginfo("trainer: %s with the %s reward, seed %d, %d steps -> %s%s", algorithm, reward.name, cfg.seed,
+                  cfg.steps, run_dir, " (resumed at step %d)" % trainer.total_steps if resume else "")
     t0 = time.time()
     try:
-        result = trainer.run(progress=True)
+        try:
+            result = trainer.run(progress=True)
+        finally:
+            # Saved and plotted: a later SIGINT (roslaunch stopping every node) has nothing left to cut, and
+            # must not turn the message below into a traceback.
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
     except KeyboardInterrupt:
         # roslaunch stops every node with SIGINT when a required one ends (the simulator or the mapper dying):
         # the trainer cannot tell that from a Ctrl-C, and roslaunch's output says which node it was.

@@ -39,14 +39,16 @@ class CsvLog:
 
 
 def drop_rows(path, kept):
-    """Rewrites a log without the rows `kept` refuses (atomically); leaves it alone where it keeps them all."""
+    """Rewrites a log without the rows `kept` refuses (atomically); leaves it alone where it keeps them all. A row
+    short of fields (a kill in the middle of its write) goes too."""
     if not os.path.exists(path):
         return
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
         rows = list(reader)
-    if not all(kept(r) for r in rows):
-        files.write_csv(path, reader.fieldnames, [r for r in rows if kept(r)])
+    keep = [None not in r.values() and None not in r and kept(r) for r in rows]
+    if not all(keep):
+        files.write_csv(path, reader.fieldnames, [r for r, k in zip(rows, keep) if k])
 
 
 class Progress:

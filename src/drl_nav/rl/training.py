@@ -16,6 +16,7 @@ import numpy as np
 from drl_nav.agents import ALGORITHMS, ReplayBuffer
 from drl_nav.common import rundir as rd
 from drl_nav.common.config import as_dict
+from drl_nav.common.signals import sigint_held
 from drl_nav.rl.config import ConfigError
 from drl_nav.rl.evaluation import evaluate
 from drl_nav.rl.logs import EPISODE_FIELDS, EVAL_FIELDS, UPDATE_FIELDS, CsvLog, Progress, drop_rows, write_curves
@@ -193,11 +194,13 @@ class Trainer:
             return final
         except BaseException:
             # Ctrl-C, or the simulator gone: keep what was learned, loadable and resumable.
-            self.save()
+            with sigint_held():
+                self.save()
             raise
         finally:
-            for log in (self.episodes_log, self.updates_log, self.evals_log):
-                log.close()
-            write_curves(self.run_dir)
+            with sigint_held():
+                for log in (self.episodes_log, self.updates_log, self.evals_log):
+                    log.close()
+                write_curves(self.run_dir)
 
 
