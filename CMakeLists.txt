@@ -36,6 +36,8 @@ add_library(drl_nav_geometry src/sim_core/geometry.cpp)
 # ROS-free simulator core: worlds, physics, ray casting.
 add_library(drl_nav_sim_core
   src/sim_core/world.cpp
+  src/sim_core/world_movers.cpp
+  src/sim_core/movers.cpp
   src/sim_core/lidar.cpp
   src/sim_core/simulator.cpp)
 target_link_libraries(drl_nav_sim_core drl_nav_geometry sdformat12::sdformat12 ${ODE_LIBRARIES} ${YAMLCPP_LIBRARIES})
@@ -93,6 +95,7 @@ if(CATKIN_ENABLE_TESTING)
     tests/gtest/test_geometry.cpp
     tests/gtest/test_world.cpp
     tests/gtest/test_simulator.cpp
+    tests/gtest/test_movers.cpp
     tests/gtest/main.cpp
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   target_link_libraries(test_sim_core drl_nav_sim_core)

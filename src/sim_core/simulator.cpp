@@ -100,6 +100,7 @@ struct Simulator::Ode {
   dWorldID world = nullptr;
   dSpaceID static_space = nullptr;
   dSpaceID robot_space = nullptr;
+  dSpaceID mover_space = nullptr;  // kinematic geoms, moved every physics step
   dJointGroupID contacts = nullptr;
   dBodyID chassis = nullptr, wheel_left = nullptr, wheel_right = nullptr;
   dJointID hinge_left = nullptr, hinge_right = nullptr;
@@ -107,12 +108,13 @@ struct Simulator::Ode {
   std::map<dGeomID, GeomInfo> info;
   double chassis_z = 0;  // chassis centre above base_link
   // Filled by the near callback during one physics step.
-  bool touched = false;
+  bool touched = false, touched_moving = false;
   const Obstacle* touched_obstacle = nullptr;
 
   ~Ode() {
     if (contacts) dJointGroupDestroy(contacts);
     if (robot_space) dSpaceDestroy(robot_space);
+    if (mover_space) dSpaceDestroy(mover_space);
     if (static_space) dSpaceDestroy(static_space);
     if (world) dWorldDestroy(world);
   }
@@ -136,6 +138,7 @@ struct Simulator::Ode {
     if (n == 0) return;
     if (!ground) {
       self->touched = true;
+      self->touched_moving = self->touched_moving || (rb->obstacle && rb->obstacle->moving);
       if (!self->touched_obstacle) self->touched_obstacle = rb->obstacle;
     }
     for (int i = 0; i < n; ++i) {
@@ -158,6 +161,15 @@ Simulator::Simulator(World world, const SimConfig& config) : world_(std::move(wo
     throw SimError(msg);
   }
   initOde();
+  if (world_.hasMovers()) {
+    std::vector<Obstacle> fixed;
+    for (const auto& ob : world_.obstacles)
+      if (!ob.movable) fixed.push_back(ob);
+    movers_ = std::make_unique<Movers>(world_.actors, world_.mover_groups, fixed);
+    mover_offset_ = world_.obstacles.size();
+    // Appended once, before anything keeps a pointer into the vector: it never grows again.
+    for (auto& ob : movers_->obstacles()) world_.obstacles.push_back(ob);
+  }
   file_poses_ = world_.obstacles;
   ode_ = std::make_unique<Ode>();
   ode_->world = dWorldCreate();
@@ -166,11 +178,13 @@ Simulator::Simulator(World world, const SimConfig& config) : world_(std::move(wo
   dWorldSetCFM(ode_->world, 1e-5);
   ode_->static_space = dHashSpaceCreate(nullptr);
   ode_->robot_space = dSimpleSpaceCreate(nullptr);
+  ode_->mover_space = dSimpleSpaceCreate(nullptr);
   ode_->contacts = dJointGroupCreate(0);
   ode_->info[dCreatePlane(ode_->static_space, 0, 0, 1, 0)] = {GeomKind::Ground, nullptr};
   for (const auto& ob : world_.obstacles) {
-    dGeomID g = ob.type == ShapeType::Box ? dCreateBox(ode_->static_space, ob.size.x, ob.size.y, ob.size.z)
-                                          : dCreateCylinder(ode_->static_space, ob.size.x, ob.size.z);
+    dSpaceID space = ob.moving ? ode_->mover_space : ode_->static_space;
+    dGeomID g = ob.type == ShapeType::Box ? dCreateBox(space, ob.size.x, ob.size.y, ob.size.z)
+                                          : dCreateCylinder(space, ob.size.x, ob.size.z);
     setGeomPose(g, ob.pose);
     ode_->obstacle_geoms.push_back(g);
     ode_->info[g] = {GeomKind::Obstacle, &ob};
@@ -186,8 +200,9 @@ void Simulator::reseed(std::uint64_t seed) {
   auto seq = [seed](std::uint32_t id) {
     return std::seed_seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), id};
   };
-  auto s1 = seq(1), s2 = seq(2), s3 = seq(3), s4 = seq(4);
+  auto s1 = seq(1), s2 = seq(2), s3 = seq(3), s4 = seq(4), s5 = seq(5);
   placement_rng_.seed(s1);
+  mover_rng_.seed(s5);
   scan_noise_.seed(s2);
   cloud_noise_.seed(s3);
   odom_noise_.seed(s4);
@@ -277,6 +292,37 @@ void Simulator::checkFree(const char* what, double x, double y, bool include_mov
       << " m of obstacle '" << nearest << "'";
     throw SimError(m.str());
   }
+  std::string actor;
+  if (actorGapAtStart(world_.actors, x, y, &actor) < config_.robot.radius) {
+    std::ostringstream m;
+    m << what << " (" << x << ", " << y << ") lies inside or within " << config_.robot.radius << " m of actor '"
+      << actor << "' where it stands at t = 0";
+    throw SimError(m.str());
+  }
+}
+
+bool Simulator::clearOfActors(double x, double y, double need) const {
+  return world_.actors.empty() || actorGapAtStart(world_.actors, x, y) >= need;
+}
+
+void Simulator::placeMovers(const Pose2D& start, const std::array<double, 2>& goal) {
+  if (!movers_) return;
+  std::vector<const Obstacle*> movable;
+  for (const auto& ob : world_.obstacles)
+    if (ob.movable) movable.push_back(&ob);
+  movers_->reset(mover_rng_, movable, {start.x, start.y}, goal, config_.robot.radius);
+  syncMovers(true);
+}
+
+void Simulator::syncMovers(bool resized) {
+  movers_->place(world_.obstacles, mover_offset_);
+  for (std::size_t i = mover_offset_; i < world_.obstacles.size(); ++i) {
+    const Obstacle& ob = world_.obstacles[i];
+    dGeomID g = ode_->obstacle_geoms[i];
+    if (resized && ob.type == ShapeType::Box) dGeomBoxSetLengths(g, ob.size.x, ob.size.y, ob.size.z);
+    if (resized && ob.type == ShapeType::Cylinder) dGeomCylinderSetParams(g, ob.size.x, ob.size.z);
+    setGeomPose(g, ob.pose);
+  }
 }
 
 std::array<double, 4> Simulator::drawRegion() const {
@@ -292,7 +338,8 @@ Pose2D Simulator::drawStart() {
   std::uniform_real_distribution<double> ux(b[0], b[2]), uy(b[1], b[3]), uyaw(-M_PI, M_PI);
   for (int i = 0; i < config_.reset.max_tries; ++i) {
     Pose2D p{ux(placement_rng_), uy(placement_rng_), uyaw(placement_rng_)};
-    if (world_.clearance(p.x, p.y, nullptr, false) >= config_.robot.radius + config_.reset.margin) return p;
+    const double need = config_.robot.radius + config_.reset.margin;
+    if (world_.clearance(p.x, p.y, nullptr, false) >= need && clearOfActors(p.x, p.y, need)) return p;
   }
   throw SimError("could not draw a free start pose in " + world_.file + " after reset/max_tries attempts");
 }
@@ -307,7 +354,8 @@ std::array<double, 2> Simulator::drawGoal(const Pose2D& start, double max_distan
     const double x = ux(placement_rng_), y = uy(placement_rng_);
     const double d = std::hypot(x - start.x, y - start.y);
     if (d < lo || d > hi) continue;
-    if (world_.clearance(x, y, nullptr, false) >= config_.robot.radius + config_.reset.margin) return {x, y};
+    const double need = config_.robot.radius + config_.reset.margin;
+    if (world_.clearance(x, y, nullptr, false) >= need && clearOfActors(x, y, need)) return {x, y};
   }
   throw SimError("could not draw a free goal in " + world_.file + " at the configured reset/*_goal_distance");
 }
@@ -376,6 +424,7 @@ const Observation& Simulator::reset(const ResetOptions& request) {
     goal = drawGoal(start, request.max_goal_distance > 0 ? request.max_goal_distance : config_.reset.max_goal_distance);
   }
   placeMovables(start, goal);
+  placeMovers(start, goal);
   checkFree("start", start.x, start.y);
   checkFree("goal", goal[0], goal[1]);
 
@@ -411,10 +460,16 @@ const Observation& Simulator::step(double linear, double angular) {
   dJointSetHingeParam(ode_->hinge_right, dParamVel, (v + w * half_track) / rc.wheel_radius);
 
   const int substeps = static_cast<int>(std::lround(config_.control_period / config_.physics_step));
-  ode_->touched = false;
+  ode_->touched = ode_->touched_moving = false;
   ode_->touched_obstacle = nullptr;
   double turned_left = 0, turned_right = 0;  // wheel rotation this period, as encoders count it
   for (int i = 0; i < substeps; ++i) {
+    if (movers_) {
+      movers_->advance(config_.physics_step, mover_rng_);
+      syncMovers(false);
+      dSpaceCollide2(reinterpret_cast<dGeomID>(ode_->robot_space), reinterpret_cast<dGeomID>(ode_->mover_space),
+                     ode_.get(), &Ode::nearCallback);
+    }
     dSpaceCollide2(reinterpret_cast<dGeomID>(ode_->robot_space), reinterpret_cast<dGeomID>(ode_->static_space),
                    ode_.get(), &Ode::nearCallback);
     dWorldStep(ode_->world, config_.physics_step);
@@ -443,6 +498,7 @@ const Observation& Simulator::step(double linear, double angular) {
 
   obs_.collision = ode_->touched;
   obs_.collision_with = ode_->touched_obstacle ? ode_->touched_obstacle->name : "";
+  obs_.collision_moving = ode_->touched_moving;
   obs_.step += 1;
   time_ns_ += periodNs();
   obs_.time_ns = time_ns_;
@@ -462,6 +518,7 @@ void Simulator::observe() {
   obs_.angular_velocity = body_w.z;
   obs_.goal_distance = std::hypot(obs_.goal_x - obs_.pose.x, obs_.goal_y - obs_.pose.y);
   obs_.heading_error = wrapAngle(std::atan2(obs_.goal_y - obs_.pose.y, obs_.goal_x - obs_.pose.x) - obs_.pose.yaw);
+  obs_.mover_distance = movers_ ? movers_->nearest(obs_.pose.x, obs_.pose.y) - config_.robot.radius : kNoHit;
   lidar_->planarScan(sensorPose(), scan_noise_, obs_.scan);
   obs_.sectors = lidar_->sectorMinima(obs_.scan);
 }

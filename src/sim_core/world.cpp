@@ -1,5 +1,7 @@
 #include "drl_nav/sim/world.h"
 
+#include "sdf_util.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -43,24 +45,6 @@ std::string stem(const std::string& path) {
   for (const char* ext : {".sdf", ".world"})
     if (endsWith(b, ext)) return b.substr(0, b.size() - std::string(ext).size());
   return b;
-}
-
-std::string describeErrors(const sdf::Errors& errors, const std::string& label) {
-  std::ostringstream out;
-  out << label << ": not a loadable SDF world:";
-  for (const auto& e : errors) {
-    out << "\n  ";
-    if (e.FilePath()) out << *e.FilePath();
-    if (e.LineNumber()) out << ":" << *e.LineNumber();
-    if (e.XmlPath()) out << " [" << *e.XmlPath() << "]";
-    out << " " << e.Message();
-  }
-  return out.str();
-}
-
-Transform toTransform(const ignition::math::Pose3d& p) {
-  const auto& q = p.Rot();
-  return {Vec3(p.Pos().X(), p.Pos().Y(), p.Pos().Z()), Rot3::fromQuaternion(q.W(), q.X(), q.Y(), q.Z())};
 }
 
 // Gazebo and the model database look in these folders for model:// URIs; our
@@ -152,15 +136,6 @@ class ModelCollector {
   std::string label_;
 };
 
-std::vector<double> parseNumbers(const std::string& text) {
-  std::stringstream ss(text);
-  std::vector<double> out;
-  double v;
-  while (ss >> v) out.push_back(v);
-  if (!ss.eof()) out.push_back(std::nan(""));  // a token that is not a number
-  return out;
-}
-
 Randomizer parseRandomizer(const sdf::World& sdf_world, const std::string& label) {
   Randomizer r;
   sdf::ElementPtr elem = sdf_world.Element();
@@ -198,6 +173,7 @@ World buildWorld(sdf::Root& root, const sdf::Errors& errors, const std::string& 
   ModelCollector collector(world, label);
   for (uint64_t i = 0; i < sdf_world.ModelCount(); ++i) collector.collect(*sdf_world.ModelByIndex(i), Transform{}, "");
   world.randomizer = parseRandomizer(sdf_world, label);
+  parseMovers(sdf_world, label, world);
   if (world.randomizer.enabled) {
     int marked = 0;
     for (auto& ob : world.obstacles)
@@ -223,7 +199,7 @@ double yamlNumber(const YAML::Node& n, const std::string& where) {
 double World::clearance(double x, double y, std::string* nearest, bool include_movable) const {
   double best = kNoHit;
   for (const auto& ob : obstacles) {
-    if (ob.movable && !include_movable) continue;
+    if ((ob.movable && !include_movable) || ob.moving) continue;
     const double d = ob.planarDistance(x, y);
     if (d < best) {
       best = d;
@@ -236,6 +212,7 @@ double World::clearance(double x, double y, std::string* nearest, bool include_m
 std::array<double, 4> World::bounds() const {
   std::array<double, 4> b{{kNoHit, kNoHit, -kNoHit, -kNoHit}};
   for (const auto& ob : obstacles) {
+    if (ob.moving) continue;
     const auto f = ob.footprintBounds();
     b[0] = std::min(b[0], f[0]), b[1] = std::min(b[1], f[1]);
     b[2] = std::max(b[2], f[2]), b[3] = std::max(b[3], f[3]);
@@ -312,8 +289,10 @@ void validateEpisodes(const World& world, double robot_radius) {
     const std::pair<const char*, std::array<double, 2>> points[] = {{"start", {e.start_x, e.start_y}},
                                                                     {"goal", {e.goal_x, e.goal_y}}};
     for (const auto& [what, xy] : points) {
-      std::string nearest;
-      const double d = world.clearance(xy[0], xy[1], &nearest, false);
+      std::string nearest, actor;
+      double d = world.clearance(xy[0], xy[1], &nearest, false);
+      const double to_actor = actorGapAtStart(world.actors, xy[0], xy[1], &actor);
+      if (to_actor < d) d = to_actor, nearest = "actor " + actor + " (where it stands at t = 0)";
       if (d < robot_radius) {
         std::ostringstream msg;
         msg << world.episodes_file << ": episode " << i << " " << what << " (" << xy[0] << ", " << xy[1]

@@ -74,6 +74,7 @@ struct Obstacle {
   Vec3 size;
   Transform pose;
   bool movable = false;  // re-placed on reset (training world boxes)
+  bool moving = false;   // a mover (movers.h): moved every physics step, never part of the static world
 
   // Radius of a sphere around pose.p that encloses the shape.
   double boundingRadius() const;

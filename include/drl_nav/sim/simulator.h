@@ -15,6 +15,7 @@
 
 #include "drl_nav/sim/geometry.h"
 #include "drl_nav/sim/lidar.h"
+#include "drl_nav/sim/movers.h"
 #include "drl_nav/sim/world.h"
 
 namespace drl_nav {
@@ -80,6 +81,8 @@ struct Observation {
   bool command_clamped = false;
   bool collision = false;      // chassis touched an obstacle during the last period
   std::string collision_with;  // that obstacle's scoped name
+  bool collision_moving = false;  // one it touched was a mover
+  double mover_distance = kNoHit;  // gap from the robot's footprint (a disc of robot/radius) to the nearest mover
   double goal_x = 0, goal_y = 0;
   double goal_distance = 0;
   double heading_error = 0;    // eq. 2 wrapped to [-pi, pi]
@@ -106,7 +109,8 @@ class Simulator {
 
   bool ready() const { return ready_; }
   const Observation& observation() const { return obs_; }
-  const World& world() const { return world_; }  // movable boxes at their current placement
+  const World& world() const { return world_; }  // movable boxes and movers at their current placement
+  const Movers* movers() const { return movers_.get(); }  // null in a world without any
   const SimConfig& config() const { return config_; }
   Transform sensorPose() const { return obs_.base * config_.lidar.mount; }
   // The full multi-ring cloud at the current pose; its noise has its own stream,
@@ -123,6 +127,10 @@ class Simulator {
   std::array<double, 2> drawGoal(const Pose2D& start, double max_distance);
   void placeMovables(const Pose2D& start, const std::array<double, 2>& goal);
   void checkFree(const char* what, double x, double y, bool include_movable = true) const;
+  // Clear of the actors where they stand at t = 0, by `need` m.
+  bool clearOfActors(double x, double y, double need) const;
+  void placeMovers(const Pose2D& start, const std::array<double, 2>& goal);
+  void syncMovers(bool resized);
   void observe();
   std::int64_t periodNs() const { return std::llround(config_.control_period * 1e9); }
 
@@ -132,6 +140,9 @@ class Simulator {
   std::unique_ptr<Ode> ode_;
   std::unique_ptr<Lidar> lidar_;
   std::mt19937_64 placement_rng_;
+  std::mt19937_64 mover_rng_;      // its own stream: a world without movers draws as it did before they existed
+  std::unique_ptr<Movers> movers_;
+  std::size_t mover_offset_ = 0;   // the movers' obstacles follow the world's own
   NoiseStream scan_noise_, cloud_noise_, odom_noise_;
   Observation obs_;
   bool ready_ = false;

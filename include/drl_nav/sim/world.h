@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "drl_nav/sim/geometry.h"
+#include "drl_nav/sim/movers.h"
 
 namespace drl_nav {
 
@@ -43,11 +44,15 @@ struct World {
   std::string episodes_file;  // empty when the world has none
   std::vector<Episode> episodes;
   std::vector<std::string> warnings;  // skipped meshes and other ignored content
+  std::vector<ActorSpec> actors;       // <actor>s with a scripted trajectory
+  std::vector<MoverGroup> mover_groups;  // drl_nav_movers plugins
 
   // Smallest planar distance from (x, y) to any obstacle footprint (negative inside).
   // `nearest` receives the name of that obstacle when given. The randomiser's
   // boxes move on every reset, so fixed episodes are checked without them.
+  // Movers are never counted here (nor in bounds()): they are placed clear of start and goal.
   double clearance(double x, double y, std::string* nearest = nullptr, bool include_movable = true) const;
+  bool hasMovers() const { return !actors.empty() || !mover_groups.empty(); }
   // Footprint bounds of all obstacles: {xmin, ymin, xmax, ymax}.
   std::array<double, 4> bounds() const;
 };

@@ -1,0 +1,47 @@
+// What the world loader's files share in reading SDF: poses, number lists, error reports. Internal to the core.
+#pragma once
+
+#include <cmath>
+#include <sdf/sdf.hh>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "drl_nav/sim/geometry.h"
+
+namespace drl_nav {
+
+inline Transform toTransform(const ignition::math::Pose3d& p) {
+  const auto& q = p.Rot();
+  return {Vec3(p.Pos().X(), p.Pos().Y(), p.Pos().Z()), Rot3::fromQuaternion(q.W(), q.X(), q.Y(), q.Z())};
+}
+
+// The numbers of a whitespace-separated list; a token that is not a number reads as NaN.
+inline std::vector<double> parseNumbers(const std::string& text) {
+  std::stringstream ss(text);
+  std::vector<double> out;
+  double v;
+  while (ss >> v) out.push_back(v);
+  if (!ss.eof()) out.push_back(std::nan(""));
+  return out;
+}
+
+inline std::string describeErrors(const sdf::Errors& errors, const std::string& label) {
+  std::ostringstream out;
+  out << label << ": not a loadable SDF world:";
+  for (const auto& e : errors) {
+    out << "\n  ";
+    if (e.FilePath()) out << *e.FilePath();
+    if (e.LineNumber()) out << ":" << *e.LineNumber();
+    if (e.XmlPath()) out << " [" << *e.XmlPath() << "]";
+    out << " " << e.Message();
+  }
+  return out.str();
+}
+
+// Reads the world's <actor>s and drl_nav_movers plugins into world.actors and world.mover_groups, and checks
+// them against its static obstacles (world_movers.cpp).
+struct World;
+void parseMovers(const sdf::World& sdf_world, const std::string& label, World& world);
+
+}  // namespace drl_nav
