@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp roslib std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs
+  roscpp roslib std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs visualization_msgs
   message_generation)
 find_package(sdformat12 REQUIRED)
 find_package(octomap REQUIRED)
@@ -19,7 +19,8 @@ pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 
 catkin_python_setup()
 
-add_message_files(DIRECTORY msg FILES StepObservation.msg MapGain.msg EpisodeEvent.msg)
+add_message_files(DIRECTORY msg FILES StepObservation.msg MapGain.msg EpisodeEvent.msg MovingObstacle.msg
+  MovingObstacles.msg)
 add_service_files(DIRECTORY srv FILES Step.srv Reset.srv ResetMapper.srv SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 

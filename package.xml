@@ -23,6 +23,7 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>octomap</depend>
   <depend>libode-dev</depend>
   <depend>sdformat</depend>

@@ -12,6 +12,8 @@ float64 command_angular
 bool command_clamped
 bool collision                   # the chassis touched an obstacle during the period
 string collision_with            # that obstacle, as model::link::collision
+bool collision_moving            # an obstacle touched was a moving one (collision_with may name a static one too)
+float64 mover_distance           # gap from the robot (a disc of robot/radius) to the nearest mover (m); inf: none
 float64 goal_x
 float64 goal_y
 float64 goal_distance            # eq. 1 (m)

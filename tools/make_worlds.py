@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Writes the shipped worlds (train, train_clutter, train_doors, train_doors_near, validation, validation_open,
-sparse, cluttered) and their fixed episodes.
+sparse, cluttered), the worlds with moving obstacles (train_dynamic, validation_dynamic, validation_crowd,
+sparse_dynamic, crowd) and their fixed episodes.
 
 The output is committed; run this only to change the worlds:
     /usr/bin/python3 tools/make_worlds.py worlds/
@@ -150,13 +151,18 @@ def reachable(free, a, b):
     return False
 
 
-def episodes(rng, shapes, count=64, min_dist=6.0):
+def episodes(rng, shapes, count=64, min_dist=6.0, actors_at=()):
+    """actors_at: (x, y) where actors stand at t = 0, which starts and goals keep EPISODE_CLEARANCE (beyond the
+    actor's 0.25 m) from."""
     free = free_raster(shapes, ROBOT_RADIUS)
     out = []
     while len(out) < count:
         sx, sy = rng.uniform(-9.3, 9.3), rng.uniform(-9.3, 9.3)
         gx, gy = rng.uniform(-9.3, 9.3), rng.uniform(-9.3, 9.3)
         if math.hypot(gx - sx, gy - sy) < min_dist:
+            continue
+        if any(min(math.hypot(sx - ax, sy - ay), math.hypot(gx - ax, gy - ay)) < EPISODE_CLEARANCE + 0.25
+               for ax, ay in actors_at):
             continue
         if clearance(shapes, sx, sy) < EPISODE_CLEARANCE or clearance(shapes, gx, gy) < EPISODE_CLEARANCE:
             continue
@@ -176,6 +182,60 @@ def randomizer(clearance):
       <clearance>{clearance}</clearance>
     </plugin>
 """
+
+
+def movers(count, behaviours, speed=(0.2, 1.2), size=(0.15, 0.3), shape="mixed", clearance=1.0,
+           region=(-9.2, -9.2, 9.2, 9.2)):
+    """The plugin that has the simulator draw `count` ("n" or "min max") moving obstacles at every reset, from the
+    episode's seed (movers.h says what each element means)."""
+    return f"""    <!-- drl_nav draws these moving obstacles anew at every reset; Gazebo ignores this plugin. -->
+    <plugin name="drl_nav_movers" filename="drl_nav_movers">
+      <count>{count}</count>
+      <region>{region[0]} {region[1]} {region[2]} {region[3]}</region>
+      <shape>{shape}</shape>
+      <size>{size[0]} {size[1]}</size>
+      <height>1.7</height>
+      <speed>{speed[0]} {speed[1]}</speed>
+      <behaviour>{behaviours}</behaviour>
+      <clearance>{clearance}</clearance>
+    </plugin>
+"""
+
+
+def actor(name, waypoints, radius=0.25):
+    """A Gazebo actor (walk.dae, which Gazebo ships) looping along `waypoints` [(t, x, y, yaw)], with a cylinder
+    collision the simulator moves with it."""
+    points = "".join(f"""          <waypoint><time>{t:.2f}</time><pose>{x:.3f} {y:.3f} 0 0 0 {yaw:.4f}</pose></waypoint>
+""" for t, x, y, yaw in waypoints)
+    return f"""    <actor name="{name}">
+      <skin><filename>walk.dae</filename></skin>
+      <animation name="walking"><filename>walk.dae</filename><interpolate_x>true</interpolate_x></animation>
+      <link name="link">
+        <collision name="collision"><pose>0 0 0.85 0 0 0</pose>
+          <geometry><cylinder><radius>{radius}</radius><length>1.7</length></cylinder></geometry></collision>
+      </link>
+      <script>
+        <loop>true</loop>
+        <delay_start>0</delay_start>
+        <auto_start>true</auto_start>
+        <trajectory id="0" type="walking">
+{points}        </trajectory>
+      </script>
+    </actor>
+"""
+
+
+def walk(points, speed):
+    """Waypoints [(t, x, y, yaw)] of a loop through `points` at `speed` m/s, turning on the spot at each."""
+    out, t = [], 0.0
+    loop = list(points) + [points[0]]
+    for (x0, y0), (x1, y1) in zip(loop, loop[1:]):
+        yaw = math.atan2(y1 - y0, x1 - x0)
+        out.append((t, x0, y0, yaw))
+        t += math.hypot(x1 - x0, y1 - y0) / speed
+        out.append((t, x1, y1, yaw))
+        t += 0.5
+    return out
 
 
 def write_world(path, name, shapes, comment, plugin=""):
@@ -309,6 +369,70 @@ def main(out_dir):
         write_episodes(os.path.join(out_dir, f"{name}.episodes.yaml"), door_episodes,
                        f"32 fixed evaluation episodes of {name}.sdf (boxes placed by the simulator with seed = index).")
         write_world(os.path.join(out_dir, f"{name}.sdf"), name, boxes, comment, randomizer(clearance))
+
+    dynamic_worlds(out_dir, tr, sparse)
+
+
+def dynamic_worlds(out_dir, train_walls, sparse):
+    """The worlds with moving obstacles: one to train in, two to choose in, two to test in (64 episodes each,
+    the movers of episode i drawn from seed i)."""
+    # train_dynamic: train.sdf (walls, blocks, 12 re-placed boxes) and 4 to 10 movers of every behaviour, and an
+    # actor walking a loop across the middle.
+    rng = random.Random(13)
+    boxes = scatter(rng, list(train_walls), 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.5, 1.0),
+                    cylinders=0.0)
+    walker = actor("walker", walk([(-7.0, 0.5), (7.0, 0.5), (7.0, -1.0), (-7.0, -1.0)], 0.8))
+    write_episodes(os.path.join(out_dir, "train_dynamic.episodes.yaml"),
+                   episodes(random.Random(23), train_walls, count=32, min_dist=3.0, actors_at=[(-7.0, 0.5)]),
+                   "32 fixed evaluation episodes of train_dynamic.sdf (boxes and movers drawn with seed = index).")
+    write_world(os.path.join(out_dir, "train_dynamic.sdf"), "train_dynamic", boxes,
+                "Training world with moving obstacles: train.sdf's walls, blocks and 12 re-placed boxes, 4 to 10\n"
+                "     movers (bounce, patrol, pedestrian; 0.2-1.2 m/s) drawn at every reset, and an actor's loop.",
+                randomizer(TRAIN_CLEARANCE) + movers("4 10", "bounce patrol pedestrian") + walker)
+
+    # validation_dynamic: its own 10 isolated obstacles and 6 to 10 movers of every behaviour.
+    rng = random.Random(18)
+    vd = scatter(rng, walls(), 10, "obstacle", (-8.5, -8.5, 8.5, 8.5), gap=2.5, size_range=(0.6, 1.4))
+    write_world(os.path.join(out_dir, "validation_dynamic.sdf"), "validation_dynamic", vd,
+                "Validation world with moving obstacles: choices among movers are made here (and in\n"
+                "     validation_crowd), never in the test worlds. 10 isolated obstacles, 6 to 10 movers.",
+                movers("6 10", "bounce patrol pedestrian"))
+    write_episodes(os.path.join(out_dir, "validation_dynamic.episodes.yaml"),
+                   episodes(random.Random(28), vd, count=32),
+                   "The 32 fixed episodes of validation_dynamic.sdf (movers drawn with seed = index), all reachable.")
+
+    # validation_crowd: an open hall with four pillars and 8 to 14 pedestrians.
+    hall = walls() + [Shape("pillar_%d" % i, "box", x, y, 0.0, (0.8, 0.8, 2.5))
+                      for i, (x, y) in enumerate([(-4.5, 4.0), (4.0, 4.5), (4.5, -4.0), (-4.0, -4.5)])]
+    write_world(os.path.join(out_dir, "validation_crowd.sdf"), "validation_crowd", hall,
+                "Validation hall with a crowd: four pillars and 8 to 14 pedestrian-like movers up to 1 m/s.",
+                movers("8 14", "pedestrian", speed=(0.3, 1.0), size=(0.2, 0.3), shape="cylinder"))
+    write_episodes(os.path.join(out_dir, "validation_crowd.episodes.yaml"),
+                   episodes(random.Random(29), hall, count=32),
+                   "The 32 fixed episodes of validation_crowd.sdf (movers drawn with seed = index), all reachable.")
+
+    # sparse_dynamic (test): the sparse layout and its 64 episodes, with 8 movers of every behaviour.
+    write_world(os.path.join(out_dir, "sparse_dynamic.sdf"), "sparse_dynamic", sparse,
+                "Unseen test world with moving obstacles: sparse.sdf's layout and episodes, and 8 movers (bounce,\n"
+                "     patrol, pedestrian; 0.2-1.2 m/s) drawn for episode i from seed i.",
+                movers("8", "bounce patrol pedestrian"))
+    write_episodes(os.path.join(out_dir, "sparse_dynamic.episodes.yaml"), episodes(random.Random(21), sparse),
+                   "The 64 fixed evaluation episodes of sparse_dynamic.sdf: sparse.sdf's, all reachable.")
+
+    # crowd (test): an open hall of its own (three pillars, a short wall) with 10 to 20 pedestrians up to 1 m/s
+    # and two actors crossing it.
+    crowd = walls() + [Shape("pillar_0", "cylinder", -3.0, 3.0, 0.0, (0.5, 2.5)),
+                       Shape("pillar_1", "cylinder", 3.5, -2.5, 0.0, (0.5, 2.5)),
+                       Shape("pillar_2", "cylinder", 5.0, 5.5, 0.0, (0.4, 2.5)),
+                       wall("screen", -6.0, -4.0, -3.0, -4.0)]
+    crossers = actor("crosser_0", walk([(-8.5, 7.5), (8.5, 7.5)], 1.0)) + \
+        actor("crosser_1", walk([(0.5, -8.5), (0.5, 8.5)], 0.7))
+    write_world(os.path.join(out_dir, "crowd.sdf"), "crowd", crowd,
+                "Unseen test hall with a crowd: three pillars, a short wall, 10 to 20 pedestrian-like movers\n"
+                "     up to 1 m/s drawn for episode i from seed i, and two actors crossing the hall.",
+                movers("10 20", "pedestrian", speed=(0.3, 1.0), size=(0.2, 0.3), shape="cylinder") + crossers)
+    write_episodes(os.path.join(out_dir, "crowd.episodes.yaml"), episodes(random.Random(30), crowd, actors_at=[(-8.5, 7.5), (0.5, -8.5)]),
+                   "The 64 fixed evaluation episodes of crowd.sdf (movers drawn with seed = index), all reachable.")
 
 
 if __name__ == "__main__":

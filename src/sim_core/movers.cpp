@@ -158,17 +158,26 @@ double Movers::staticGap(const MoverState& m, double x, double y) const {
     if (x < g.xmin || x > g.xmax || y < g.ymin || y > g.ymax) return -1.0;
   }
   double gap = grid_.at(x, y) - m.radius;
-  for (const Obstacle* ob : movable_) gap = std::min(gap, ob->planarDistance(x, y) - m.radius);
+  for (std::size_t k = 0; k < movable_.size(); ++k) {
+    // Only a box whose bounding circle comes near can be nearer than the gap so far.
+    const auto& c = movable_circles_[k];
+    const double dx = x - c[0], dy = y - c[1], reach = gap + m.radius + c[2];
+    if (reach > 0 && dx * dx + dy * dy < reach * reach)
+      gap = std::min(gap, movable_[k]->planarDistance(x, y) - m.radius);
+  }
   return gap;
 }
 
 bool Movers::segmentFree(const MoverState& m, double x0, double y0, double x1, double y1) const {
-  const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(x1 - x0, y1 - y0) / 0.1)));
-  for (int k = 0; k <= n; ++k) {
-    const double a = static_cast<double>(k) / n;
-    if (staticGap(m, x0 + a * (x1 - x0), y0 + a * (y1 - y0)) < kGap) return false;
+  // Sphere tracing: the clearance at a point says how far along the segment is free for sure.
+  const double len = std::hypot(x1 - x0, y1 - y0);
+  for (double t = 0;; ) {
+    const double a = len > 0 ? std::min(t, len) / len : 0.0;
+    const double gap = staticGap(m, x0 + a * (x1 - x0), y0 + a * (y1 - y0));
+    if (gap < kGap) return false;
+    if (t >= len) return true;
+    t += std::max(gap - kGap, 0.02);
   }
-  return true;
 }
 
 bool Movers::drawRoute(MoverState& m, std::mt19937_64& rng, int points) {
@@ -196,6 +205,8 @@ void Movers::reset(std::mt19937_64& rng, const std::vector<const Obstacle*>& mov
                    const std::array<double, 2>& start, const std::array<double, 2>& goal, double keep) {
   t_ = 0;
   movable_ = movable;
+  movable_circles_.clear();
+  for (const Obstacle* ob : movable_) movable_circles_.push_back({ob->pose.p.x, ob->pose.p.y, ob->footprintRadius()});
   for (auto& m : states_) {
     m.active = false, m.blocked_s = 0, m.direction = 1, m.vx = m.vy = 0;
     if (m.actor >= 0) {
@@ -240,9 +251,9 @@ bool Movers::blockedByMover(std::size_t i, double x, double y, std::size_t* othe
   for (std::size_t j = 0; j < states_.size(); ++j) {
     const MoverState& o = states_[j];
     if (j == i || !o.active) continue;
-    const double d = std::hypot(x - o.x, y - o.y), limit = m.radius + o.radius + kGap;
+    const double dx = x - o.x, dy = y - o.y, d2 = dx * dx + dy * dy, limit = m.radius + o.radius + kGap;
     // Moving apart is always allowed, so two that overlap (an actor walking through) part again.
-    if (d < limit && d < std::hypot(m.x - o.x, m.y - o.y)) {
+    if (d2 < limit * limit && d2 < (m.x - o.x) * (m.x - o.x) + (m.y - o.y) * (m.y - o.y)) {
       if (other) *other = j;
       return true;
     }
@@ -383,6 +394,21 @@ double actorGapAtStart(const std::vector<ActorSpec>& actors, double x, double y,
     if (d < best) {
       best = d;
       if (name) *name = a.name;
+    }
+  }
+  return best;
+}
+
+double actorPathGap(const std::vector<ActorSpec>& actors, double x, double y) {
+  double best = kNoHit;
+  for (const ActorSpec& a : actors) {
+    const double radius = a.shape == ShapeType::Cylinder ? a.size.x : 0.5 * std::hypot(a.size.x, a.size.y);
+    for (std::size_t k = 0; k < a.waypoints.size(); ++k) {
+      const Waypoint2D& p = a.waypoints[k];
+      const Waypoint2D& q = a.waypoints[std::min(k + 1, a.waypoints.size() - 1)];
+      const double dx = q.x - p.x, dy = q.y - p.y, len2 = dx * dx + dy * dy;
+      const double u = len2 > 0 ? std::clamp(((x - p.x) * dx + (y - p.y) * dy) / len2, 0.0, 1.0) : 0.0;
+      best = std::min(best, std::hypot(x - p.x - u * dx, y - p.y - u * dy) - radius);
     }
   }
   return best;

@@ -20,6 +20,7 @@ struct GeomInfo {
 // The P3-DX carries its mass behind the drive axle, so it rests on the rear
 // caster and does not tip onto its nose when it accelerates.
 constexpr double kChassisX = -0.05;
+constexpr double kMoverPeriod = 0.1;  // s between two moves of the movers, at most
 
 void initOde() {
   static std::once_flag once;
@@ -382,6 +383,7 @@ void Simulator::placeMovables(const Pose2D& start, const std::array<double, 2>& 
       const double keep = radius + config_.robot.radius + rz.clearance;
       if (std::hypot(x - start.x, y - start.y) < keep || std::hypot(x - goal[0], y - goal[1]) < keep) continue;
       if (world_.clearance(x, y, nullptr, false) < radius + 0.05) continue;
+      if (actorPathGap(world_.actors, x, y) < radius + 0.05) continue;  // an actor never walks through a box
       ok = std::all_of(placed.begin(), placed.end(), [&](const auto& p) {
         return std::hypot(p.first.x - x, p.first.y - y) >= p.second + radius + 0.05;
       });
@@ -465,8 +467,14 @@ const Observation& Simulator::step(double linear, double angular) {
   double turned_left = 0, turned_right = 0;  // wheel rotation this period, as encoders count it
   for (int i = 0; i < substeps; ++i) {
     if (movers_) {
-      movers_->advance(config_.physics_step, mover_rng_);
-      syncMovers(false);
+      // Movers move at 10 Hz (a 1.2 m/s mover 12 cm a move, less than any mover or the chassis is wide, so
+      // nothing passes through anything between two moves), and contacts are looked for at every physics step.
+      // Moving them at every physics step cost a third of the core's rate with 20 of them.
+      const int every = std::max(1, static_cast<int>(std::lround(kMoverPeriod / config_.physics_step)));
+      if (i % every == 0) {
+        movers_->advance(every * config_.physics_step, mover_rng_);
+        syncMovers(false);
+      }
       dSpaceCollide2(reinterpret_cast<dGeomID>(ode_->robot_space), reinterpret_cast<dGeomID>(ode_->mover_space),
                      ode_.get(), &Ode::nearCallback);
     }

@@ -9,6 +9,9 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "drl_nav/MovingObstacles.h"
 
 #include <cstring>
 
@@ -106,8 +109,11 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   const std::string path = resolveWorldPath(options_.world, options_.worlds_dir);
   World world = loadWorld(path, config.robot.radius);
   for (const auto& w : world.warnings) ROS_WARN("%s", w.c_str());
-  ROS_INFO("world '%s' from %s: %zu obstacles, %zu fixed episodes%s", world.name.c_str(), path.c_str(),
-           world.obstacles.size(), world.episodes.size(), world.randomizer.enabled ? ", randomised boxes" : "");
+  std::size_t movers = world.actors.size();
+  for (const auto& g : world.mover_groups) movers += g.count_max;
+  ROS_INFO("world '%s' from %s: %zu obstacles, %zu fixed episodes%s, %zu moving obstacles at most", world.name.c_str(),
+           path.c_str(), world.obstacles.size(), world.episodes.size(),
+           world.randomizer.enabled ? ", randomised boxes" : "", movers);
   sim_ = std::make_unique<Simulator>(std::move(world), config);
 
   clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
@@ -117,6 +123,10 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   truth_pub_ = nh_.advertise<nav_msgs::Odometry>("ground_truth/odom", 10);
   joints_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   observation_pub_ = pnh_.advertise<StepObservation>("observation", 10);
+  if (sim_->movers()) {
+    obstacles_pub_ = nh_.advertise<MovingObstacles>("obstacles", 10);
+    markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("obstacles/markers", 10);
+  }
   cmd_sub_ = nh_.subscribe("cmd_vel", 10, &SimNode::onCmdVel, this);
   step_srv_ = pnh_.advertiseService("step", &SimNode::onStep, this);
   reset_srv_ = pnh_.advertiseService("reset", &SimNode::onReset, this);
@@ -273,6 +283,8 @@ void SimNode::fill(const Observation& obs, StepObservation& out) const {
   out.command_clamped = obs.command_clamped;
   out.collision = obs.collision;
   out.collision_with = obs.collision_with;
+  out.collision_moving = obs.collision_moving;
+  out.mover_distance = obs.mover_distance;
   out.goal_x = obs.goal_x, out.goal_y = obs.goal_y;
   out.goal_distance = obs.goal_distance;
   out.heading_error = obs.heading_error;
@@ -336,6 +348,7 @@ void SimNode::publish(const Observation& obs) {
     fill(obs, msg);
     observation_pub_.publish(msg);
   }
+  if (sim_->movers()) publishMovers(t);
   const LidarConfig& lc = sim_->config().lidar;
   if (scan_pub_.getNumSubscribers() > 0) {
     sensor_msgs::LaserScan scan;
@@ -384,6 +397,45 @@ void SimNode::publish(const Observation& obs) {
     }
     cloud_pub_.publish(pc);
   }
+}
+
+void SimNode::publishMovers(const ros::Time& t) {
+  const bool poses = obstacles_pub_.getNumSubscribers() > 0, markers = markers_pub_.getNumSubscribers() > 0;
+  if (!poses && !markers) return;
+  MovingObstacles msg;
+  msg.header.stamp = t;
+  msg.header.frame_id = options_.world_frame;
+  visualization_msgs::MarkerArray array;
+  visualization_msgs::Marker clear;
+  clear.action = visualization_msgs::Marker::DELETEALL;  // this period's movers replace the last period's
+  array.markers.push_back(clear);
+  const auto& states = sim_->movers()->states();
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const MoverState& m = states[i];
+    if (!m.active) continue;
+    MovingObstacle o;
+    o.name = m.name;
+    o.shape = m.shape == ShapeType::Box ? "box" : "cylinder";
+    o.behaviour = behaviourName(m.behaviour);
+    o.size.x = m.size.x, o.size.y = m.size.y, o.size.z = m.size.z;
+    o.pose.x = m.x, o.pose.y = m.y, o.pose.theta = m.yaw;
+    o.velocity.x = m.vx, o.velocity.y = m.vy;
+    msg.obstacles.push_back(o);
+    visualization_msgs::Marker mk;
+    mk.header = msg.header;
+    mk.ns = "movers";
+    mk.id = static_cast<int>(i);
+    mk.type = m.shape == ShapeType::Box ? visualization_msgs::Marker::CUBE : visualization_msgs::Marker::CYLINDER;
+    mk.action = visualization_msgs::Marker::ADD;
+    mk.pose.position.x = m.x, mk.pose.position.y = m.y, mk.pose.position.z = 0.5 * m.size.z;
+    mk.pose.orientation = yawQuaternion(m.yaw);
+    const bool box = m.shape == ShapeType::Box;
+    mk.scale.x = box ? m.size.x : 2 * m.size.x, mk.scale.y = box ? m.size.y : 2 * m.size.y, mk.scale.z = m.size.z;
+    mk.color.r = 1.0f, mk.color.g = 0.45f, mk.color.b = 0.0f, mk.color.a = 0.9f;
+    array.markers.push_back(mk);
+  }
+  if (poses) obstacles_pub_.publish(msg);
+  if (markers) markers_pub_.publish(array);
 }
 
 }  // namespace drl_nav

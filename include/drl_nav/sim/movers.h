@@ -52,6 +52,10 @@ struct ActorSpec {
 // keep (an actor's path is fixed), and that actor's name.
 double actorGapAtStart(const std::vector<ActorSpec>& actors, double x, double y, std::string* name = nullptr);
 
+// Smallest planar gap from (x, y) to the footprint an actor sweeps along its whole path: what the randomiser's
+// boxes keep clear of, so that no actor walks through one.
+double actorPathGap(const std::vector<ActorSpec>& actors, double x, double y);
+
 constexpr double kActorRadius = 0.25;  // an actor without a collision: a cylinder of this radius
 constexpr double kActorHeight = 1.8;
 
@@ -135,6 +139,7 @@ class Movers {
   std::vector<MoverState> states_;
   ClearanceGrid grid_;
   std::vector<const Obstacle*> movable_;
+  std::vector<std::array<double, 3>> movable_circles_;  // their footprints' bounding circles, this episode
   double t_ = 0;
 };
 

@@ -48,6 +48,7 @@ class SimNode {
   bool onReset(Reset::Request& req, Reset::Response& res);
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
   void publish(const Observation& obs);
+  void publishMovers(const ros::Time& t);
   void fill(const Observation& obs, StepObservation& out) const;
   void initialReset();
 
@@ -55,6 +56,7 @@ class SimNode {
   SimNodeOptions options_;
   std::unique_ptr<Simulator> sim_;
   ros::Publisher clock_pub_, scan_pub_, cloud_pub_, odom_pub_, truth_pub_, joints_pub_, observation_pub_;
+  ros::Publisher obstacles_pub_, markers_pub_;  // the moving obstacles, in a world that has any
   ros::Subscriber cmd_sub_;
   ros::ServiceServer step_srv_, reset_srv_;
   tf2_ros::TransformBroadcaster tf_;

@@ -12,6 +12,9 @@ lockstep_steps_per_s       lockstep steps from drl_nav.ros.sim_client, as traini
 lockstep_2core_steps_per_s the same with sim and client free to use both cores
 lockstep_service_2core_steps_per_s  the same through the ~step service (rospy's service call)
 lockstep_cloud_steps_per_s step round trips with the full 16-ring cloud published to a subscriber
+lockstep_movers20_steps_per_s  lockstep_2core's run in the same world with 20 movers of every behaviour added
+                           (drl_nav_movers), just after it; movers20_share_of_static: the ratio of the two
+                           (goal >= 0.8); core_movers20_steps_per_s: the core alone in that world
 step_latency_ms_mean/_p99  per-step round trip in the training configuration
 cloud_ms                   cast and publish of one full cloud, from the cloud run
 train_env_steps_per_s      NavEnv steps through ROS (sim + mapper + dense reward), random actions
@@ -104,6 +107,18 @@ def lockstep_run(libdir, world, steps, cloud, cpu, log_dir, use_socket=True):
         return {"steps_per_s": steps / total, "lat": lat, "clouds": received[0]}
     finally:
         rosenv.stop(node)
+
+
+def movers_world(world_file, folder, count=20):
+    """The world with `count` movers of every behaviour added, written into `folder`."""
+    with open(world_file) as f:
+        text = f.read()
+    plugin = ("<plugin name='drl_nav_movers' filename='drl_nav_movers'><count>%d</count><region>-9.2 -9.2 9.2 9.2"
+              "</region><shape>mixed</shape><size>0.15 0.3</size><speed>0.2 1.2</speed><behaviour>bounce patrol "
+              "pedestrian</behaviour></plugin>" % count)
+    path = os.path.join(folder, "movers%d.sdf" % count)
+    files.write_text(path, text.replace("</world>", plugin + "</world>"))
+    return path
 
 
 def core_rate(libdir, world_file, steps):
@@ -218,6 +233,10 @@ def main():
         os.sched_setaffinity(0, set(range(os.cpu_count())))
         # The machine's speed drifts: the core is timed again between the lockstep runs, for the shares.
         two = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir)
+        with tempfile.TemporaryDirectory() as folder:
+            crowded = movers_world(world_file, folder)
+            movers20 = lockstep_run(libdir, crowded, args.steps, False, None, args.log_dir)
+            out["core_movers20_steps_per_s"] = round(core_rate(libdir, crowded, args.steps), 1)
         core_between = core_rate(libdir, world_file, args.steps)
         service = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir, use_socket=False)
         cloud_steps = max(500, args.steps // 5)
@@ -228,6 +247,8 @@ def main():
         "lockstep_steps_per_s": round(one["steps_per_s"], 1),
         "lockstep_2core_steps_per_s": round(two["steps_per_s"], 1),
         "lockstep_cloud_steps_per_s": round(cloud["steps_per_s"], 1),
+        "lockstep_movers20_steps_per_s": round(movers20["steps_per_s"], 1),
+        "movers20_share_of_static": round(movers20["steps_per_s"] / two["steps_per_s"], 3),
         "clouds_received": cloud["clouds"],
         "cloud_ms": round(1000.0 * (1.0 / cloud["steps_per_s"] - 1.0 / two["steps_per_s"]), 3),
         "step_latency_ms_mean": round(1000.0 * float(one["lat"].mean()), 4),
