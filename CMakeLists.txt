@@ -109,6 +109,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_planner_core drl_nav_planner_core)
   add_rostest(tests/rostest/sim_lockstep.test)
   add_rostest(tests/rostest/sim_free.test)
+  add_rostest(tests/rostest/sim_movers.test)
   add_rostest(tests/rostest/mapper_lockstep.test)
 endif()
 
