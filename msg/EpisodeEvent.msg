@@ -10,6 +10,8 @@ geometry_msgs/Pose2D start  # the episode's start pose (world frame)
 float64 goal_x
 float64 goal_y
 string outcome              # at "end": goal | collision | timeout
+string collision_with       # at "end" of a collision: the obstacle touched (model::link::collision)
+bool collision_moving       # at "end" of a collision: it (or another touched at once) was a moving obstacle
 uint32 steps                # at "end": control steps taken
 float64 reward              # at "end": cumulative reward
 string[] term_names         # at "end": the reward's terms ...

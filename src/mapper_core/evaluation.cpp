@@ -96,6 +96,12 @@ DriveReport scriptedDrive(const World& world, const SimConfig& sim_config, const
       if (!std::isfinite(obs->scan[i])) continue;
       const double a = scan.angle_min + scan.angle_increment * i;
       const Pose2D end = true_sensor * Pose2D{obs->scan[i] * std::cos(a), obs->scan[i] * std::sin(a), 0};
+      // Among movers the map is scored against the static geometry alone: a beam that ended on a mover is not
+      // part of the surface the map should hold.
+      if (world.hasMovers()) {
+        const Pose2D w = world_T_start * end;
+        if (world.clearance(w.x, w.y) > 2 * mapper_config.grid.resolution) continue;
+      }
       surface.push_back({end.x, end.y});
     }
     report.slam_error_m.push_back(std::hypot(u.pose.x - truth.x, u.pose.y - truth.y));

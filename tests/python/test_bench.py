@@ -22,6 +22,10 @@ def test_bench_prints_one_json_line_with_the_contract_keys(tmp_path):
     assert set(figures["updates_per_s"]) == {"sac", "td3", "ddpg"}
     assert figures["step_latency_ms_p99"] >= figures["step_latency_ms_mean"] * 0.5
     assert figures["train_launch_steps_per_s"] > 0 and 0 < figures["lockstep_share_of_core"]
+    # Among 20 movers, beside the static run (the >= 0.8 goal is the bench's to show, not this test's).
+    assert figures["lockstep_movers20_steps_per_s"] > 0 and figures["core_movers20_steps_per_s"] > 0
+    assert 0 < figures["movers20_share_of_static"] < 2
+    assert 0 < figures["map_f1_movers10"] <= 1 and figures["map_precision_movers10"] <= figures["map_precision"]
     learner = figures["learner"]
     assert learner["matmul_gflops"] > 0 and learner["torch_threads"] == 1
     configured, large = learner["updates_configured"], learner["updates_256x256_batch256"]

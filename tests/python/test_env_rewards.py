@@ -27,7 +27,8 @@ class FakeSim:
         d = 2.05 - self.x
         return SimpleNamespace(stamp=self.n, step=self.n, sectors=self.sectors or [5.0] * 21, goal_distance=abs(d),
                                heading_error=0.0 if d > 0 else math.pi, collision=self.n == self.collide_at,
-                               command_linear=v, command_angular=w, min_range=5.0)
+                               command_linear=v, command_angular=w, min_range=5.0, collision_with="",
+                               collision_moving=False)
 
     def reset(self, start=None, goal=None, seed=None, max_goal_distance=0.0):
         self.x, self.n, self.last_reset = 0.0, 0, dict(start=start, goal=goal, seed=seed, limit=max_goal_distance)

@@ -85,12 +85,16 @@ def write_figures(summaries, out_dir, trajectories=None, world_sdf=None):
             else:
                 ax.add_patch(Circle((x, y), size[0], color="0.25"))
         colours = {"goal": "tab:green", "collision": "tab:red", "timeout": "tab:orange"}
-        for traj, outcome, start, goal in trajectories:
-            ax.plot(traj[:, 0], traj[:, 1], lw=0.8, color=colours.get(outcome, "tab:blue"))
-            ax.plot(*start, "k.", ms=3)
-            ax.plot(*goal, "x", color="tab:purple", ms=4)
+        movers = any(t.movers for t in trajectories)
+        for t in trajectories:  # the movers' paths first, faint, under the robot's
+            for path in t.movers.values():
+                ax.plot(path[:, 0], path[:, 1], lw=0.4, color="tab:brown", alpha=0.35)
+        for t in trajectories:
+            ax.plot(t.path[:, 0], t.path[:, 1], lw=0.8, color=colours.get(t.outcome, "tab:blue"))
+            ax.plot(*t.start, "k.", ms=3)
+            ax.plot(*t.goal, "x", color="tab:purple", ms=4)
         ax.set_aspect("equal")
-        ax.set(title="all trajectories (green: goal, red: collision, orange: timeout)", xlim=(-10.5, 10.5),
-               ylim=(-10.5, 10.5))
+        ax.set(title="all trajectories (green: goal, red: collision, orange: timeout%s)" % (
+            "; brown: movers" if movers else ""), xlim=(-10.5, 10.5), ylim=(-10.5, 10.5))
         save(fig, "trajectories.png")
     return written

@@ -75,7 +75,8 @@ class StateTrace:
 
 
 # What the bag holds: the events and ground truth it is scored from, and what rviz and a reader want beside them.
-BAG_TOPICS = [EVENTS_TOPIC, "/ground_truth/odom", "/odom", "/cmd_vel", "/scan", "/map", "/tf", "/tf_static", "/clock"]
+BAG_TOPICS = [EVENTS_TOPIC, "/ground_truth/odom", "/obstacles", "/obstacles/markers", "/odom", "/cmd_vel", "/scan",
+              "/map", "/tf", "/tf_static", "/clock"]
 
 
 def main():
@@ -182,6 +183,8 @@ def run_episodes(env, driver, events, cmd, world, policy, episodes_file, first, 
                 sums[k] = sums.get(k, 0.0) + v
         events.publish(EpisodeEvent(stamp=o.stamp, index=i, event="end", world=world, policy=policy,
                                     start=Pose2D(sx, sy, syaw), goal_x=gx, goal_y=gy, outcome=info["outcome"],
+                                    collision_with=info["collision_with"] if info["outcome"] == "collision" else "",
+                                    collision_moving=info["outcome"] == "collision" and info["collision_moving"],
                                     steps=steps, reward=total, term_names=list(sums),
                                     term_values=list(sums.values())))
         outcomes.append(info["outcome"])

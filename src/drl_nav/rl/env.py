@@ -134,5 +134,6 @@ class NavEnv:
         self.d_prev, self.prev_v, self.prev_w = obs.goal_distance, obs.command_linear, obs.command_angular
         self.prev_action = action
         truncated = not outcome and self.steps >= self.max_steps
-        info = {"terms": terms, "outcome": outcome or ("timeout" if truncated else ""), "gain": gain}
+        info = {"terms": terms, "outcome": outcome or ("timeout" if truncated else ""), "gain": gain,
+                "collision_with": obs.collision_with, "collision_moving": bool(obs.collision_moving)}
         return self._state(obs), reward, bool(outcome), truncated, info

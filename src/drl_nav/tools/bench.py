@@ -6,6 +6,8 @@ core_steps_per_s           the ROS-free core alone (physics, planar scan, odomet
 mapper_update_ms(_p99)     grid + scan matcher per scan, on the scripted cluttered drive (ROS-free)
 octomap_insert_ms          one full cloud into the OctoMap, same drive
 slam_rmse_m/_deg, odom_rmse_m/_deg, map_f1   the mapper's accuracy on that drive
+map_f1_movers10, map_precision_movers10  the same drive among 10 movers, the map scored against the static
+                           geometry (its precision falls by the cells the movers left occupied)
 lockstep_steps_per_s       lockstep steps from drl_nav.ros.sim_client, as training steps (the simulator's step
                            socket), training configuration (state scan only; nothing subscribed), sim and client
                            on one core
@@ -226,6 +228,12 @@ def main():
     mapping = json.loads(subprocess.check_output([os.path.join(libdir, "mapper_eval"), cluttered, "5"]).decode())
     out.update({k: mapping[k] for k in ("mapper_update_ms", "mapper_update_ms_p99", "octomap_insert_ms", "slam_rmse_m",
                                         "slam_rmse_deg", "odom_rmse_m", "odom_rmse_deg", "map_f1")})
+    # The same drive among 10 movers, the map scored against the static geometry: what the movers leave behind.
+    with tempfile.TemporaryDirectory() as folder:
+        among = json.loads(subprocess.check_output([os.path.join(libdir, "mapper_eval"),
+                                                    movers_world(cluttered, folder, 10), "0"]).decode())
+    out.update({"map_f1_movers10": among["map_f1"], "map_precision_movers10": among["map_precision"],
+                "map_precision": mapping["map_precision"]})
     with rosenv.ros_master():
         rospy.init_node("drl_nav_bench", anonymous=True, disable_signals=True)
         os.sched_setaffinity(0, {0})

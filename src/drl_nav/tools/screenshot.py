@@ -42,7 +42,7 @@ def _last(bag_path, topic):
 
 def markers(trajectories):
     arr = MarkerArray()
-    for i, (traj, outcome, start, goal) in enumerate(trajectories):
+    for i, (traj, outcome, start, goal, _) in enumerate(trajectories):
         line = Marker(type=Marker.LINE_STRIP, action=Marker.ADD, id=i, ns="trajectories")
         line.header.frame_id = "world"
         line.scale.x = 0.04
@@ -66,7 +66,7 @@ def render(bag_path, png_path, rviz_config, urdf, seconds=10.0, display=None):
     if not trajectories:
         raise RuntimeError("%s: no complete episode to draw" % bag_path)
     grid, scan, truth = _last(bag_path, "/map"), _last(bag_path, "/scan"), _last(bag_path, "/ground_truth/odom")
-    last_start = trajectories[-1][2]
+    last_start = trajectories[-1].start
     # The map of the last episode is anchored at that episode's start (the odometry origin).
     start_yaw = summary["episodes"][-1].get("start_yaw", 0.0)
     for tool in ("Xvfb", "rviz", "import"):
