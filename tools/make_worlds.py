@@ -370,25 +370,25 @@ def main(out_dir):
                        f"32 fixed evaluation episodes of {name}.sdf (boxes placed by the simulator with seed = index).")
         write_world(os.path.join(out_dir, f"{name}.sdf"), name, boxes, comment, randomizer(clearance))
 
-    dynamic_worlds(out_dir, tr, sparse)
+    dynamic_worlds(out_dir, doors, boxes, sparse)
 
 
-def dynamic_worlds(out_dir, train_walls, sparse):
+def dynamic_worlds(out_dir, doors, door_boxes, sparse):
     """The worlds with moving obstacles: one to train in, two to choose in, two to test in (64 episodes each,
     the movers of episode i drawn from seed i)."""
-    # train_dynamic: train.sdf (walls, blocks, 12 re-placed boxes) and 4 to 10 movers of every behaviour, and an
-    # actor walking a loop across the middle.
-    rng = random.Random(13)
-    boxes = scatter(rng, list(train_walls), 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.5, 1.0),
-                    cylinders=0.0)
-    walker = actor("walker", walk([(-7.0, 0.5), (7.0, 0.5), (7.0, -1.0), (-7.0, -1.0)], 0.8))
+    # train_dynamic: train_doors_near (the shipped grid's training world: walls, blocks, a partition with two
+    # doors, 12 boxes re-placed near starts and goals), 4 to 10 movers of every behaviour drawn at every reset,
+    # and an actor walking a loop in the western half.
+    loop = [(-8.0, -1.0), (-1.5, -1.0), (-1.5, -8.0), (-8.0, -8.0)]
+    walker = actor("walker", walk(loop, 0.8))
     write_episodes(os.path.join(out_dir, "train_dynamic.episodes.yaml"),
-                   episodes(random.Random(23), train_walls, count=32, min_dist=3.0, actors_at=[(-7.0, 0.5)]),
+                   episodes(random.Random(31), doors, count=32, min_dist=3.0, actors_at=loop[:1]),
                    "32 fixed evaluation episodes of train_dynamic.sdf (boxes and movers drawn with seed = index).")
-    write_world(os.path.join(out_dir, "train_dynamic.sdf"), "train_dynamic", boxes,
-                "Training world with moving obstacles: train.sdf's walls, blocks and 12 re-placed boxes, 4 to 10\n"
-                "     movers (bounce, patrol, pedestrian; 0.2-1.2 m/s) drawn at every reset, and an actor's loop.",
-                randomizer(TRAIN_CLEARANCE) + movers("4 10", "bounce patrol pedestrian") + walker)
+    write_world(os.path.join(out_dir, "train_dynamic.sdf"), "train_dynamic", door_boxes,
+                "Training world with moving obstacles: train_doors_near.sdf (walls, blocks, a partition with two\n"
+                "     1 m doors, 12 boxes re-placed near starts and goals), 4 to 10 movers (bounce, patrol,\n"
+                "     pedestrian; 0.2-1.2 m/s) drawn at every reset, and an actor walking a loop.",
+                randomizer(0.15) + movers("4 10", "bounce patrol pedestrian") + walker)
 
     # validation_dynamic: its own 10 isolated obstacles and 6 to 10 movers of every behaviour.
     rng = random.Random(18)

@@ -173,7 +173,6 @@ World buildWorld(sdf::Root& root, const sdf::Errors& errors, const std::string& 
   ModelCollector collector(world, label);
   for (uint64_t i = 0; i < sdf_world.ModelCount(); ++i) collector.collect(*sdf_world.ModelByIndex(i), Transform{}, "");
   world.randomizer = parseRandomizer(sdf_world, label);
-  parseMovers(sdf_world, label, world);
   if (world.randomizer.enabled) {
     int marked = 0;
     for (auto& ob : world.obstacles)
@@ -181,6 +180,7 @@ World buildWorld(sdf::Root& root, const sdf::Errors& errors, const std::string& 
     if (marked == 0)
       throw WorldError(label + ": drl_nav_randomizer: no model name starts with '" + world.randomizer.model_prefix + "'");
   }
+  parseMovers(sdf_world, label, world);  // after the movable boxes are known: movers are checked against the rest
   return world;
 }
 

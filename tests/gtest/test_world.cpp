@@ -173,9 +173,10 @@ bool reachable(const std::vector<char>& free, const Episode& e) {
 }  // namespace
 
 TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
-  for (const char* name : {"sparse", "cluttered", "validation", "validation_open"}) {
+  for (const char* name : {"sparse", "cluttered", "validation", "validation_open", "validation_dynamic",
+                           "validation_crowd", "sparse_dynamic", "crowd"}) {
     const World w = loadWorld(resolveWorldPath(name, kWorlds), 0.3);
-    const bool test_world = std::string(name) == "sparse" || std::string(name) == "cluttered";
+    const bool test_world = std::string(name).rfind("validation", 0) != 0;
     EXPECT_EQ(w.episodes.size(), test_world ? 64u : 32u) << name;
     EXPECT_TRUE(w.warnings.empty()) << name;
     const auto b = w.bounds();
@@ -225,4 +226,38 @@ TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
   ASSERT_TRUE(near.randomizer.enabled);
   EXPECT_DOUBLE_EQ(near.randomizer.clearance, 0.15);
   EXPECT_DOUBLE_EQ(train_doors.randomizer.clearance, 0.6);
+}
+
+TEST(World, ShippedWorldsWithMovers) {
+  auto groups = [](const char* name) { return loadWorld(resolveWorldPath(name, kWorlds), 0.3); };
+  // sparse_dynamic is sparse with movers: the same obstacles and the same 64 episodes.
+  const World sparse = groups("sparse"), dynamic = groups("sparse_dynamic");
+  EXPECT_FALSE(sparse.hasMovers());
+  ASSERT_EQ(dynamic.obstacles.size(), sparse.obstacles.size());
+  ASSERT_EQ(dynamic.episodes.size(), 64u);
+  for (std::size_t i = 0; i < 64; ++i) {
+    EXPECT_EQ(dynamic.episodes[i].start_x, sparse.episodes[i].start_x);
+    EXPECT_EQ(dynamic.episodes[i].goal_y, sparse.episodes[i].goal_y);
+  }
+  ASSERT_EQ(dynamic.mover_groups.size(), 1u);
+  EXPECT_EQ(dynamic.mover_groups[0].count_max, 8);
+  EXPECT_EQ(dynamic.mover_groups[0].behaviours.size(), 3u);
+  // crowd: 10 to 20 pedestrians up to 1 m/s, and two actors crossing.
+  const World crowd = groups("crowd");
+  ASSERT_EQ(crowd.mover_groups.size(), 1u);
+  const MoverGroup& g = crowd.mover_groups[0];
+  EXPECT_EQ(g.count_min, 10);
+  EXPECT_EQ(g.count_max, 20);
+  EXPECT_DOUBLE_EQ(g.speed_max, 1.0);
+  EXPECT_EQ(g.behaviours, std::vector<MoverBehaviour>{MoverBehaviour::Pedestrian});
+  EXPECT_EQ(crowd.actors.size(), 2u);
+  EXPECT_EQ(crowd.episodes.size(), 64u);
+  // The training world: train_doors_near's obstacles and boxes, movers of every behaviour, and an actor.
+  const World train = groups("train_dynamic"), near = groups("train_doors_near");
+  EXPECT_TRUE(train.warnings.empty());
+  EXPECT_EQ(train.obstacles.size(), near.obstacles.size());
+  EXPECT_TRUE(train.randomizer.enabled);
+  EXPECT_EQ(train.actors.size(), 1u);
+  EXPECT_EQ(train.mover_groups[0].behaviours.size(), 3u);
+  for (const char* name : {"validation_dynamic", "validation_crowd"}) EXPECT_TRUE(groups(name).hasMovers()) << name;
 }
