@@ -22,7 +22,8 @@ APT_PACKAGES := \
   python3-numpy python3-scipy python3-yaml python3-pytest python3-matplotlib python3-torch \
   rviz xvfb xauth imagemagick libgl1-mesa-dri python3-visualization-msgs libvisualization-msgs-dev
 
-.PHONY: all deps build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method clean
+.PHONY: all deps build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
+  retrain-dynamic clean
 
 all: build
 
@@ -73,6 +74,10 @@ retrain-initial-zero: build
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/initial_zero.yaml
 retrain-thesis-method: build
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/thesis_method.yaml
+# Among moving obstacles: five combinations x 3 seeds trained in train_dynamic, tested on sparse_dynamic and crowd
+# (and on the static worlds) beside A*+DWA.
+retrain-dynamic: build
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/dynamic.yaml
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel $(WS)/install

@@ -370,7 +370,7 @@ def test_a_run_trained_past_its_pick_is_validated_again_before_its_tests(tmp_pat
     assert "not published: sac_dense_s0 (not validated)" in capsys.readouterr().out
     calls = []
 
-    def validate(run_dir, fresh=False):
+    def validate(run_dir, fresh=False, worlds=()):
         calls.append(("validate", fresh, sorted(os.listdir(run_dir))))
         return {"total_steps": "120000", "eval/success_rate": "0.97"}
 
@@ -408,7 +408,7 @@ def test_status_tells_how_far_each_run_has_got(tmp_path):
     assert "| ddpg_dense_s0 | 2345/110000 | — | — | — |" in text
     assert "| astar_dwa | — | — | — | — |" in text
     assert text.endswith("2 of 3 runs trained to 110000 steps, 1 validated, 1 of 4 (baseline included) evaluated on "
-                         "both test worlds.")
+                         "every test world (sparse, cluttered).")
 
 
 @pytest.mark.parametrize("argv, said", [

@@ -9,8 +9,9 @@ from drl_nav.common.names import BASELINE, BASELINE_LABEL, LABEL_ORDER, WORLDS, 
 from drl_nav.common.rundir import CONFIG, RunDir, cut_short
 
 
-def collect(policies):
-    """Per (label, world): {seed: totals}; per run: its training facts."""
+def collect(policies, worlds=WORLDS):
+    """Per (label, world): {seed: totals} of each of `worlds` (the grid's test worlds); per run: its training
+    facts."""
     cells, runs = {}, []
     for name in sorted(os.listdir(policies)):
         d = os.path.join(policies, name)
@@ -25,7 +26,7 @@ def collect(policies):
         else:
             continue
         facts = {"name": name, "label": lab, "seed": seed}
-        for world in WORLDS:
+        for world in worlds:
             summary = run.evaluation_summary(world)
             if summary is not None:
                 bag = summary["bags"][0]

@@ -8,7 +8,7 @@ from drl_nav.analysis.thesis import THESIS
 from drl_nav.common.names import ALGORITHMS, BASELINE_LABEL, REWARDS, WORLDS, label
 
 
-def findings(cells, compared=()):
+def findings(cells, compared=(), worlds=WORLDS):
     """Statements checked against the numbers, so that they stay true when the runs change. compared: (folder
     name, cells) of each grid trained otherwise, which each world's combinations are held against."""
     out = ["## What the numbers say", ""]
@@ -18,7 +18,7 @@ def findings(cells, compared=()):
             m, h = mean_ci95([t["goal"] for t in runs.values()])
             out.append("- SAC-Dense, %s: %.1f/64 in the mean over %d seeds (thesis %d/64): the goal %s." % (
                 world, m, len(runs), goal, "is met" if m >= goal else "is **not** met"))
-    for world in WORLDS:
+    for world in worlds:
         rows = [r for r in rows_for(cells, world) if r["label"] != BASELINE_LABEL]
         if len(rows) < 2:
             out.append("- %s: %s learned combination evaluated so far; the comparison of success and jerk "
@@ -58,6 +58,8 @@ def reward_ranking(rows, world):
     thesis's order, and for how many algorithms the dense reward leads."""
     by = {r["label"]: r["goal"][0] for r in rows}
     parts, leads, thesis_leads = [], 0, 0
+    if world not in THESIS:
+        return []
     for algorithm in ALGORITHMS:
         labs = [label(algorithm, reward) for reward in REWARDS]
         if not all(lab in by for lab in labs):
@@ -99,7 +101,7 @@ def against_thesis(rows, world):
     95 % interval: a single run of the thesis is one draw from a spread it never measured."""
     above, below, outside, inside = [], [], [], []
     for r in rows:
-        thesis = THESIS[world].get(r["label"])
+        thesis = THESIS.get(world, {}).get(r["label"])
         if thesis is None:
             continue
         m, h = r["goal"]

@@ -10,36 +10,36 @@ from drl_nav.analysis.collect import best_run, collect, rows_for
 from drl_nav.analysis.compare import METRICS
 from drl_nav.analysis.findings import findings
 from drl_nav.analysis.method import method_text, validation_text
+from drl_nav.analysis.movers import movers_findings, movers_text
 from drl_nav.analysis.tables import grids_table, outcomes_table, runs_table, world_table
 from drl_nav.analysis.walls import behind_walls_table, goals_behind_walls
 from drl_nav.common import files
 from drl_nav.common.names import WORLDS
+
+THESIS_TABLES = {"sparse": "4.2", "cluttered": "4.3"}
 from drl_nav.common.plotting import pyplot
 
 
-def figures(cells, out_dir):
+def figures(cells, out_dir, worlds=WORLDS):
     plt = pyplot()
 
     os.makedirs(out_dir, exist_ok=True)
     written = []
     for key, title, scale in METRICS:
         fig, ax = plt.subplots(figsize=(9, 3.8))
-        width = 0.4
-        labels = [r["label"] for r in rows_for(cells, WORLDS[0])]
-        for w in rows_for(cells, WORLDS[1]):
-            if w["label"] not in labels:
-                labels.append(w["label"])
+        width = 0.8 / len(worlds)
+        labels = list(dict.fromkeys(r["label"] for world in worlds for r in rows_for(cells, world)))
         x = np.arange(len(labels))
-        for i, world in enumerate(WORLDS):
+        for i, world in enumerate(worlds):
             by = {r["label"]: r for r in rows_for(cells, world)}
             means = [by[lab][key][0] if lab in by else np.nan for lab in labels]
             errs = [0.0 if lab not in by or math.isnan(by[lab][key][1]) else by[lab][key][1] for lab in labels]
-            ax.bar(x + (i - 0.5) * width, means, width, yerr=errs, capsize=3, label=world)
+            offset = (i - (len(worlds) - 1) / 2) * width
+            ax.bar(x + offset, means, width, yerr=errs, capsize=3, label=world)
             for lab_i, lab in enumerate(labels):  # each seed as a dot over its bar
                 if lab in by:
                     seeds = cells[(lab, world)]
-                    ax.plot([x[lab_i] + (i - 0.5) * width] * len(seeds), [scale * t[key] for t in seeds.values()],
-                            "k.", ms=3)
+                    ax.plot([x[lab_i] + offset] * len(seeds), [scale * t[key] for t in seeds.values()], "k.", ms=3)
         ax.set_xticks(x)
         ax.set_xticklabels(labels, fontsize=7, rotation=20)
         ax.set(title=title + ": mean over seeds, 95 % CI, dots per seed")
@@ -62,16 +62,17 @@ def shown(folder, root=None):
 
 
 def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_rewards=None, compare=None,
-           root=None):
+           root=None, worlds=WORLDS):
     """worlds_dir: where <world>.sdf and <world>.episodes.yaml lie, for the table of goals behind walls
     (left out without it). title: the heading of a report on runs other than the grid's (a pilot), which
     says nothing of `make results` or of the policy `make demo` runs. shipped_rewards: config/rewards.yaml's
     coefficients, which the runs' own are compared with. compare: other policies folders (grids trained
     otherwise; one folder or a list), each in a section of its own that sets its successes beside these. The
-    figures go to a folder named as out_md. root: the repository, from which the report names the folders."""
-    cells, runs = collect(policies)
+    figures go to a folder named as out_md. root: the repository, from which the report names the folders.
+    worlds: the grid's test worlds, each in a section of its own; among movers, their own tables and verdict."""
+    cells, runs = collect(policies, worlds)
     fig_dir = os.path.splitext(out_md)[0]
-    names = figures(cells, fig_dir) if cells else []
+    names = figures(cells, fig_dir, worlds) if cells else []
     rel = os.path.relpath(fig_dir, os.path.dirname(out_md))
     command = "`rosrun drl_nav experiments report`" if title else \
         "`make results` (`rosrun drl_nav experiments report`)"
@@ -84,13 +85,17 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
              "time, jerk and reward are means over all 64 episodes of a run (failed ones included), then over seeds. "
              "The thesis column is its single run (Tables 4.2 and 4.3)."
              % (command, shown(policies, root)), ""]
-    for world, table in (("sparse", "4.2"), ("cluttered", "4.3")):
+    for world in worlds:
         rows = rows_for(cells, world)
-        parts += ["## %s world (thesis Table %s)" % (world.capitalize(), table), ""]
+        table = THESIS_TABLES.get(world)
+        parts += ["## %s world%s" % (world.capitalize(), " (thesis Table %s)" % table if table else ""), ""]
         parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
+        if rows and any("mean_min_mover_distance" in t for seeds in (cells.get((r["label"], world), {})
+                                                                     for r in rows) for t in seeds.values()):
+            parts += [movers_text(cells, world), ""]
     compared = []
     for folder in [compare] if isinstance(compare, str) else list(compare or ()):
-        other, _ = collect(folder)
+        other, _ = collect(folder, worlds)
         folders = tuple(shown(d, root) for d in (policies, folder))
         compared.append((folders[1], other))
         parts += ["## Beside the grid in `%s/`" % folders[1], "",
@@ -98,13 +103,14 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
                   "of `%s/`, trained otherwise (its own report says how). The difference is this grid's mean minus "
                   "that one's, with a 95 %% interval from Welch's t (unequal variances): where it excludes 0, the "
                   "grids differ at the 5 %% level." % folders[1], ""]
-        for world in WORLDS:
-            parts += ["**%s**" % world.capitalize(), "", grids_table(cells, other, folders, world), ""]
+        for world in worlds:
+            if any(lab_world[1] == world for lab_world in other):
+                parts += ["**%s**" % world.capitalize(), "", grids_table(cells, other, folders, world), ""]
     if cells:
         parts += ["## How the episodes end", "", "Episodes of 64 per world, mean over seeds.", "",
-                  outcomes_table(cells), ""]
+                  outcomes_table(cells, worlds), ""]
     blocked = {w: goals_behind_walls(os.path.join(worlds_dir, w + ".sdf"),
-                                     os.path.join(worlds_dir, w + ".episodes.yaml")) for w in WORLDS} \
+                                     os.path.join(worlds_dir, w + ".episodes.yaml")) for w in worlds} \
         if worlds_dir else {}
     walls = behind_walls_table(cells, blocked) if cells else None
     if walls:
@@ -117,7 +123,7 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
     method = method_text(runs, shipped_rewards)
     if method:
         parts += ["## How the runs were trained", "", method, ""]
-    parts += ["## Runs", "", runs_table(runs), "",
+    parts += ["## Runs", "", runs_table(runs, worlds), "",
               "Wall time is the trainer's, summed over resumed sessions, on the 2-core development machine "
               "(evaluations of the training world included). Picked by validation: the evaluated agent is the one of "
               "the run's evaluations (every 10k steps, from 50k on) with the best success on %s "
@@ -126,7 +132,8 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
               % validation_text(runs), ""]
     if names:
         parts += ["## Figures", ""] + ["![%s](%s/%s)" % (n, rel, n) for n in names] + [""]
-    parts += findings(cells, compared)
+    parts += findings(cells, compared, worlds)
+    parts += movers_findings(cells, worlds)
     demo = best_run(runs) if not title else None
     if demo:
         parts += ["- `make demo` and `evaluate.launch` use %s, the SAC-Dense seed with the most goals over both "

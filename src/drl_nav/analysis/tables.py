@@ -13,7 +13,7 @@ def world_table(rows, world):
             "| Time (s) | Linear jerk (m/s³) | Angular jerk (rad/s³) | Cumulative reward |")
     lines = [head, "|" + "---|" * 11]
     for r in rows:
-        thesis = THESIS[world].get(r["label"])
+        thesis = THESIS.get(world, {}).get(r["label"])
         lines.append("| %s | %d | %s (%s) | %s | %s | %s |" % (
             r["label"], r["seeds"], fmt(*r["goal"]), ", ".join(str(g) for g in r["per_seed"]),
             fmt(*r["success_rate"]), "%d/64" % thesis if thesis is not None else "—",
@@ -36,22 +36,22 @@ def grids_table(cells, other, names, world):
     lines = ["| Algorithm | Thesis | `%s/` | `%s/` | Difference (95 %% CI) |" % names, "|---|---|---|---|---|"]
     for lab, here, there, diff, half in grid_differences(cells, other, world):
         shown = ["%s (%s)" % (fmt(*mean_ci95(g)), ", ".join(map(str, g))) if g else "—" for g in (here, there)]
-        thesis = THESIS[world].get(lab)
+        thesis = THESIS.get(world, {}).get(lab)
         lines.append("| %s | %s | %s | %s | %s |" % (
             lab, "%d/64" % thesis if thesis is not None else "—", shown[0], shown[1],
             "—" if math.isnan(diff) else ("%+.2f" % diff) + ("" if math.isnan(half) else " ± %.2f" % half)))
     return "\n".join(lines)
 
 
-def outcomes_table(cells):
+def outcomes_table(cells, worlds=WORLDS):
     """How the episodes end, mean over seeds: a policy that times out (circles, creeps) fails otherwise than
     one that collides, and the success tables cannot tell them apart."""
-    lines = ["| Algorithm | " + " | ".join("%s: goal / collision / timeout" % w.capitalize() for w in WORLDS) + " |",
-             "|---|" + "---|" * len(WORLDS)]
-    labels = list(dict.fromkeys(r["label"] for w in WORLDS for r in rows_for(cells, w)))
+    lines = ["| Algorithm | " + " | ".join("%s: goal / collision / timeout" % w.capitalize() for w in worlds) + " |",
+             "|---|" + "---|" * len(worlds)]
+    labels = list(dict.fromkeys(r["label"] for w in worlds for r in rows_for(cells, w)))
     for lab in labels:
         parts = []
-        for w in WORLDS:
+        for w in worlds:
             runs = cells.get((lab, w))
             if not runs or any("collision" not in t or "timeout" not in t for t in runs.values()):
                 parts.append("—")
@@ -62,9 +62,10 @@ def outcomes_table(cells):
     return "\n".join(lines)
 
 
-def runs_table(runs):
+def runs_table(runs, worlds=WORLDS):
     lines = ["| Run | Steps | Training wall time (min) | First ≥ 90 % on the training world | Best there | "
-             "Evaluated agent from | Picked by | Sparse | Cluttered |", "|---|---|---|---|---|---|---|---|---|"]
+             "Evaluated agent from | Picked by | " + " | ".join(w.capitalize() for w in worlds) + " |",
+             "|---|---|---|---|---|---|---|" + "---|" * len(worlds)]
     for f in runs:
         if "steps" not in f:
             continue
@@ -72,8 +73,7 @@ def runs_table(runs):
         best = "%.1f min (%dk steps)" % (f["best_min"], f["best_steps"] // 1000) if f["best_steps"] else "—"
         picked = ("validation (%.0f %%)" % (100 * f["validation"]) if f["picked_by"] == "validation"
                   else f["picked_by"])
-        lines.append("| %s | %d | %.1f | %s | %.0f %% | %s | %s | %s | %s |" % (
+        lines.append("| %s | %d | %.1f | %s | %.0f %% | %s | %s | %s |" % (
             f["name"], f["steps"], f["wall_min"], to90, 100 * f["best_train"], best, picked,
-            "%d/64" % f["sparse"]["goal"] if "sparse" in f else "—",
-            "%d/64" % f["cluttered"]["goal"] if "cluttered" in f else "—"))
+            " | ".join("%d/64" % f[w]["goal"] if w in f else "—" for w in worlds)))
     return "\n".join(lines)

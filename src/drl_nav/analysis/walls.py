@@ -4,7 +4,7 @@ import math
 
 from drl_nav.analysis.collect import rows_for
 from drl_nav.analysis.figures import world_footprints
-from drl_nav.common.names import BASELINE_LABEL, WORLDS
+from drl_nav.common.names import BASELINE_LABEL
 from drl_nav.rl.env import load_episodes
 
 
@@ -49,7 +49,7 @@ def goals_behind_walls(world_sdf, episodes_file, min_wall=3.5):
 def behind_walls_table(cells, blocked):
     """Successes split by whether the goal is behind a wall; blocked: {world: (indices, episodes)}, worlds
     without such episodes left out. None when no world has any."""
-    worlds = [w for w in WORLDS if w in blocked and blocked[w][0]]
+    worlds = [w for w in blocked if blocked[w][0]]
     if not worlds:
         return None
     # Episodes behind a wall and the others, per world.

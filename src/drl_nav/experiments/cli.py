@@ -4,7 +4,7 @@ import argparse
 import os
 
 from drl_nav.analysis.report import report
-from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS
+from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS, WORLDS
 from drl_nav.common.paths import package_path
 from drl_nav.experiments import __doc__ as grid_doc
 from drl_nav.experiments.console import log
@@ -14,6 +14,7 @@ from drl_nav.experiments.scheduler import train
 from drl_nav.experiments.status import status
 from drl_nav.rl.config import load_train_file
 from drl_nav.rl.rewards import load_config
+from drl_nav.rl.validation import DEFAULT_WORLDS
 
 DEFAULT_RUNS = os.path.join(os.getcwd(), "runs", "experiments")
 
@@ -31,10 +32,21 @@ def at_least(minimum):
     return whole
 
 
+def combination(text):
+    """An argparse type: "algorithm-reward" as the pair (algorithm, reward)."""
+    algorithm, _, reward = text.partition("-")
+    if algorithm not in ALGORITHMS or reward not in REWARDS:
+        raise argparse.ArgumentTypeError("%r: expected algorithm-reward, one of %s with one of %s" % (
+            text, "|".join(ALGORITHMS), "|".join(REWARDS)))
+    return algorithm, reward
+
+
 def recipe_defaults(path):
     """The argparse defaults a recipe sets."""
     r = load_recipe(path)
     return {"runs": r.runs, "algorithms": r.algorithms, "rewards": r.rewards, "seeds": r.seeds, "steps": r.steps,
+            "combinations": r.grid() if r.combinations else None, "test_worlds": r.test_worlds,
+            "validation_worlds": r.validation_worlds,
             "jobs": r.jobs, "world": r.world, "guidance": r.guidance, "rewards_file": r.rewards_config,
             "config_file": r.train_config, "publish": r.publish, "to": r.publish, "policies": r.publish,
             "out": r.report.out, "notes": r.report.notes, "title": r.report.title, "compare": r.report.compare,
@@ -49,12 +61,18 @@ def parser():
         p.add_argument("--grid", default="", help="a recipe, config/grids/<grid>.yaml: its settings are the "
                        "defaults of every other option")
         p.add_argument("--runs", default=DEFAULT_RUNS)
+        p.add_argument("--test-worlds", nargs="+", default=list(WORLDS), help="the worlds each run is tested on, "
+                       "once (default: %s)" % " ".join(WORLDS))
+        p.add_argument("--validation-worlds", nargs="+", default=list(DEFAULT_WORLDS), help="the worlds that pick "
+                       "each run's policy (default: %s)" % " ".join(DEFAULT_WORLDS))
 
     def grid(p):
         p.add_argument("--algorithms", nargs="+", default=list(ALGORITHMS), choices=ALGORITHMS)
         p.add_argument("--rewards", nargs="+", default=list(REWARDS), choices=REWARDS)
         p.add_argument("--seeds", nargs="+", type=at_least(0), default=[0, 1, 2])
         p.add_argument("--steps", type=at_least(0), default=0, help="env steps per run; 0: the training config's")
+        p.add_argument("--combinations", nargs="+", type=combination, default=None, metavar="ALGORITHM-REWARD",
+                       help="the pairs to train, instead of every algorithm with every reward")
 
     def report_options(p):
         p.add_argument("--notes", default="")
@@ -137,28 +155,31 @@ def main(argv=None):
 
     def write_report(policies, out):
         return report(policies, out, args.notes or None, worlds_dir(), args.title or None, load_config(),
-                      args.compare, root=root)
+                      args.compare, root=root, worlds=args.test_worlds)
 
     if args.command in ("train", "all"):
         steps = budget(args.steps)
         failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, args.world, args.jobs,
                        args.guidance, args.rewards_file, evaluate_finished=args.command == "all",
-                       config_file=args.config_file)
+                       config_file=args.config_file, combinations=args.combinations, test_worlds=args.test_worlds,
+                       validation_worlds=args.validation_worlds)
         if failed:
             log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))
             return 1
         if args.command == "all":
-            evaluate_all(args.runs, min_steps=steps)
+            evaluate_all(args.runs, worlds=args.test_worlds, min_steps=steps, validation_worlds=args.validation_worlds)
             if args.publish:
-                publish(args.runs, args.publish, steps)
+                publish(args.runs, args.publish, steps, args.test_worlds)
             write_report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"))
     elif args.command == "evaluate":
-        evaluate_all(args.runs, baseline=not args.no_baseline, force=args.force, min_steps=budget(args.steps),
-                     only=args.only, guidance=args.guidance)
+        evaluate_all(args.runs, worlds=args.test_worlds, baseline=not args.no_baseline, force=args.force,
+                     min_steps=budget(args.steps), only=args.only, guidance=args.guidance,
+                     validation_worlds=args.validation_worlds)
     elif args.command == "status":
-        print(status(args.runs, args.algorithms, args.rewards, args.seeds, budget(args.steps)))
+        print(status(args.runs, args.algorithms, args.rewards, args.seeds, budget(args.steps), args.combinations,
+                     args.test_worlds, args.validation_worlds))
     elif args.command == "publish":
-        publish(args.runs, args.to, budget(args.steps))
+        publish(args.runs, args.to, budget(args.steps), args.test_worlds)
     elif args.command == "report":
         print(write_report(args.policies, args.out))
     return 0

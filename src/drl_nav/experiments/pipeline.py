@@ -30,10 +30,11 @@ def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="dire
         + (["config:=" + os.path.abspath(config_file)] if config_file else [])
 
 
-def start_evaluation(runs, name, steps, out):
+def start_evaluation(runs, name, steps, out, test_worlds=WORLDS, validation_worlds=DEFAULT_WORLDS):
     """`experiments evaluate` of one run (or the baseline) in a process of its own, output to `out`."""
     return subprocess.Popen(["rosrun", "drl_nav", "experiments", "evaluate", "--runs", runs, "--only", name,
-                             "--steps", str(steps)], stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+                             "--steps", str(steps), "--test-worlds"] + list(test_worlds) + ["--validation-worlds"]
+                            + list(validation_worlds), stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
 
 
 def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance=""):
@@ -80,7 +81,7 @@ def launch_tail(tmp):
         return f.read()[-2000:]
 
 
-def validate(run_dir, fresh=False):
+def validate(run_dir, fresh=False, worlds=DEFAULT_WORLDS):
     """Picks the run's policy on the validation worlds (validate.launch, once per world): writes selected.pt,
     validation.csv. An interrupted validation goes on where it stopped (validate.launch keeps the agents each
     world judged); fresh judges every agent anew."""
@@ -88,16 +89,17 @@ def validate(run_dir, fresh=False):
     if fresh:
         RunDir(run_dir).remove_world_validations()
     with open(RunDir(run_dir).file(VALIDATE_LOG), "w") as out:
-        for world in DEFAULT_WORLDS:
+        for world in worlds:
             wait_launch(start_launch(["validate.launch", "run_dir:=" + os.path.abspath(run_dir), "world:=" + world,
-                                      "worlds:=" + " ".join(DEFAULT_WORLDS)], out))
+                                      "worlds:=" + " ".join(worlds)], out))
     chosen = RunDir(run_dir).validation_pick()
     if chosen is None:
         raise RuntimeError("validation of %s failed: see %s" % (run_dir, RunDir(run_dir).file(VALIDATE_LOG)))
     return chosen
 
 
-def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None, guidance=""):
+def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None, guidance="",
+                 validation_worlds=DEFAULT_WORLDS):
     names = sorted(n for n in os.listdir(runs) if os.path.isdir(os.path.join(runs, n))) if os.path.isdir(runs) else []
     if baseline and BASELINE not in names:
         names.append(BASELINE)
@@ -113,7 +115,7 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
                 log("%s keeps no evaluation agents (trained before they were kept): its best.pt is evaluated" % name)
             else:
                 log("validate %s" % name)
-                chosen = validate(run_dir, fresh=force)
+                chosen = validate(run_dir, fresh=force, worlds=validation_worlds)
                 log("%s: the agent at %s steps (%.0f %% on the validation worlds)" % (
                     name, chosen["total_steps"], 100 * float(chosen["eval/success_rate"])))
                 for world in worlds:  # a new pick makes the old test-world numbers stale
@@ -132,16 +134,16 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
             log("%s on %s: %d/%d goals" % (name, world, t["goal"], t["episodes"]))
 
 
-def publish(runs, dest, min_steps):
+def publish(runs, dest, min_steps, worlds=WORLDS):
     """Copies finished, evaluated runs' small files into dest (the repository's policies/)."""
     for name in sorted(os.listdir(runs)):
         src = os.path.join(runs, name)
         if not os.path.isdir(src) or (name != BASELINE and RunDir(src).trained_steps() < min_steps):
             continue
         # Mid-grid, a trained run may wait for its validation: its best.pt is not the agent its report will judge.
-        totals = {w: RunDir(src).evaluation(w) for w in WORLDS}
-        untested = [w for w in WORLDS if totals[w] is None]
-        partial = [why for why in (cut_short(totals[w], w) for w in WORLDS if w not in untested) if why]
+        totals = {w: RunDir(src).evaluation(w) for w in worlds}
+        untested = [w for w in worlds if totals[w] is None]
+        partial = [why for why in (cut_short(totals[w], w) for w in worlds if w not in untested) if why]
         unpicked = pick_is_due(src)
         if untested or partial or unpicked:
             why = ["not validated"] if unpicked else \
@@ -152,7 +154,7 @@ def publish(runs, dest, min_steps):
         os.makedirs(out, exist_ok=True)
         # The evaluated agent only: selected.pt, or best.pt for a run that predates validation.
         policy = (BEST,) if not RunDir(src).exists(SELECTED) else ()
-        for f in PUBLISHED + policy + tuple(os.path.basename(RunDir(src).evaluation_path(w)) for w in WORLDS):
+        for f in PUBLISHED + policy + tuple(os.path.basename(RunDir(src).evaluation_path(w)) for w in worlds):
             if os.path.exists(os.path.join(src, f)):
                 shutil.copy2(os.path.join(src, f), os.path.join(out, f))
         log("published %s -> %s" % (name, out))

@@ -5,7 +5,9 @@ import os
 from typing import List
 
 from drl_nav.common.config import choice, load_file
-from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS
+from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS, WORLDS
+from drl_nav.common.paths import world_files
+from drl_nav.rl.validation import DEFAULT_WORLDS
 
 
 @dataclasses.dataclass
@@ -20,11 +22,15 @@ class ReportRecipe:
 class GridRecipe:
     algorithms: List[str] = dataclasses.field(default_factory=lambda: list(ALGORITHMS))
     rewards: List[str] = dataclasses.field(default_factory=lambda: list(REWARDS))
+    # "algorithm-reward" pairs to train instead of every algorithm with every reward (each of them 3 seeds)
+    combinations: List[str] = dataclasses.field(default_factory=list)
     seeds: List[int] = dataclasses.field(default_factory=lambda: [0, 1, 2])
     steps: int = 0                  # env steps per run; 0: config/train.yaml's
     jobs: int = 2                   # trainings and evaluations at once: at most one per core
     world: str = "train"            # the training world
     guidance: str = choice("direct", GUIDANCE)
+    test_worlds: List[str] = dataclasses.field(default_factory=lambda: list(WORLDS))         # each run once
+    validation_worlds: List[str] = dataclasses.field(default_factory=lambda: list(DEFAULT_WORLDS))  # the pick
     train_config: str = ""          # over config/train.yaml, for new runs
     rewards_config: str = ""        # over config/rewards.yaml, for new runs
     runs: str = ""                  # where the runs train; default runs/<grid>
@@ -38,7 +44,25 @@ class GridRecipe:
                 return "%s: %s (choose from %s)" % (name, ", ".join(unknown) or "none", ", ".join(known))
         if self.steps < 0 or self.jobs < 1:
             return "need steps >= 0 and jobs >= 1"
+        for pair in self.combinations:
+            algorithm, _, reward = pair.partition("-")
+            if algorithm not in ALGORITHMS or reward not in REWARDS:
+                return "combinations: '%s' is not algorithm-reward (%s with %s)" % (
+                    pair, "|".join(ALGORITHMS), "|".join(REWARDS))
+        for name, worlds in (("test_worlds", self.test_worlds), ("validation_worlds", self.validation_worlds)):
+            missing = [w for w in worlds if not os.path.exists(world_files(w)[1])]
+            if missing or not worlds:
+                return "%s: %s (no worlds/<world>.episodes.yaml)" % (name, ", ".join(missing) or "none given")
+        if set(self.test_worlds) & set(self.validation_worlds):
+            return "test_worlds and validation_worlds share %s: a world that picks a policy cannot test it" % (
+                ", ".join(sorted(set(self.test_worlds) & set(self.validation_worlds))))
         return None
+
+    def grid(self):
+        """The (algorithm, reward) pairs the grid trains."""
+        if self.combinations:
+            return [tuple(pair.split("-", 1)) for pair in self.combinations]
+        return [(a, r) for a in self.algorithms for r in self.rewards]
 
 
 def grid_root(path):

@@ -1,4 +1,5 @@
 """The grid's trainings and evaluations, `jobs` processes at a time, each run resumed where it stopped."""
+import functools
 import os
 import time
 
@@ -7,6 +8,7 @@ from drl_nav.common.rundir import RunDir
 from drl_nav.experiments.console import duration, log
 from drl_nav.experiments.pipeline import start_evaluation, train_command
 from drl_nav.experiments.status import evaluated, goals
+from drl_nav.rl.validation import DEFAULT_WORLDS
 from drl_nav.ros.launch import start_launch, stop
 
 STOP_GRACE_S = 60
@@ -44,23 +46,28 @@ def reap(jobs):
 
 
 def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidance="direct", rewards_file="",
-          evaluate_finished=False, launch_training=start_launch, launch_evaluation=start_evaluation, config_file=""):
+          evaluate_finished=False, launch_training=start_launch, launch_evaluation=None, config_file="",
+          combinations=None, test_worlds=WORLDS, validation_worlds=DEFAULT_WORLDS):
     """Trains every missing or unfinished run. guidance, rewards_file and config_file (train.launch's guidance,
     rewards and config) apply to every run alike. evaluate_finished: each run trained to the budget is validated
     and tested as soon as its training ends, and the baseline too. `jobs` processes at once, trainings and
     evaluations together: each steps a simulator in lockstep and keeps about one core busy, and more of them than
     cores cost the grid 2.5 times the wall time per run trained. A waiting evaluation takes the next free slot
     before a training does, so that finished runs are whole (and can be published) before the next ones start.
+    combinations: the (algorithm, reward) pairs, where not every algorithm with every reward; test_worlds and
+    validation_worlds: where the finished runs are tested and picked.
     Returns the runs left unfinished (their training or evaluation stopped short)."""
+    launch_evaluation = launch_evaluation or functools.partial(start_evaluation, test_worlds=test_worlds,
+                                                               validation_worlds=validation_worlds)
+    pairs = combinations or [(a, r) for a in algorithms for r in rewards]
     # SAC-dense first, all its seeds: the goals are stated for it and make demo ships it.
-    grid = sorted(((a, r, s) for s in seeds for a in algorithms for r in rewards),
-                  key=lambda x: ((x[0], x[1]) != ("sac", "dense"), x[2]))
+    grid = sorted(((a, r, s) for s in seeds for a, r in pairs), key=lambda x: ((x[0], x[1]) != ("sac", "dense"), x[2]))
     runs = os.path.abspath(runs)
     todo = [x for x in grid if RunDir(os.path.join(runs, run_name(*x))).trained_steps() < steps]
     log("%d of %d runs to train (%d steps each) in %s" % (len(todo), len(grid), steps, runs))
     os.makedirs(runs, exist_ok=True)
     to_evaluate = [n for n in [BASELINE] + [run_name(*x) for x in grid if x not in todo]
-                   if not evaluated(os.path.join(runs, n))] if evaluate_finished else []
+                   if not evaluated(os.path.join(runs, n), test_worlds)] if evaluate_finished else []
     running, evaluating, failed = [], [], []
 
     def grid_steps():
@@ -110,9 +117,9 @@ def train(runs, algorithms, rewards, seeds, steps, world="train", jobs=1, guidan
                 if evaluate_finished:
                     to_evaluate.append(name)
             for proc, logfile, name in reap(evaluating):
-                if proc.returncode == 0 and evaluated(os.path.join(runs, name)):
+                if proc.returncode == 0 and evaluated(os.path.join(runs, name), test_worlds):
                     log("%s evaluated: %s" % (name, ", ".join("%s %s" % (w, goals(os.path.join(runs, name), w))
-                                                              for w in WORLDS)))
+                                                              for w in test_worlds)))
                 elif name not in evaluations_retried:
                     # Once more, for the same passing reasons; the validation goes on from the agents it has
                     # judged.

@@ -19,10 +19,10 @@ def pick_is_due(run_dir):
     return any(steps not in judged for steps, _ in run.candidates(FROM_STEP))
 
 
-def evaluated(run_dir):
-    """Whether a run (or the baseline) has both test worlds' whole evaluations, and its validation pick where
+def evaluated(run_dir, worlds=WORLDS):
+    """Whether a run (or the baseline) has every test world's whole evaluation, and its validation pick where
     it kept agents to pick from."""
-    return not pick_is_due(run_dir) and not any(RunDir(run_dir).evaluation_shortfall(w) for w in WORLDS)
+    return not pick_is_due(run_dir) and not any(RunDir(run_dir).evaluation_shortfall(w) for w in worlds)
 
 
 def goals(run_dir, world):
@@ -39,7 +39,7 @@ def is_trained(run_dir, min_steps):
     return run.trained_steps() >= min_steps and any(run.exists(f) for f in (BEST, SELECTED))
 
 
-def validation_state(run_dir):
+def validation_state(run_dir, worlds=DEFAULT_WORLDS):
     """Where a run's validation stands, in words: the pick, or the agents each world has judged so far."""
     run = RunDir(run_dir)
     picked = run.validation_pick()
@@ -47,7 +47,7 @@ def validation_state(run_dir):
         return "picked %dk (%.0f %%)" % (int(picked["total_steps"]) // 1000, 100 * float(picked["eval/success_rate"]))
     n = len(run.candidates(FROM_STEP))
     done = []
-    for world in DEFAULT_WORLDS:
+    for world in worlds:
         rows = read_world_results(run_dir, world)
         if rows is None:
             rows = read_rows(run.world_validation(world, partial=True))
@@ -56,26 +56,30 @@ def validation_state(run_dir):
     return ", ".join(done) or "not started"
 
 
-def status(runs, algorithms, rewards, seeds, steps):
-    """A table of the grid's runs: steps trained, validation, the test worlds' goals; and a count of each."""
-    lines = ["| Run | Trained | Validation | Sparse | Cluttered |", "|---|---|---|---|---|"]
-    names = [run_name(a, r, s) for s in seeds for a in algorithms for r in rewards] + [BASELINE]
+def status(runs, algorithms, rewards, seeds, steps, combinations=None, worlds=WORLDS,
+           validation_worlds=DEFAULT_WORLDS):
+    """A table of the grid's runs: steps trained, validation, the test worlds' goals; and a count of each.
+    combinations: the (algorithm, reward) pairs, where not every algorithm with every reward."""
+    lines = ["| Run | Trained | Validation | " + " | ".join(w.capitalize() for w in worlds) + " |",
+             "|---|---|---|" + "---|" * len(worlds)]
+    pairs = combinations or [(a, r) for a in algorithms for r in rewards]
+    names = [run_name(a, r, s) for s in seeds for a, r in pairs] + [BASELINE]
     counts = {"trained": 0, "validated": 0, "evaluated": 0}
     for name in names:
         run_dir = os.path.join(runs, name)
         run = RunDir(run_dir)
-        got = [goals(run_dir, world) or "—" for world in WORLDS]
-        counts["evaluated"] += not any(run.evaluation_shortfall(world) for world in WORLDS)
+        got = [goals(run_dir, world) or "—" for world in worlds]
+        counts["evaluated"] += not any(run.evaluation_shortfall(world) for world in worlds)
         if name == BASELINE:
-            lines.append("| %s | — | — | %s | %s |" % (name, *got))
+            lines.append("| %s | — | — | %s |" % (name, " | ".join(got)))
             continue
         done, so_far = run.trained_steps(), run.steps_so_far()
         counts["trained"] += done >= steps
-        state = validation_state(run_dir) if done >= steps else "—"
+        state = validation_state(run_dir, validation_worlds) if done >= steps else "—"
         counts["validated"] += state.startswith("picked")
-        lines.append("| %s | %s | %s | %s | %s |" % (name, "%d/%d" % (so_far, steps) if so_far else "not started",
-                                                    state, *got))
-    lines += ["", "%d of %d runs trained to %d steps, %d validated, %d of %d (baseline included) evaluated on both "
-              "test worlds." % (counts["trained"], len(names) - 1, steps, counts["validated"], counts["evaluated"],
-                                len(names))]
+        lines.append("| %s | %s | %s | %s |" % (name, "%d/%d" % (so_far, steps) if so_far else "not started",
+                                               state, " | ".join(got)))
+    lines += ["", "%d of %d runs trained to %d steps, %d validated, %d of %d (baseline included) evaluated on every "
+              "test world (%s)." % (counts["trained"], len(names) - 1, steps, counts["validated"],
+                                   counts["evaluated"], len(names), ", ".join(worlds))]
     return "\n".join(lines)
