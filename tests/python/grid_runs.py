@@ -8,7 +8,7 @@ from drl_nav.common import names
 
 
 def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=110000, wall=(600.0, 1500.0),
-             success=(0.5, 0.95), picked=None, validation_worlds=(), evaluations=True):
+             success=(0.5, 0.95), picked=None, validation_worlds=(), evaluations=True, worlds=names.WORLDS):
     """picked: (steps, validation success) of the agent validate.launch picked; None: no validation.
     validation_worlds: the worlds whose per-world success columns validation.csv has (none: the one-world pick).
     evaluations: whether the test worlds' evaluations are written too."""
@@ -33,16 +33,21 @@ def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=11000
                 w.writerow([at, rate] + [rate] * len(validation_worlds) + [int(at == picked[0])])
     (d / "buffer_0110000.npz").write_bytes(b"big")
     if evaluations:
-        write_evaluations(d, goals, jerk)
+        write_evaluations(d, goals, jerk, worlds)
     return d
 
 
-def write_evaluations(d, goals, jerk=(3.0, 80.0)):
-    """eval_<world>.json of each test world, as experiments.evaluate writes them, with goals[i] of 64 goals."""
+def write_evaluations(d, goals, jerk=(3.0, 80.0), worlds=names.WORLDS):
+    """eval_<world>.json of each test world, as experiments.evaluate writes them, with goals[i] of 64 goals. A
+    world whose name ends in _dynamic or is crowd has movers: its totals say how the episodes met them (every
+    collision one with a mover)."""
     d.mkdir(parents=True, exist_ok=True)
-    for world, goal in zip(names.WORLDS, goals):
+    for world, goal in zip(worlds, goals):
         totals = {"episodes": 64, "goal": goal, "collision": 64 - goal, "timeout": 0, "success_rate": goal / 64,
                   "mean_steps": 150.0, "mean_path_length": 12.0, "mean_time": 15.0, "mean_linear_jerk": jerk[0],
                   "mean_angular_jerk": jerk[1], "mean_reward": 250.0}
+        if world.endswith("_dynamic") or world == "crowd":
+            totals.update(collision_moving=64 - goal, collision_static=0, mean_min_mover_distance=0.4,
+                          min_mover_distance=-0.05, mean_time_near_mover=1.5)
         (d / ("eval_%s.json" % world)).write_text(json.dumps({"bags": [{"bag": "b", "episodes": [],
                                                                         "totals": totals}]}))
