@@ -6,9 +6,10 @@ import subprocess
 import pytest
 import rosbag
 import rospy
+from geometry_msgs.msg import Pose2D, Vector3
 from nav_msgs.msg import Odometry
 
-from drl_nav.msg import EpisodeEvent
+from drl_nav.msg import EpisodeEvent, MovingObstacle, MovingObstacles
 
 DT = 0.1
 
@@ -29,20 +30,36 @@ def odom(t, x, y, v, w):
     return m
 
 
-def write_bag(path, cut_third=False, complete=False):
+def movers_at(t, xy):
+    """/obstacles with one standing cylinder of radius 0.2 at xy."""
+    m = MovingObstacles(obstacles=[MovingObstacle(name="mover_0", shape="cylinder", behaviour="bounce",
+                                                  size=Vector3(0.2, 0.2, 1.7), pose=Pose2D(xy[0], xy[1], 0.0))])
+    m.header.stamp = rospy.Time.from_sec(t)
+    return m
+
+
+def write_bag(path, cut_third=False, complete=False, movers=False):
+    """movers: a world with one mover standing 0.9 m beside the first episode's path, which the second
+    episode's collision is with."""
     with rosbag.Bag(str(path), "w") as bag:
         # Episode 0: 5 s straight at 0.8 m/s; a goal.
         bag.write("/evaluation/events", event(0, "start", 1.0), rospy.Time.from_sec(1.0))
         for k in range(51):
             t = 1.0 + k * DT
             bag.write("/ground_truth/odom", odom(t, 0.8 * k * DT, 0.0, 0.8, 0.0), rospy.Time.from_sec(t))
+            if movers:
+                bag.write("/obstacles", movers_at(t, (2.0, 0.9)), rospy.Time.from_sec(t))
         bag.write("/evaluation/events", event(0, "end", 6.0, "goal", 50, 250.0), rospy.Time.from_sec(6.0))
         # Episode 1: a cubic speed ramp v = J t^2 / 2 with J = 2 until a collision.
         bag.write("/evaluation/events", event(1, "start", 10.0), rospy.Time.from_sec(10.0))
         for k in range(21):
             t, s = 10.0 + k * DT, k * DT
             bag.write("/ground_truth/odom", odom(t, s ** 3 / 3, 0.0, s ** 2, 0.0), rospy.Time.from_sec(t))
-        bag.write("/evaluation/events", event(1, "end", 12.0, "collision", 20, -100.0), rospy.Time.from_sec(12.0))
+            if movers:
+                bag.write("/obstacles", movers_at(t, (3.2, 0.0)), rospy.Time.from_sec(t))
+        end = event(1, "end", 12.0, "collision", 20, -100.0)
+        end.collision_with, end.collision_moving = ("mover_0::link::collision", True) if movers else ("wall", False)
+        bag.write("/evaluation/events", end, rospy.Time.from_sec(12.0))
         if complete:  # the evaluator's last word after the last episode's end
             bag.write("/evaluation/events", event(2, "complete", 13.0), rospy.Time.from_sec(13.0))
             return
@@ -54,6 +71,29 @@ def run(*args):
     p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag"] + [str(a) for a in args], capture_output=True,
                        text=True, timeout=120)
     return p.returncode, p.stdout, p.stderr
+
+
+def test_the_movers_are_scored_from_the_bag(tmp_path):
+    write_bag(tmp_path / "movers.bag", complete=True, movers=True)
+    code, out, err = run(tmp_path / "movers.bag", "--out", tmp_path / "report")
+    assert code == 0, err
+    s = json.load(open(tmp_path / "report" / "summary.json"))["bags"][0]
+    e0, e1 = s["episodes"]
+    # Passing 0.9 m from a mover of 0.2 m: a gap of 0.4 m from the robot's 0.3 m disc at the closest; within
+    # 0.5 m of it while |x - 2| < 0.436, the samples at x = 1.6 ... 2.4: 11 of them, 1.1 s.
+    assert e0["min_mover_distance"] == pytest.approx(0.4) and e0["time_near_mover"] == pytest.approx(1.1)
+    assert (e0["collision_moving"], e1["collision_moving"], e1["collision_with"]) == \
+        (False, True, "mover_0::link::collision")
+    t = s["totals"]
+    assert (t["collision_moving"], t["collision_static"]) == (1, 0)
+    assert t["min_mover_distance"] == pytest.approx(min(0.4, e1["min_mover_distance"]))
+    assert "| Collisions: moving / static |" in out and "| 1 / 0 |" in out
+    # A world without movers: none of it, and the table as before.
+    write_bag(tmp_path / "static.bag", complete=True)
+    code, out, err = run(tmp_path / "static.bag", "--out", tmp_path / "static")
+    s = json.load(open(tmp_path / "static" / "summary.json"))["bags"][0]
+    assert s["episodes"][0]["min_mover_distance"] is None and "collision_moving" not in s["totals"]
+    assert "Collisions: moving" not in out
 
 
 def test_scores_known_trajectories(tmp_path):

@@ -17,3 +17,31 @@ def test_screenshot_of_a_bag(tmp_path):
     assert img.shape[0] >= 800 and img.shape[1] >= 1000
     # Not a blank window: rviz drew the panels, the grid and the trajectories.
     assert len(np.unique(img.reshape(-1, img.shape[-1])[:, :3], axis=0)) > 20
+
+
+def test_the_screenshot_shows_the_movers(tmp_path):
+    import rosbag
+    import rospy
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    write_bag(tmp_path / "eval.bag", complete=True, movers=True)
+    # The markers the simulator publishes with /obstacles: one large mover, in the sim's orange.
+    mover = Marker(type=Marker.CYLINDER, action=Marker.ADD, id=0, ns="movers")
+    mover.header.frame_id = "world"
+    mover.pose.position.x, mover.pose.position.y, mover.pose.position.z = 2.0, 3.0, 0.85
+    mover.pose.orientation.w = 1.0
+    mover.scale.x, mover.scale.y, mover.scale.z = 1.5, 1.5, 1.7
+    mover.color.r, mover.color.g, mover.color.b, mover.color.a = 1.0, 0.45, 0.0, 0.9
+    with rosbag.Bag(str(tmp_path / "eval.bag"), "a") as bag:
+        bag.write("/obstacles/markers", MarkerArray(markers=[Marker(action=Marker.DELETEALL), mover]),
+                  rospy.Time.from_sec(12.0))
+    png = tmp_path / "shot.png"
+    p = subprocess.run(["rosrun", "drl_nav", "screenshot", str(tmp_path / "eval.bag"), "--out", str(png),
+                        "--seconds", "8"], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    import matplotlib.image
+
+    # The 3D view only (the panel's icons have orange in them), of the 1100 x 900 window.
+    rgb = matplotlib.image.imread(str(png))[70:860, 370:1080, :3].reshape(-1, 3)
+    orange = (rgb[:, 0] > 0.7) & (rgb[:, 1] > 0.2) & (rgb[:, 1] < 0.65) & (rgb[:, 2] < 0.25)
+    assert orange.sum() > 1000, orange.sum()  # a disc of 1.5 m at 34 px/m; without it, under 100

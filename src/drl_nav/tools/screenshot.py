@@ -1,5 +1,6 @@
 """A PNG of an evaluation rendered by rviz under Xvfb with Mesa's software GL:
-the map, the robot model, the scan, the goals and all trajectories of a bag,
+the map, the robot model, the scan, the goals and all trajectories of a bag, and in a world with moving obstacles
+the movers where the bag last saw them and their paths through the last episode,
 from the shipped rviz/evaluation.rviz (which opens in an interactive rviz too)."""
 import os
 import shutil
@@ -58,6 +59,15 @@ def markers(trajectories):
             m.scale.x = m.scale.y = m.scale.z = size
             m.color = ColorRGBA(*rgb, 1.0)
             arr.markers.append(m)
+    # The movers' paths through the last episode only: every episode's would cover the world.
+    for j, path in enumerate(trajectories[-1].movers.values() if trajectories else ()):
+        line = Marker(type=Marker.LINE_STRIP, action=Marker.ADD, id=j, ns="mover_paths")
+        line.header.frame_id = "world"
+        line.scale.x = 0.03
+        line.pose.orientation.w = 1.0
+        line.color = ColorRGBA(0.8, 0.5, 0.2, 0.6)
+        line.points = [Point(float(x), float(y), 0.02) for x, y in path[::2]]
+        arr.markers.append(line)
     return arr
 
 
@@ -66,6 +76,7 @@ def render(bag_path, png_path, rviz_config, urdf, seconds=10.0, display=None):
     if not trajectories:
         raise RuntimeError("%s: no complete episode to draw" % bag_path)
     grid, scan, truth = _last(bag_path, "/map"), _last(bag_path, "/scan"), _last(bag_path, "/ground_truth/odom")
+    movers = _last(bag_path, "/obstacles/markers")
     last_start = trajectories[-1].start
     # The map of the last episode is anchored at that episode's start (the odometry origin).
     start_yaw = summary["episodes"][-1].get("start_yaw", 0.0)
@@ -89,11 +100,14 @@ def render(bag_path, png_path, rviz_config, urdf, seconds=10.0, display=None):
                                   _tf("base_link", "velodyne", 0.0, 0.0, 0.0, 0.32)])
             pubs = []
             for topic, cls, msg in (("/map", type(grid), grid), ("/scan", type(scan), scan),
-                                    ("/evaluation/markers", MarkerArray, markers(trajectories))):
+                                    ("/evaluation/markers", MarkerArray, markers(trajectories)),
+                                    ("/obstacles/markers", MarkerArray, movers)):
                 if msg is None:
                     continue
                 if hasattr(msg, "header"):
                     msg.header.stamp = rospy.Time(0)
+                for m in getattr(msg, "markers", ()):  # drawn now, not at the bag's sim time
+                    m.header.stamp = rospy.Time(0)
                 p = rospy.Publisher(topic, cls, queue_size=1, latch=True)
                 p.publish(msg)
                 pubs.append(p)
