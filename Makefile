@@ -47,9 +47,11 @@ test: build
 	cd $(WS) && catkin_test_results build/test_results
 	$(SETUP) && /usr/bin/python3 -m pytest -q tests/python
 
-# The shipped SAC-dense policy on the sparse world's 64 episodes: bag, table, figures in out/demo.
+# The shipped SAC-dense policy on the sparse world's 64 episodes: bag, table, figures in out/demo; then among
+# moving obstacles, the same episodes with 8 movers (sparse_dynamic), in out/demo_dynamic.
 demo: build
 	$(SETUP) && rosrun drl_nav demo --out $(CURDIR)/out/demo
+	$(SETUP) && rosrun drl_nav demo --world sparse_dynamic --out $(CURDIR)/out/demo_dynamic
 
 # The simulator and the mapper alone, on a scripted drive.
 demo-sim: build
