@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "drl_nav/sim/geometry.h"
+#include "drl_nav/sim/world.h"
 
 namespace drl_nav {
 
@@ -39,9 +39,17 @@ inline std::string describeErrors(const sdf::Errors& errors, const std::string& 
   return out.str();
 }
 
+// A plugin's <region>, "xmin ymin xmax ymax" with xmin < xmax and ymin < ymax, refused naming `where`.
+inline std::array<double, 4> parseRegion(const std::string& text, const std::string& where) {
+  const auto v = parseNumbers(text);
+  if (v.size() != 4 || !(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3])) ||
+      v[0] >= v[2] || v[1] >= v[3])
+    throw WorldError(where + " <region> must be four numbers 'xmin ymin xmax ymax' with xmin < xmax, ymin < ymax");
+  return {v[0], v[1], v[2], v[3]};
+}
+
 // Reads the world's <actor>s and drl_nav_movers plugins into world.actors and world.mover_groups, and checks
 // them against its static obstacles (world_movers.cpp).
-struct World;
 void parseMovers(const sdf::World& sdf_world, const std::string& label, World& world);
 
 }  // namespace drl_nav

@@ -149,10 +149,7 @@ Randomizer parseRandomizer(const sdf::World& sdf_world, const std::string& label
     };
     r.enabled = true;
     r.model_prefix = text("model_prefix");
-    const auto region = parseNumbers(text("region"));
-    if (region.size() != 4 || std::any_of(region.begin(), region.end(), [](double v) { return !std::isfinite(v); }) ||
-        region[0] >= region[2] || region[1] >= region[3])
-      throw WorldError(where + " <region> must be four numbers 'xmin ymin xmax ymax' with xmin < xmax, ymin < ymax");
+    const auto region = parseRegion(text("region"), where);
     r.xmin = region[0], r.ymin = region[1], r.xmax = region[2], r.ymax = region[3];
     if (p->HasElement("clearance")) {
       const auto c = parseNumbers(text("clearance"));

@@ -129,10 +129,7 @@ MoverGroup parseGroup(const sdf::ElementPtr& p, const std::string& where, int in
     throw WorldError(where + " <count>'" + text("count") + "': expected whole numbers, at most 200");
   g.count_min = static_cast<int>(cmin), g.count_max = static_cast<int>(cmax);
   if (!p->HasElement("region")) throw WorldError(where + " lacks <region>");
-  const auto region = parseNumbers(text("region"));
-  if (region.size() != 4 || std::any_of(region.begin(), region.end(), [](double v) { return !std::isfinite(v); }) ||
-      region[0] >= region[2] || region[1] >= region[3])
-    throw WorldError(where + " <region> must be four numbers 'xmin ymin xmax ymax' with xmin < xmax, ymin < ymax");
+  const auto region = parseRegion(text("region"), where);
   g.xmin = region[0], g.ymin = region[1], g.xmax = region[2], g.ymax = region[3];
   if (p->HasElement("shape")) {
     const std::string s = text("shape");
