@@ -17,6 +17,14 @@ checkpoint_every: 5000
 log_every_updates: 100
 seed: 0
 
+memory:                   # drl_nav.agents.memory; SAC only
+  kind: none              # none: the thesis's memoryless state; gru: a recurrent SAC, trained on sequences of the
+                          # replay buffer; stack: SAC on the last `frames` states side by side
+  units: 64               # gru: the GRU's width in the actor and in the critics
+  length: 16              # gru: steps per sequence the losses see, after ...
+  burn_in: 8              # ... steps that only warm the hidden state up (R2D2's zero start and burn-in)
+  frames: 4               # stack: states side by side, zeros before an episode began
+
 env:                      # drl_nav.rl.env.NavEnv
   max_steps: 500          # an episode's step limit (the thesis code's max_ep): a truncation, not a terminal state
   curriculum_start: 4.0   # m: drawn goals start this close and reach the whole world ...

@@ -38,8 +38,15 @@ class Agent:
         raise NotImplementedError
 
     def update(self, batch):
-        """One gradient step on a batch from ReplayBuffer.sample; returns scalars to log."""
+        """One gradient step on a batch from sample(); returns scalars to log."""
         raise NotImplementedError
+
+    def reset(self):
+        """A new episode begins: an agent with memory forgets the last one; a memoryless one has nothing to."""
+
+    def sample(self, buffer, batch, rng):
+        """The batch update() takes: transitions for a memoryless agent (sequences for one with memory)."""
+        return buffer.sample(batch, rng)
 
     def hyperparameters(self):
         return {"obs_dim": self.obs_dim, "act_dim": self.act_dim, "hidden": list(self.hidden), "gamma": self.gamma,

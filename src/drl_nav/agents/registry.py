@@ -1,17 +1,21 @@
 """The agents by name, and the agent a checkpoint holds."""
 from drl_nav.agents.base import CheckpointError, read_checkpoint
+from drl_nav.agents.memory import RecurrentSAC, StackedSAC
 from drl_nav.agents.sac import SAC
 from drl_nav.agents.td3 import DDPG, TD3
 from drl_nav.common.names import ALGORITHMS as NAMES
 
 ALGORITHMS = dict(zip(NAMES, (SAC, TD3, DDPG)))
 assert all(cls.name == name for name, cls in ALGORITHMS.items())
+# SAC with memory (TrainConfig.memory.kind), by the kind; a checkpoint names its class.
+MEMORY_AGENTS = {"gru": RecurrentSAC, "stack": StackedSAC}
+KINDS = dict(ALGORITHMS, **{cls.name: cls for cls in MEMORY_AGENTS.values()})
 
 
 def load_agent(path, **overrides):
     """The agent a checkpoint holds, rebuilt from its own hyperparameters."""
     _, meta = read_checkpoint(path)
-    cls = ALGORITHMS.get(meta["algorithm"])
+    cls = KINDS.get(meta["algorithm"])
     if cls is None:
         raise CheckpointError("%s: unknown algorithm '%s'" % (path, meta["algorithm"]))
     hp = dict(meta["hyperparameters"], **overrides)

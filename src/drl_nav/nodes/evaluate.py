@@ -32,7 +32,7 @@ class PolicyDriver:
         self.agent = agent
 
     def begin(self, env):
-        pass
+        self.agent.reset()  # a policy with memory starts each episode afresh
 
     def action(self, env, state):
         return self.agent.act(state, deterministic=True)

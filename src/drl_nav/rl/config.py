@@ -26,6 +26,28 @@ class EnvConfig:
         return None
 
 
+# The policy's memory: none (the thesis's memoryless agent), gru (a recurrent SAC on sequences with a burn-in) or
+# stack (SAC on the last `frames` states side by side); drl_nav.agents.memory.
+MEMORIES = ("none", "gru", "stack")
+
+
+@dataclasses.dataclass
+class MemoryConfig:
+    kind: str = choice("none", MEMORIES)
+    units: int = 64                 # gru: the GRU's width, in the actor and in the critics
+    length: int = 16                # gru: steps per training sequence that the losses see ...
+    burn_in: int = 8                # ... after this many that only warm the hidden state up
+    frames: int = 4                 # stack: states side by side
+
+    def validate(self):
+        for name in ("units", "length", "frames"):
+            if getattr(self, name) < 1:
+                return "'%s' must be >= 1, got %r" % (name, getattr(self, name))
+        if self.burn_in < 0:
+            return "'burn_in' must be >= 0, got %r" % self.burn_in
+        return None
+
+
 @dataclasses.dataclass
 class TrainConfig:
     steps: int = 110000             # environment steps in total
@@ -41,6 +63,7 @@ class TrainConfig:
     checkpoint_every: int = 5000
     log_every_updates: int = 100
     seed: int = 0
+    memory: MemoryConfig = dataclasses.field(default_factory=MemoryConfig)
     env: EnvConfig = dataclasses.field(default_factory=EnvConfig)
 
     def validate(self):

@@ -9,6 +9,7 @@ def evaluate(env, agent, episodes=None):
     results = []
     for i in range(n):
         obs, done, ret, steps, info = env.reset_eval(i), False, 0.0, 0, {}
+        agent.reset()
         while not done:
             obs, r, terminated, truncated, info = env.step(agent.act(obs, deterministic=True))
             ret += r

@@ -13,7 +13,7 @@ from collections import deque
 
 import numpy as np
 
-from drl_nav.agents import ALGORITHMS, ReplayBuffer
+from drl_nav.agents import ALGORITHMS, MEMORY_AGENTS, ReplayBuffer
 from drl_nav.common import rundir as rd
 from drl_nav.common.config import as_dict
 from drl_nav.common.signals import sigint_held
@@ -25,8 +25,14 @@ from drl_nav.rl.logs import EPISODE_FIELDS, EVAL_FIELDS, UPDATE_FIELDS, CsvLog, 
 def make_agent(algorithm, obs_dim, act_dim, cfg, agent_options=None):
     if algorithm not in ALGORITHMS:
         raise ConfigError("unknown algorithm '%s' (choose from %s)" % (algorithm, ", ".join(sorted(ALGORITHMS))))
-    return ALGORITHMS[algorithm](obs_dim, act_dim, hidden=cfg.hidden, gamma=cfg.gamma, tau=cfg.tau, lr=cfg.lr,
-                                 seed=cfg.seed, **(agent_options or {}))
+    cls, options, memory = ALGORITHMS[algorithm], dict(agent_options or {}), cfg.memory
+    if memory.kind != "none":
+        if algorithm != "sac":
+            raise ConfigError("memory.kind: %s is built for SAC; %s has no memory here" % (memory.kind, algorithm))
+        cls = MEMORY_AGENTS[memory.kind]
+        options.update(dict(memory=memory.units, length=memory.length, burn_in=memory.burn_in)
+                       if memory.kind == "gru" else dict(frames=memory.frames))
+    return cls(obs_dim, act_dim, hidden=cfg.hidden, gamma=cfg.gamma, tau=cfg.tau, lr=cfg.lr, seed=cfg.seed, **options)
 
 
 def episode_seed(seed, episode):
@@ -139,6 +145,7 @@ class Trainer:
                 self._evaluate()
             while self.total_steps < cfg.steps:
                 obs = env.reset(seed=episode_seed(cfg.seed, self.episode))
+                agent.reset()
                 ret, steps, done, info, terms = 0.0, 0, False, {}, {t: 0.0 for t in self.term_names}
                 t_episode = time.time()
                 while not done and self.total_steps < cfg.steps:
@@ -148,7 +155,7 @@ class Trainer:
                         action = agent.act(obs)
                     next_obs, reward, terminated, truncated, info = env.step(action)
                     # A time limit is not a terminal state: only goal and collision stop the bootstrap.
-                    self.buffer.add(obs, action, reward, next_obs, float(terminated))
+                    self.buffer.add(obs, action, reward, next_obs, float(terminated), first=steps == 0)
                     obs, ret, steps = next_obs, ret + reward, steps + 1
                     for t, v in info.get("terms", {}).items():
                         terms[t] = terms.get(t, 0.0) + v
@@ -156,7 +163,7 @@ class Trainer:
                     done = terminated or truncated
                     if self.total_steps >= cfg.start_steps and len(self.buffer) >= cfg.batch_size:
                         for _ in range(cfg.updates_per_step):
-                            out = agent.update(self.buffer.sample(cfg.batch_size, self.rng))
+                            out = agent.update(agent.sample(self.buffer, cfg.batch_size, self.rng))
                             n_updates += 1
                             for k, v in out.items():
                                 sums[k] = sums.get(k, 0.0) + v

@@ -1,0 +1,168 @@
+"""SAC with memory, on the thesis's inputs alone (thesis §5.2 names GRU/LSTM memory as future work):
+
+- RecurrentSAC: a GRU in the actor and one in the critics, trained on sequences from the replay buffer with a
+  zero initial state and a burn-in (R2D2, Kapturowski et al. 2019): each sequence's first `burn_in` steps only
+  warm the hidden state up, and the losses are taken on the `length` steps after them. A sequence may run on
+  into the next episode: the state is zeroed at that episode's first step, as reset() zeroes it when acting.
+- StackedSAC: the cheap baseline, SAC on the last `frames` states side by side (zeros before an episode began).
+
+Both keep the Agent interface: act() carries the memory from step to step, reset() clears it at an episode's
+start, sample() draws the sequences update() needs, and checkpoints are the base class's.
+"""
+import collections
+
+import numpy as np
+import torch
+from torch import nn
+
+from drl_nav.agents.base import to_tensor
+from drl_nav.agents.networks import GaussianActor, adam, frozen, mlp, soft_update
+from drl_nav.agents.sac import SAC
+
+
+def unroll(cell, obs, starts=None, h=None):
+    """The GRU cell over [B, T, D] observations, its state zeroed at every episode start inside the sequence
+    (starts: [B, T]), as act() zeroes it at reset(): [B, T, units] outputs and the last state."""
+    if h is None:
+        h = obs.new_zeros(obs.shape[0], cell.hidden_size)
+    outs = []
+    for t in range(obs.shape[1]):
+        if starts is not None and t > 0:
+            h = h * (1.0 - starts[:, t:t + 1])
+        h = cell(obs[:, t], h)
+        outs.append(h)
+    return torch.stack(outs, dim=1), h
+
+
+class RecurrentActor(nn.Module):
+    """A GRU over the observations; the tanh-Gaussian head reads its output beside the current observation."""
+
+    def __init__(self, obs_dim, act_dim, hidden, memory):
+        super().__init__()
+        self.gru = nn.GRUCell(obs_dim, memory)
+        self.head = GaussianActor(memory + obs_dim, act_dim, hidden)
+
+    def forward(self, obs, starts=None, h=None, deterministic=False, with_log_prob=True):
+        out, h = unroll(self.gru, obs, starts, h)
+        act, logp = self.head(torch.cat([out, obs], dim=-1), deterministic, with_log_prob)
+        return act, logp, h
+
+
+class RecurrentCritic(nn.Module):
+    """Twin Q heads on one GRU's output over the observations, the observation and the action."""
+
+    def __init__(self, obs_dim, act_dim, hidden, memory):
+        super().__init__()
+        self.gru = nn.GRUCell(obs_dim, memory)
+        self.q1 = mlp(memory + obs_dim + act_dim, 1, hidden)
+        self.q2 = mlp(memory + obs_dim + act_dim, 1, hidden)
+
+    def forward(self, obs, act, starts=None):
+        out, _ = unroll(self.gru, obs, starts)
+        x = torch.cat([out, obs, act], dim=-1)
+        return self.q1(x).squeeze(-1), self.q2(x).squeeze(-1)
+
+
+class RecurrentSAC(SAC):
+    name = "sac_gru"
+
+    def __init__(self, obs_dim, act_dim, hidden=(256, 256), gamma=0.99, tau=0.005, lr=3e-4, seed=0,
+                 init_alpha=0.2, target_entropy=None, memory=64, length=16, burn_in=8):
+        super().__init__(obs_dim, act_dim, hidden, gamma, tau, lr, seed, init_alpha, target_entropy)
+        self.memory, self.length, self.burn_in = int(memory), int(length), int(burn_in)
+        # The memoryless networks SAC built are replaced before any optimiser step.
+        self.actor = RecurrentActor(obs_dim, act_dim, hidden, self.memory)
+        self.critic = RecurrentCritic(obs_dim, act_dim, hidden, self.memory)
+        self.critic_target = RecurrentCritic(obs_dim, act_dim, hidden, self.memory)
+        self.critic_target.load_state_dict(self.critic.state_dict())
+        self.modules.update(actor=self.actor, critic=self.critic, critic_target=self.critic_target)
+        self.optimizers.update(actor=adam(self.actor.parameters(), lr), critic=adam(self.critic.parameters(), lr))
+        self.h = None
+
+    def hyperparameters(self):
+        return dict(super().hyperparameters(), memory=self.memory, length=self.length, burn_in=self.burn_in)
+
+    def reset(self):
+        self.h = None
+
+    def act(self, obs, deterministic=False):
+        with torch.no_grad():
+            a, _, self.h = self.actor(to_tensor(obs).unsqueeze(0), h=self.h, deterministic=deterministic,
+                                      with_log_prob=False)
+        return a[0, 0].numpy().astype(np.float32)
+
+    def sample(self, buffer, batch, rng):
+        return buffer.sample_sequences(batch, self.burn_in + self.length, rng)
+
+    def update(self, b):
+        starts = b["starts"]
+        mask = torch.ones_like(b["rew"])
+        mask[:, :self.burn_in] = 0.0
+        weight = mask / mask.sum()
+        alpha = self.temperature.log_alpha.exp().detach()
+        with torch.no_grad():
+            # next_obs[t] continues obs[t]'s episode: the same starts zero the state.
+            next_act, next_logp, _ = self.actor(b["next_obs"], starts)
+            next_q = torch.min(*self.critic_target(b["next_obs"], next_act, starts))
+            target = b["rew"] + self.gamma * (1.0 - b["terminal"]) * (next_q - alpha * next_logp)
+        q1, q2 = self.critic(b["obs"], b["act"], starts)
+        critic_loss = (weight * ((q1 - target) ** 2 + (q2 - target) ** 2)).sum()
+        self.optimizers["critic"].zero_grad()
+        critic_loss.backward()
+        self.optimizers["critic"].step()
+
+        with frozen(self.critic):
+            act, logp, _ = self.actor(b["obs"], starts)
+            q = torch.min(*self.critic(b["obs"], act, starts))
+            actor_loss = (weight * (alpha * logp - q)).sum()
+            self.optimizers["actor"].zero_grad()
+            actor_loss.backward()
+            self.optimizers["actor"].step()
+
+        alpha_loss = -(weight * self.temperature.log_alpha * (logp.detach() + self.target_entropy)).sum()
+        self.optimizers["alpha"].zero_grad()
+        alpha_loss.backward()
+        self.optimizers["alpha"].step()
+
+        soft_update(self.critic_target, self.critic, self.tau)
+        self.updates += 1
+        return {"critic_loss": float(critic_loss), "actor_loss": float(actor_loss), "alpha": self.alpha,
+                "q_mean": float((weight * q1).sum()), "entropy": float(-(weight * logp).sum())}
+
+
+class StackedSAC(SAC):
+    name = "sac_stack"
+
+    def __init__(self, obs_dim, act_dim, hidden=(256, 256), gamma=0.99, tau=0.005, lr=3e-4, seed=0,
+                 init_alpha=0.2, target_entropy=None, frames=4):
+        self.frames = int(frames)
+        super().__init__(obs_dim * self.frames, act_dim, hidden, gamma, tau, lr, seed, init_alpha, target_entropy)
+        self.obs_dim = int(obs_dim)  # the environment's; the networks read `frames` of them
+        self.stack = collections.deque(maxlen=self.frames)
+
+    def hyperparameters(self):
+        return dict(super().hyperparameters(), frames=self.frames)
+
+    def reset(self):
+        self.stack.clear()
+
+    def act(self, obs, deterministic=False):
+        self.stack.append(np.asarray(obs, np.float32))
+        frames = [np.zeros(self.obs_dim, np.float32)] * (self.frames - len(self.stack)) + list(self.stack)
+        return super().act(np.concatenate(frames), deterministic)
+
+    def sample(self, buffer, batch, rng):
+        return buffer.sample_sequences(batch, self.frames, rng)
+
+    def update(self, b):
+        # Frame j of a window is part of its last step's episode when no episode starts after it: the others read
+        # as zeros, as act() has them before an episode's first frames.
+        starts = b["starts"]
+        after = torch.flip(torch.cumsum(torch.flip(starts, [1]), dim=1), [1]) - starts  # starts after frame j
+        keep = (after == 0).float().unsqueeze(-1)
+        obs = (b["obs"] * keep).flatten(1)
+        next_frames = torch.cat([b["obs"][:, 1:], b["next_obs"][:, -1:]], dim=1)
+        next_keep = torch.cat([keep[:, 1:], torch.ones_like(keep[:, -1:])], dim=1)
+        next_obs = (next_frames * next_keep).flatten(1)
+        return super().update({"obs": obs, "act": b["act"][:, -1], "rew": b["rew"][:, -1], "next_obs": next_obs,
+                               "terminal": b["terminal"][:, -1]})
