@@ -172,6 +172,87 @@ def episodes(rng, shapes, count=64, min_dist=6.0, actors_at=()):
     return out
 
 
+def path_lengths(shapes, start, inflate=ROBOT_RADIUS, res=0.1):
+    """Shortest 8-connected path length (m) from start to every cell of a raster at `res` (inf: unreachable)
+    for a disc of radius `inflate`: how far an episode's robot must drive at least."""
+    import heapq
+
+    n = int(round(2 * HALF / res))
+    c = -HALF + res * (np.arange(n) + 0.5)
+    X, Y = np.meshgrid(c, c, indexing="xy")
+    d = np.full(X.shape, np.inf)
+    for sh in shapes:
+        d = np.minimum(d, sh.distance(X, Y))
+    free = d >= inflate
+    dist = np.full(free.shape, np.inf)
+    r0, c0 = int((start[1] + HALF) / res), int((start[0] + HALF) / res)
+    dist[r0, c0] = 0.0
+    heap = [(0.0, r0, c0)]
+    steps = [(dr, dc, res * math.hypot(dr, dc)) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if dr or dc]
+    while heap:
+        g, r, cc = heapq.heappop(heap)
+        if g > dist[r, cc]:
+            continue
+        for dr, dc, w in steps:
+            nr, nc = r + dr, cc + dc
+            if 0 <= nr < n and 0 <= nc < n and free[nr, nc] and g + w < dist[nr, nc]:
+                dist[nr, nc] = g + w
+                heapq.heappush(heap, (g + w, nr, nc))
+    return dist, res
+
+
+def long_episodes(rng, shapes, count, max_path, min_dist=6.0):
+    """Episodes as episodes() draws them, whose shortest path is also no longer than max_path (m): a robot at
+    0.6 m/s covers 30 m in the 500-step limit."""
+    out = []
+    while len(out) < count:
+        (start, goal), = episodes(rng, shapes, count=1, min_dist=min_dist)
+        dist, res = path_lengths(shapes, start)
+        length = dist[int((goal[1] + HALF) / res), int((goal[0] + HALF) / res)]
+        if math.isfinite(length) and length <= max_path:
+            out.append((start, goal))
+    return out
+
+
+def corridor_world(rng):
+    """Narrow corridors and local minima (thesis §1.4's third condition): three partitions with one 1.0-1.3 m
+    door each at alternating ends (a serpentine), and in each band one of a narrow corridor (two walls 1.0-1.3 m
+    apart), a U-shaped trap open towards a random side, or a dead-end pocket, and a few boxes."""
+    shapes = walls()
+    for k, y in enumerate((-5.0, 0.0, 5.0)):
+        w = rng.uniform(1.0, 1.3)
+        side = 1 if k % 2 == 0 else -1
+        x0 = side * rng.uniform(7.3, 8.3)  # the door's inner edge
+        lo, hi = (x0, x0 + side * w) if side > 0 else (x0 + side * w, x0)
+        shapes += [wall("partition_%d_a" % k, -10, y, lo, y), wall("partition_%d_b" % k, hi, y, 10, y)]
+    for band, (ylo, yhi) in enumerate(((-10, -5), (-5, 0), (0, 5), (5, 10))):
+        kind = rng.choice(["corridor", "trap", "pocket"])
+        cx, cy = rng.uniform(-4.5, 4.5), (ylo + yhi) / 2
+        name = "band%d_%s" % (band, kind)
+        if kind == "corridor":
+            gap, length = rng.uniform(1.0, 1.3), rng.uniform(5.0, 8.0)
+            shapes += [wall(name + "_a", cx - length / 2, cy - gap / 2 - WALL_T / 2, cx + length / 2,
+                            cy - gap / 2 - WALL_T / 2),
+                       wall(name + "_b", cx - length / 2, cy + gap / 2 + WALL_T / 2, cx + length / 2,
+                            cy + gap / 2 + WALL_T / 2)]
+        elif kind == "trap":
+            width, depth = rng.uniform(2.0, 2.8), rng.uniform(1.8, 2.4)
+            opening = rng.choice([-1, 1])  # the U opens south (-1) or north (+1)
+            back = cy - opening * depth / 2
+            shapes += [wall(name + "_west", cx - width / 2, back, cx - width / 2, back + opening * depth),
+                       wall(name + "_east", cx + width / 2, back, cx + width / 2, back + opening * depth),
+                       wall(name + "_back", cx - width / 2 - WALL_T / 2, back, cx + width / 2 + WALL_T / 2, back)]
+        else:
+            gap, length = rng.uniform(1.0, 1.3), rng.uniform(2.5, 3.5)
+            end = cx + length / 2
+            shapes += [wall(name + "_a", cx - length / 2, cy - gap / 2, end, cy - gap / 2),
+                       wall(name + "_b", cx - length / 2, cy + gap / 2, end, cy + gap / 2),
+                       wall(name + "_end", end, cy - gap / 2 - WALL_T / 2, end, cy + gap / 2 + WALL_T / 2)]
+        shapes = scatter(rng, shapes, 3, "box%d" % band, (-9, ylo + 0.8, 9, yhi - 0.8), gap=1.0,
+                         size_range=(0.4, 0.8))
+    return shapes
+
+
 def randomizer(clearance):
     """The plugin that has the simulator re-place the random_box_* models on every reset, each keeping
     `clearance` (m) beyond its bounding circle and the robot's radius from the start and the goal."""
@@ -371,6 +452,26 @@ def main(out_dir):
         write_world(os.path.join(out_dir, f"{name}.sdf"), name, boxes, comment, randomizer(clearance))
 
     dynamic_worlds(out_dir, doors, boxes, sparse)
+    corridor_worlds(out_dir)
+
+
+def corridor_worlds(out_dir):
+    """The third test condition (narrow corridors and local minima) and two validation worlds of its kind, each
+    its own layout."""
+    for name, seed, count, comment in (
+            ("corridors", 41, 64, "Unseen test world of narrow corridors and local minima (thesis §1.4): three "
+             "partitions with\n     1.0-1.3 m doors at alternating ends, and corridors, U-shaped traps and "
+             "dead-end pockets."),
+            ("validation_corridors", 42, 32, "Validation world of narrow corridors and local minima: the kind "
+             "of `corridors`, another layout."),
+            ("validation_traps", 43, 32, "Validation world of narrow corridors and local minima: the kind of "
+             "`corridors`, a third layout.")):
+        shapes = corridor_world(random.Random(seed))
+        write_world(os.path.join(out_dir, name + ".sdf"), name, shapes, comment)
+        write_episodes(os.path.join(out_dir, name + ".episodes.yaml"),
+                       long_episodes(random.Random(seed + 100), shapes, count, max_path=30.0),
+                       "The %d fixed episodes of %s.sdf, all reachable, none longer than 30 m by its shortest "
+                       "path." % (count, name))
 
 
 def dynamic_worlds(out_dir, doors, door_boxes, sparse):
