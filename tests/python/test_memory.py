@@ -51,12 +51,20 @@ def test_sequences_never_span_the_buffer_seam_and_the_state_restarts_with_each_e
     assert (np.diff(obs, axis=1) == 1).all()  # consecutive, never 12 -> 3
     assert ((obs % 4 == 0) == (batch["starts"].numpy() == 1)).all()
     # The GRU's state after an episode start depends on nothing before it.
-    cell = torch.nn.GRUCell(1, 3)
+    cell = torch.nn.GRU(1, 3, batch_first=True)
     x = torch.randn(1, 5, 1).repeat(2, 1, 1)
     starts = torch.tensor([[0, 0, 1, 0, 0], [0, 0, 1, 0, 0]], dtype=torch.float32)
     x[1, :2] = torch.randn(2, 1)  # another past before the start
-    out, _ = unroll(cell, x, starts)
+    out, last = unroll(cell, x, starts)
     assert torch.allclose(out[0, 2:], out[1, 2:]) and not torch.allclose(out[0, :2], out[1, :2])
+    # As the same GRU stepped one observation at a time, its state zeroed at the start, as act() steps it.
+    h, stepped = None, []
+    for t in range(5):
+        if t == 2:
+            h = None
+        o, h = cell(x[:1, t:t + 1], h)
+        stepped.append(o[0, 0])
+    assert torch.allclose(torch.stack(stepped), out[0], atol=1e-6) and torch.allclose(last[0], out[0, -1])
 
 
 def test_memory_is_sacs_and_its_settings_are_checked(tmp_path):

@@ -20,18 +20,24 @@ from drl_nav.agents.networks import GaussianActor, adam, frozen, mlp, soft_updat
 from drl_nav.agents.sac import SAC
 
 
-def unroll(cell, obs, starts=None, h=None):
-    """The GRU cell over [B, T, D] observations, its state zeroed at every episode start inside the sequence
-    (starts: [B, T]), as act() zeroes it at reset(): [B, T, units] outputs and the last state."""
-    if h is None:
-        h = obs.new_zeros(obs.shape[0], cell.hidden_size)
-    outs = []
-    for t in range(obs.shape[1]):
-        if starts is not None and t > 0:
-            h = h * (1.0 - starts[:, t:t + 1])
-        h = cell(obs[:, t], h)
-        outs.append(h)
-    return torch.stack(outs, dim=1), h
+def unroll(gru, obs, starts=None, h=None):
+    """A one-layer batch-first GRU over [B, T, D] observations, its state zeroed at every episode start inside a
+    sequence (starts: [B, T]), as act() zeroes it at reset(): [B, T, units] outputs and the last state.
+    The whole batch runs in one fused call; the few sequences that cross into a new episode at step k then run
+    again from k with a fresh state, and those outputs replace the first ones (in increasing k, so that a later
+    start wins). A loop over the steps cost three times as much."""
+    out, last = gru(obs, None if h is None else h.unsqueeze(0))
+    if starts is None:
+        return out, last[0]
+    inside = starts.clone()
+    inside[:, 0] = 0.0
+    rows, cols = torch.nonzero(inside, as_tuple=True)
+    for k in sorted(set(cols.tolist())):
+        idx = rows[cols == k]
+        again, _ = gru(obs[idx, k:])
+        steps = torch.arange(k, obs.shape[1])
+        out = out.index_put((idx[:, None], steps[None, :]), again)
+    return out, out[:, -1]
 
 
 class RecurrentActor(nn.Module):
@@ -39,7 +45,7 @@ class RecurrentActor(nn.Module):
 
     def __init__(self, obs_dim, act_dim, hidden, memory):
         super().__init__()
-        self.gru = nn.GRUCell(obs_dim, memory)
+        self.gru = nn.GRU(obs_dim, memory, batch_first=True)
         self.head = GaussianActor(memory + obs_dim, act_dim, hidden)
 
     def forward(self, obs, starts=None, h=None, deterministic=False, with_log_prob=True):
@@ -53,14 +59,19 @@ class RecurrentCritic(nn.Module):
 
     def __init__(self, obs_dim, act_dim, hidden, memory):
         super().__init__()
-        self.gru = nn.GRUCell(obs_dim, memory)
+        self.gru = nn.GRU(obs_dim, memory, batch_first=True)
         self.q1 = mlp(memory + obs_dim + act_dim, 1, hidden)
         self.q2 = mlp(memory + obs_dim + act_dim, 1, hidden)
 
-    def forward(self, obs, act, starts=None):
-        out, _ = unroll(self.gru, obs, starts)
-        x = torch.cat([out, obs, act], dim=-1)
+    def features(self, obs, starts=None):
+        return unroll(self.gru, obs, starts)[0]
+
+    def heads(self, features, obs, act):
+        x = torch.cat([features, obs, act], dim=-1)
         return self.q1(x).squeeze(-1), self.q2(x).squeeze(-1)
+
+    def forward(self, obs, act, starts=None):
+        return self.heads(self.features(obs, starts), obs, act)
 
 
 class RecurrentSAC(SAC):
@@ -105,15 +116,18 @@ class RecurrentSAC(SAC):
             next_act, next_logp, _ = self.actor(b["next_obs"], starts)
             next_q = torch.min(*self.critic_target(b["next_obs"], next_act, starts))
             target = b["rew"] + self.gamma * (1.0 - b["terminal"]) * (next_q - alpha * next_logp)
-        q1, q2 = self.critic(b["obs"], b["act"], starts)
+        features = self.critic.features(b["obs"], starts)
+        q1, q2 = self.critic.heads(features, b["obs"], b["act"])
         critic_loss = (weight * ((q1 - target) ** 2 + (q2 - target) ** 2)).sum()
         self.optimizers["critic"].zero_grad()
         critic_loss.backward()
         self.optimizers["critic"].step()
 
         with frozen(self.critic):
+            # The critic's memory does not depend on the action: its unroll above serves the actor's loss too
+            # (from the weights before the critic's step, as the twin heads' are here after it).
             act, logp, _ = self.actor(b["obs"], starts)
-            q = torch.min(*self.critic(b["obs"], act, starts))
+            q = torch.min(*self.critic.heads(features.detach(), b["obs"], act))
             actor_loss = (weight * (alpha * logp - q)).sum()
             self.optimizers["actor"].zero_grad()
             actor_loss.backward()

@@ -8,7 +8,8 @@ import numpy as np
 import torch
 from torch.profiler import ProfilerActivity, profile
 
-from drl_nav.agents import ALGORITHMS, ReplayBuffer
+from drl_nav.agents import ALGORITHMS, MEMORY_AGENTS, ReplayBuffer
+from drl_nav.rl.config import MemoryConfig
 from drl_nav.rl.env import ACT_DIM, OBS_DIM
 
 BUFFER = 10000
@@ -16,25 +17,35 @@ BUFFER = 10000
 
 def filled_buffer(rng):
     buf = ReplayBuffer(OBS_DIM, ACT_DIM, BUFFER)
-    for _ in range(BUFFER):
-        buf.add(rng.random(OBS_DIM), rng.uniform(-1, 1, ACT_DIM), rng.random(), rng.random(OBS_DIM), 0.0)
+    for i in range(BUFFER):  # episodes of 200 steps, for the sequences of the agents with memory
+        buf.add(rng.random(OBS_DIM), rng.uniform(-1, 1, ACT_DIM), rng.random(), rng.random(OBS_DIM), 0.0,
+                first=i % 200 == 0)
     return buf
+
+
+def memory_agent(kind, hidden):
+    """SAC with memory (TrainConfig.memory's defaults) at these layer widths."""
+    m = MemoryConfig(kind=kind)
+    options = dict(memory=m.units, length=m.length, burn_in=m.burn_in) if kind == "gru" else dict(frames=m.frames)
+    return MEMORY_AGENTS[kind](OBS_DIM, ACT_DIM, hidden=hidden, **options)
 
 
 def agent_updates(algorithm, hidden, batch, n):
     """(updates per second, FLOPs per update) of one agent on random transitions."""
     rng = np.random.default_rng(0)
-    agent, buf = ALGORITHMS[algorithm](OBS_DIM, ACT_DIM, hidden=hidden), filled_buffer(rng)
+    agent = ALGORITHMS[algorithm](OBS_DIM, ACT_DIM, hidden=hidden) if algorithm in ALGORITHMS else \
+        memory_agent(algorithm.split("_")[1], hidden)
+    buf = filled_buffer(rng)
     for _ in range(5):  # the first updates allocate
-        agent.update(buf.sample(batch, rng))
+        agent.update(agent.sample(buf, batch, rng))
     # TD3 and DDPG update the actor every other step (policy delay): count over an even number of updates.
     with profile(activities=[ProfilerActivity.CPU], with_flops=True) as prof:
         for _ in range(4):
-            agent.update(buf.sample(batch, rng))
+            agent.update(agent.sample(buf, batch, rng))
     flops = sum(e.flops for e in prof.key_averages()) / 4
     t0 = time.perf_counter()
     for _ in range(n):
-        agent.update(buf.sample(batch, rng))
+        agent.update(agent.sample(buf, batch, rng))
     return n / (time.perf_counter() - t0), flops
 
 
@@ -112,6 +123,16 @@ def learner_figures(configured, n, peers=False):
             figures[algorithm] = {"updates_per_s": round(rate, 1), "mflop_per_update": round(flops / 1e6, 2),
                                   "share_of_matmul": round(rate * flops / peak, 3)}
         out["updates_%s" % name] = dict(figures, hidden=list(hidden), batch=batch)
+    # The cost of memory, at the configured sizes: a GRU update sees batch sequences of burn-in + length steps.
+    hidden, batch = configured
+    out["updates_memory"] = {}
+    # And at 16 sequences a batch (384 transitions with the default 8 + 16 steps), the batch a recurrent run wants.
+    for name, kind, size in (("sac_gru", "sac_gru", batch), ("sac_gru_batch16", "sac_gru", 16),
+                             ("sac_stack", "sac_stack", batch)):
+        rate, flops = agent_updates(kind, hidden, size, max(3, n // 10) if size > 16 and kind == "sac_gru" else n)
+        out["updates_memory"][name] = {"updates_per_s": round(rate, 1), "mflop_per_update": round(flops / 1e6, 2),
+                                       "of_sac": round(rate / out["updates_configured"]["sac"]["updates_per_s"], 3),
+                                       "batch": size}
     if peers:
         try:
             out["peers"] = peer_ratio((256, 256), 256, n)
