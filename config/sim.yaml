@@ -48,6 +48,13 @@ reset:                    # random starts and goals (training)
   margin: 0.2             # m of free space beyond robot/radius around drawn poses
   max_tries: 5000
 
+state:                    # where the state's 21 sectors come from
+  source: scan            # scan: the planar scan in the sensor's plane (0.32 m up), as the shipped policies were
+                          # trained; cloud: the 16-ring cloud projected between floor and top, which also sees
+                          # obstacles below or above the scan plane
+  floor: 0.12             # m above the ground: the thesis code keeps cloud points above -0.2 m in the sensor frame
+  top: 0.5                # m: the robot's height with its sensor
+
 frames:
   world: world            # ground truth frame of /ground_truth/odom
   odom: odom

@@ -17,11 +17,13 @@ int main(int argc, char** argv) {
   }
   const int steps = argc > 2 ? std::atoi(argv[2]) : 5000;
   try {
-    drl_nav::SimConfig config;
-    drl_nav::Simulator sim(drl_nav::loadWorld(argv[1], config.robot.radius), config);
+    drl_nav::SimConfig config, cloud_state;
+    cloud_state.state.source = drl_nav::StateSource::Cloud;
+    const drl_nav::World world = drl_nav::loadWorld(argv[1], config.robot.radius);
+    drl_nav::Simulator sim(world, config), projected(world, cloud_state);
     std::mt19937 rng(0);
     std::uniform_real_distribution<double> v(0.0, 1.0), w(-1.5, 1.5);
-    auto run = [&](bool with_cloud) {
+    auto run = [&](bool with_cloud, drl_nav::Simulator& sim) {
       std::vector<drl_nav::CloudPoint> cloud;
       sim.reset({});
       const auto t0 = Clock::now();
@@ -32,10 +34,11 @@ int main(int argc, char** argv) {
       }
       return steps / std::chrono::duration<double>(Clock::now() - t0).count();
     };
-    const double state_only = run(false);
-    const double with_cloud = run(true);
-    std::printf("{\"core_steps_per_s\": %.1f, \"core_cloud_steps_per_s\": %.1f, \"obstacles\": %zu}\n", state_only,
-                with_cloud, sim.world().obstacles.size());
+    const double state_only = run(false, sim);
+    const double with_cloud = run(true, sim);
+    const double cloud_state_only = run(false, projected);  // the state's sectors from the projected cloud
+    std::printf("{\"core_steps_per_s\": %.1f, \"core_cloud_steps_per_s\": %.1f, \"core_cloud_state_steps_per_s\": "
+                "%.1f, \"obstacles\": %zu}\n", state_only, with_cloud, cloud_state_only, sim.world().obstacles.size());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

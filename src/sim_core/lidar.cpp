@@ -117,6 +117,29 @@ void Lidar::cloud(const Transform& T, NoiseStream& noise, std::vector<CloudPoint
   }
 }
 
+void Lidar::projectedScan(const Transform& T, NoiseStream& noise, double floor, double top,
+                          std::vector<float>& ranges) {
+  ranges.assign(config_.samples, std::numeric_limits<float>::infinity());
+  const double step = config_.horizontal_fov / (config_.samples - 1), h = T.p.z;
+  for (int ring = 0; ring < config_.rings; ++ring) {
+    const double el = config_.ringElevation(ring), slope = std::sin(el);
+    // How far the ring stays in the band, for a level sensor (5 % more for the chassis' pitch when it brakes).
+    double reach = config_.max_range;
+    if (slope > 1e-9) reach = std::min(reach, 1.05 * (top - h) / slope);
+    if (slope < -1e-9) reach = std::min(reach, 1.05 * (floor - h) / slope);
+    if (reach <= config_.min_range || (std::abs(slope) <= 1e-9 && (h < floor || h > top))) continue;
+    caster_.castRing(T, el, -0.5 * config_.horizontal_fov, step, ring_dirs_[ring], reach, false, ring_);
+    for (int s = 0; s < config_.samples; ++s) {
+      if (!std::isfinite(ring_[s])) continue;
+      const Vec3 d = ring_dirs_[ring][s];
+      const double z = T.apply(d * ring_[s]).z;
+      if (z < floor || z > top) continue;
+      const float r = noisy(ring_[s] * std::hypot(d.x, d.y), noise);  // the horizontal distance, with noise
+      if (r < ranges[s]) ranges[s] = r;
+    }
+  }
+}
+
 std::vector<float> Lidar::sectorMinima(const std::vector<float>& ranges) const {
   const int n = static_cast<int>(ranges.size());
   const int k = config_.state_sectors;

@@ -94,6 +94,9 @@ std::vector<std::string> SimConfig::validate() const {
   if (reset.max_goal_distance > 0 && reset.max_goal_distance < reset.min_goal_distance)
     errors.push_back("reset/max_goal_distance must be 0 (unbounded) or >= reset/min_goal_distance");
   if (reset.max_tries < 1) errors.push_back("reset/max_tries must be >= 1");
+  non_negative("state/floor", state.floor);
+  positive("state/top", state.top);
+  if (state.floor >= state.top) errors.push_back("state/floor must be below state/top");
   return errors;
 }
 
@@ -201,9 +204,10 @@ void Simulator::reseed(std::uint64_t seed) {
   auto seq = [seed](std::uint32_t id) {
     return std::seed_seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), id};
   };
-  auto s1 = seq(1), s2 = seq(2), s3 = seq(3), s4 = seq(4), s5 = seq(5);
+  auto s1 = seq(1), s2 = seq(2), s3 = seq(3), s4 = seq(4), s5 = seq(5), s6 = seq(6);
   placement_rng_.seed(s1);
   mover_rng_.seed(s5);
+  state_noise_.seed(s6);
   scan_noise_.seed(s2);
   cloud_noise_.seed(s3);
   odom_noise_.seed(s4);
@@ -528,7 +532,12 @@ void Simulator::observe() {
   obs_.heading_error = wrapAngle(std::atan2(obs_.goal_y - obs_.pose.y, obs_.goal_x - obs_.pose.x) - obs_.pose.yaw);
   obs_.mover_distance = movers_ ? movers_->nearest(obs_.pose.x, obs_.pose.y) - config_.robot.radius : kNoHit;
   lidar_->planarScan(sensorPose(), scan_noise_, obs_.scan);
-  obs_.sectors = lidar_->sectorMinima(obs_.scan);
+  if (config_.state.source == StateSource::Cloud) {
+    lidar_->projectedScan(sensorPose(), state_noise_, config_.state.floor, config_.state.top, projected_);
+    obs_.sectors = lidar_->sectorMinima(projected_);
+  } else {
+    obs_.sectors = lidar_->sectorMinima(obs_.scan);
+  }
 }
 
 void Simulator::cloud(std::vector<CloudPoint>& points) {

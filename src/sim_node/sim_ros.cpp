@@ -92,6 +92,13 @@ void readParameters(const ros::NodeHandle& pnh, SimNodeOptions& o, SimConfig& c)
   p.get("reset/max_goal_distance", c.reset.max_goal_distance);
   p.get("reset/margin", c.reset.margin);
   p.get("reset/max_tries", c.reset.max_tries);
+  std::string source = "scan";
+  p.get("state/source", source);
+  if (source != "scan" && source != "cloud")
+    throw std::invalid_argument(pnh.resolveName("state/source") + " must be scan or cloud, got '" + source + "'");
+  c.state.source = source == "cloud" ? StateSource::Cloud : StateSource::Scan;
+  p.get("state/floor", c.state.floor);
+  p.get("state/top", c.state.top);
   p.warnUnknown();
 
   std::vector<std::string> errors = c.validate();
@@ -272,7 +279,8 @@ void SimNode::fill(const Observation& obs, StepObservation& out) const {
   out.step = static_cast<std::uint32_t>(obs.step);
   out.sectors = obs.sectors;
   out.min_range = static_cast<float>(sim_->config().lidar.max_range);
-  for (float r : obs.scan)
+  // The nearest return the state sees: the scan's, or with the cloud state its sectors' (max range at most).
+  for (float r : sim_->config().state.source == StateSource::Cloud ? obs.sectors : obs.scan)
     if (r < out.min_range) out.min_range = r;
   out.pose.x = obs.pose.x, out.pose.y = obs.pose.y, out.pose.theta = obs.pose.yaw;
   out.odom_pose.x = obs.odom.x, out.odom_pose.y = obs.odom.y, out.odom_pose.theta = obs.odom.yaw;

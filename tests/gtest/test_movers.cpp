@@ -191,3 +191,33 @@ TEST(Movers, AreSeenByTheScanAndTheirContactIsAMovingCollision) {
     EXPECT_NE(std::string(e.what()).find("of actor 'walker' where it stands at t = 0"), std::string::npos);
   }
 }
+
+TEST(CloudState, SeesALowBoxTheScanPlanePassesOver) {
+  // A 0.2 m high box 2 m ahead: under the 0.32 m scan plane, inside the cloud state's 0.12-0.5 m band.
+  World w = loadWorldFromString(arenaSdf("<model name='low'><static>true</static><pose>0 2 0 0 0 0</pose><link "
+                                         "name='link'><pose>0 0 0.1 0 0 0</pose><collision name='collision'>"
+                                         "<geometry><box><size>1 0.4 0.2</size></box></geometry></collision>"
+                                         "</link></model>"), "low.sdf");
+  SimConfig scan = quiet(), cloud = quiet();
+  cloud.state.source = StateSource::Cloud;
+  Simulator a(w, scan), b(w, cloud);
+  const Observation &sa = a.reset(at(0, 0, M_PI / 2, -4, -4, 0)), &sb = b.reset(at(0, 0, M_PI / 2, -4, -4, 0));
+  const std::size_t ahead = sa.sectors.size() / 2;
+  EXPECT_GT(sa.sectors[ahead], 3.0f);                 // the scan sees the north wall beyond it
+  EXPECT_NEAR(sb.sectors[ahead], 2.0 - 0.2, 0.05);    // the cloud sees the box's near face
+  EXPECT_EQ(sa.scan, sb.scan);                        // the published scan is the same either way
+  // Walls read the same in both, within the lowest ring's reach of their foot.
+  EXPECT_NEAR(sa.sectors.front(), sb.sectors.front(), 0.05);
+  // The floor itself is never an obstacle, whatever the band.
+  SimConfig low = cloud;
+  low.state.floor = 0.0;
+  Simulator c(w, low);
+  EXPECT_NEAR(c.reset(at(0, 0, M_PI / 2, -4, -4, 0)).sectors[ahead], 1.8, 0.05);
+  low.state.floor = 0.6;
+  try {
+    Simulator bad(w, low);
+    FAIL() << "a floor above the top was accepted";
+  } catch (const SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("state/floor must be below state/top"), std::string::npos);
+  }
+}

@@ -25,6 +25,7 @@ def test_bench_prints_one_json_line_with_the_contract_keys(tmp_path):
     # Among 20 movers, beside the static run (the >= 0.8 goal is the bench's to show, not this test's).
     assert figures["lockstep_movers20_steps_per_s"] > 0 and figures["core_movers20_steps_per_s"] > 0
     assert 0 < figures["movers20_share_of_static"] < 2
+    assert figures["lockstep_cloud_state_steps_per_s"] > 0 and figures["core_cloud_state_steps_per_s"] > 0
     assert 0 < figures["map_f1_movers10"] <= 1 and figures["map_precision_movers10"] <= figures["map_precision"]
     learner = figures["learner"]
     assert learner["matmul_gflops"] > 0 and learner["torch_threads"] == 1

@@ -71,6 +71,12 @@ class Lidar {
   void planarScan(const Transform& world_T_sensor, NoiseStream& noise, std::vector<float>& ranges);
   // Full multi-ring cloud, returns only.
   void cloud(const Transform& world_T_sensor, NoiseStream& noise, std::vector<CloudPoint>& points);
+  // The cloud projected into the plane: per column of the scan, the nearest horizontal distance of a return of
+  // any ring whose height above the ground lies in [floor, top] (+inf: none), the DRL-robot-navigation code's
+  // rule for its state (the nearest cloud point above a floor threshold, per sector). Each ring is cast only as
+  // far as it stays inside the band, which keeps this near the planar scan's cost.
+  void projectedScan(const Transform& world_T_sensor, NoiseStream& noise, double floor, double top,
+                     std::vector<float>& ranges);
 
   // Minimum of each of `state_sectors` consecutive groups of the scan, no-return read as max_range.
   std::vector<float> sectorMinima(const std::vector<float>& ranges) const;

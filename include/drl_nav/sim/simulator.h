@@ -55,6 +55,17 @@ struct ResetConfig {
   int max_tries = 5000;
 };
 
+// Where the state's 21 sectors come from: the planar scan in the sensor's plane (0.32 m up), or the 16-ring
+// cloud projected into the plane between `floor` and `top` above the ground, which also sees what lies below or
+// above the scan plane (low boxes, table tops).
+enum class StateSource { Scan, Cloud };
+
+struct StateConfig {
+  StateSource source = StateSource::Scan;
+  double floor = 0.12;  // m above the ground: the thesis code keeps cloud points above -0.2 m in the sensor frame
+  double top = 0.5;     // m: the robot's height with its sensor; anything higher it drives under
+};
+
 struct SimConfig {
   double control_period = 0.1;  // s, one action per period (thesis)
   double physics_step = 0.01;   // s, ODE integration step (100 Hz; 200 Hz moves the robot by < 1 cm per minute differently)
@@ -63,6 +74,7 @@ struct SimConfig {
   OdomConfig odom;
   LidarConfig lidar;
   ResetConfig reset;
+  StateConfig state;
 
   // Every problem with the values, each naming the parameter; empty when valid.
   std::vector<std::string> validate() const;
@@ -143,7 +155,8 @@ class Simulator {
   std::mt19937_64 mover_rng_;      // its own stream: a world without movers draws as it did before they existed
   std::unique_ptr<Movers> movers_;
   std::size_t mover_offset_ = 0;   // the movers' obstacles follow the world's own
-  NoiseStream scan_noise_, cloud_noise_, odom_noise_;
+  NoiseStream scan_noise_, cloud_noise_, odom_noise_, state_noise_;
+  std::vector<float> projected_;  // the cloud state's projected scan
   Observation obs_;
   bool ready_ = false;
   std::int64_t time_ns_ = 0;

@@ -14,6 +14,9 @@ lockstep_steps_per_s       lockstep steps from drl_nav.ros.sim_client, as traini
 lockstep_2core_steps_per_s the same with sim and client free to use both cores
 lockstep_service_2core_steps_per_s  the same through the ~step service (rospy's service call)
 lockstep_cloud_steps_per_s step round trips with the full 16-ring cloud published to a subscriber
+lockstep_cloud_state_steps_per_s  lockstep_2core's run with the state's sectors from the projected cloud
+                           (state/source: cloud), just after it; cloud_state_share_of_scan: the ratio of the two;
+                           core_cloud_state_steps_per_s: the core alone so
 lockstep_movers20_steps_per_s  lockstep_2core's run in the same world with 20 movers of every behaviour added
                            (drl_nav_movers), just after it; movers20_share_of_static: the ratio of the two
                            (goal >= 0.8); core_movers20_steps_per_s: the core alone in that world
@@ -75,9 +78,9 @@ def devel_lib():
     raise RuntimeError("sim_node not found on CMAKE_PREFIX_PATH: source catkin_ws/devel/setup.bash")
 
 
-def lockstep_run(libdir, world, steps, cloud, cpu, log_dir, use_socket=True):
+def lockstep_run(libdir, world, steps, cloud, cpu, log_dir, use_socket=True, state="scan"):
     cmd = [os.path.join(libdir, "sim_node"), "__name:=sim", "_world:=" + world, "_lockstep:=true",
-           "_lidar/publish_cloud:=%s" % ("true" if cloud else "false")]
+           "_lidar/publish_cloud:=%s" % ("true" if cloud else "false"), "_state/source:=" + state]
     node = rosenv.start_node(cmd, os.path.join(log_dir, "bench_sim_%s.log" % ("cloud" if cloud else "state")), cpu)
     try:
         rosenv.wait_for_service("/sim/step", node)
@@ -223,7 +226,8 @@ def main():
                                                str(args.steps)]).decode())
     core_before = core["core_steps_per_s"]
     out = {"world": args.world, "steps": args.steps, "core_steps_per_s": round(core["core_steps_per_s"], 1),
-           "core_cloud_steps_per_s": round(core["core_cloud_steps_per_s"], 1)}
+           "core_cloud_steps_per_s": round(core["core_cloud_steps_per_s"], 1),
+           "core_cloud_state_steps_per_s": round(core["core_cloud_state_steps_per_s"], 1)}
     cluttered = package_path("worlds", "cluttered.sdf")
     mapping = json.loads(subprocess.check_output([os.path.join(libdir, "mapper_eval"), cluttered, "5"]).decode())
     out.update({k: mapping[k] for k in ("mapper_update_ms", "mapper_update_ms_p99", "octomap_insert_ms", "slam_rmse_m",
@@ -245,6 +249,7 @@ def main():
             crowded = movers_world(world_file, folder)
             movers20 = lockstep_run(libdir, crowded, args.steps, False, None, args.log_dir)
             out["core_movers20_steps_per_s"] = round(core_rate(libdir, crowded, args.steps), 1)
+        cloud_state = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir, state="cloud")
         core_between = core_rate(libdir, world_file, args.steps)
         service = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir, use_socket=False)
         cloud_steps = max(500, args.steps // 5)
@@ -256,6 +261,8 @@ def main():
         "lockstep_2core_steps_per_s": round(two["steps_per_s"], 1),
         "lockstep_cloud_steps_per_s": round(cloud["steps_per_s"], 1),
         "lockstep_movers20_steps_per_s": round(movers20["steps_per_s"], 1),
+        "lockstep_cloud_state_steps_per_s": round(cloud_state["steps_per_s"], 1),
+        "cloud_state_share_of_scan": round(cloud_state["steps_per_s"] / two["steps_per_s"], 3),
         "movers20_share_of_static": round(movers20["steps_per_s"] / two["steps_per_s"], 3),
         "clouds_received": cloud["clouds"],
         "cloud_ms": round(1000.0 * (1.0 / cloud["steps_per_s"] - 1.0 / two["steps_per_s"]), 3),
