@@ -118,9 +118,9 @@ def scatter_walls(rng, shapes, count, prefix, region, gap, length):
     return place(rng, shapes, count, region, gap, make)
 
 
-def free_raster(shapes, inflate):
-    n = int(round(2 * HALF / RES))
-    c = -HALF + RES * (np.arange(n) + 0.5)
+def free_raster(shapes, inflate, res=RES):
+    n = int(round(2 * HALF / res))
+    c = -HALF + res * (np.arange(n) + 0.5)
     X, Y = np.meshgrid(c, c, indexing="xy")
     d = np.full(X.shape, np.inf)
     for s in shapes:
@@ -177,13 +177,8 @@ def path_lengths(shapes, start, inflate=ROBOT_RADIUS, res=0.1):
     for a disc of radius `inflate`: how far an episode's robot must drive at least."""
     import heapq
 
-    n = int(round(2 * HALF / res))
-    c = -HALF + res * (np.arange(n) + 0.5)
-    X, Y = np.meshgrid(c, c, indexing="xy")
-    d = np.full(X.shape, np.inf)
-    for sh in shapes:
-        d = np.minimum(d, sh.distance(X, Y))
-    free = d >= inflate
+    free = free_raster(shapes, inflate, res)
+    n = free.shape[0]
     dist = np.full(free.shape, np.inf)
     r0, c0 = int((start[1] + HALF) / res), int((start[0] + HALF) / res)
     dist[r0, c0] = 0.0

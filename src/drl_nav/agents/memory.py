@@ -16,7 +16,7 @@ import torch
 from torch import nn
 
 from drl_nav.agents.base import to_tensor
-from drl_nav.agents.networks import GaussianActor, adam, frozen, mlp, soft_update
+from drl_nav.agents.networks import GaussianActor, adam, frozen, mlp
 from drl_nav.agents.sac import SAC
 
 
@@ -133,15 +133,7 @@ class RecurrentSAC(SAC):
             actor_loss.backward()
             self.optimizers["actor"].step()
 
-        alpha_loss = -(weight * self.temperature.log_alpha * (logp.detach() + self.target_entropy)).sum()
-        self.optimizers["alpha"].zero_grad()
-        alpha_loss.backward()
-        self.optimizers["alpha"].step()
-
-        soft_update(self.critic_target, self.critic, self.tau)
-        self.updates += 1
-        return {"critic_loss": float(critic_loss), "actor_loss": float(actor_loss), "alpha": self.alpha,
-                "q_mean": float((weight * q1).sum()), "entropy": float(-(weight * logp).sum())}
+        return self.finish_update(critic_loss, actor_loss, q1, logp, weight)
 
 
 class StackedSAC(SAC):

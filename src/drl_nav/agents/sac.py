@@ -61,7 +61,13 @@ class SAC(Agent):
             actor_loss.backward()
             self.optimizers["actor"].step()
 
-        alpha_loss = -(self.temperature.log_alpha * (logp.detach() + self.target_entropy)).mean()
+        return self.finish_update(critic_loss, actor_loss, q1, logp)
+
+    def finish_update(self, critic_loss, actor_loss, q1, logp, weight=None):
+        """The temperature's step, the targets' soft update and the scalars to log, which SAC with memory shares.
+        weight: per-sample weights that sum to 1 (a sequence's masked steps); none: the batch mean."""
+        mean = (lambda x: x.mean()) if weight is None else (lambda x: (weight * x).sum())
+        alpha_loss = -mean(self.temperature.log_alpha * (logp.detach() + self.target_entropy))
         self.optimizers["alpha"].zero_grad()
         alpha_loss.backward()
         self.optimizers["alpha"].step()
@@ -69,4 +75,4 @@ class SAC(Agent):
         soft_update(self.critic_target, self.critic, self.tau)
         self.updates += 1
         return {"critic_loss": float(critic_loss), "actor_loss": float(actor_loss), "alpha": self.alpha,
-                "q_mean": float(q1.mean()), "entropy": float(-logp.mean())}
+                "q_mean": float(mean(q1)), "entropy": float(-mean(logp))}
