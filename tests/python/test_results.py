@@ -162,7 +162,12 @@ def test_the_demo_ships_the_best_sac_dense_run(tmp_path):
 def test_one_combination_makes_no_claim_about_the_smoothest(tmp_path):
     make_run(tmp_path / "policies", "sac", "dense", 0, (64, 58))
     text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))
-    assert "Sparse: one learned combination evaluated so far" in text and "smoothest" not in text
+    assert "Sparse: one learned combination evaluated so far" in text
+    # No verdict on the smoothest from one combination: the claim is untested.
+    assert "the thesis's claim that SAC-Dense is the smoothest" not in text
+    assert "- SAC-Dense is the smoothest: untested (fewer than two learned combinations" in text
+    assert "- DRL beats the classical planner (SAC-Dense's successes minus A*+DWA's, 95 % interval over its seeds): " \
+        "untested" in text
 
 
 def test_a_pilot_report_keeps_its_title_and_names_no_demo_policy(tmp_path):
@@ -340,3 +345,27 @@ def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
         assert "## Goals behind a wall" in text
         with open(out) as f:
             assert f.read() == text, "run make results and commit %s" % out
+
+
+def test_each_claim_of_the_thesis_gets_a_verdict_with_its_number(tmp_path):
+    pol = tmp_path / "policies"
+    for seed, (dense, sparse, ddpg) in enumerate(zip(((60, 50), (61, 52), (62, 54)), ((40, 30), (42, 31), (41, 32)),
+                                                     ((30, 10), (31, 12), (29, 11)))):
+        make_run(pol, "sac", "dense", seed, dense, jerk=(2.0, 40.0))
+        make_run(pol, "sac", "sparse", seed, sparse, jerk=(3.0, 60.0))
+        make_run(pol, "ddpg", "dense", seed, ddpg, jerk=(4.0, 90.0))
+    base = pol / names.BASELINE
+    from grid_runs import write_evaluations
+    write_evaluations(base, (58, 40), (1.0, 6.0))
+    text = rep.report(str(pol), str(tmp_path / "r.md"), title="Claims")
+    claims = text[text.index("### The thesis's claims"):]
+    assert "- SAC-Dense succeeds most often: confirmed (sparse: SAC-Dense 61.0, the highest mean" in claims
+    assert "- SAC-Dense is the smoothest: confirmed" in claims
+    assert "competitive with the dense one (no algorithm's sparse runs behind its dense ones by an interval that " \
+        "excludes 0): refuted (sparse minus dense successes: SAC sparse -20.0 ± " in claims
+    assert "- DDPG fails with the dense reward (below half the goals in `cluttered`; the thesis 10/64): confirmed " \
+        "(11.0/64)." in claims
+    assert "sparse confirmed, +3.0 ± 2.5 against A*+DWA's 58; cluttered confirmed, +12.0 ± 5.0 against A*+DWA's 40" \
+        in claims
+    # Without the worlds' files there are no goals behind a wall to judge the local minima by.
+    assert "- The dense reward escapes local minima: untested" in claims

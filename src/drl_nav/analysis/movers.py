@@ -50,6 +50,8 @@ def against_baseline(goals, baseline):
 def verdict(diff, half):
     if math.isnan(half):
         return "untested (one seed: no interval)"
+    if diff == 0 and half == 0:
+        return "tied (every seed as many)"
     if diff - half > 0:
         return "confirmed"
     if diff + half < 0:

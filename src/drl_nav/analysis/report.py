@@ -6,6 +6,7 @@ import os
 
 import numpy as np
 
+from drl_nav.analysis.claims import claims
 from drl_nav.analysis.collect import best_run, collect, rows_for
 from drl_nav.analysis.compare import METRICS
 from drl_nav.analysis.findings import findings
@@ -133,11 +134,13 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
     if names:
         parts += ["## Figures", ""] + ["![%s](%s/%s)" % (n, rel, n) for n in names] + [""]
     parts += findings(cells, compared, worlds)
-    parts += movers_findings(cells, worlds)
     demo = best_run(runs) if not title else None
     if demo:
         parts += ["- `make demo` and `evaluate.launch` use %s, the SAC-Dense seed with the most goals over both "
                   "worlds." % demo]
+    if cells and {"sparse", "cluttered"} <= set(worlds):
+        parts += claims(cells, blocked)
+    parts += movers_findings(cells, worlds)
     if notes and os.path.exists(notes):
         with open(notes) as f:
             parts += ["", f.read().rstrip()]
