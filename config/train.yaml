@@ -33,3 +33,5 @@ env:                      # drl_nav.rl.env.NavEnv
                           # first guided grids were trained, reads as 0.5 m/s straight on while the robot stands;
                           # rest, (-1, 0), the shipped grid's, is the action that stands it
                           # (config/train_guided.yaml, results/pilots/initial_rest_150k)
+  state_source: scan      # the state's sectors from the planar scan (the thesis's) or from the projected cloud
+                          # (cloud: it sees obstacles below the scan plane); the simulator is told at each reset

@@ -12,6 +12,9 @@
   <arg name="bag" default="$(env PWD)/evaluation_$(arg world).bag"/>
   <arg name="reward" default="dense"/>                 <!-- the reward summed per episode -->
   <arg name="guidance" default=""/>  <!-- direct | path: the goal along the plan on the map; "": as the run trained -->
+  <!-- scan | cloud: the state's sectors (and /scan, which the mapper and so A*+DWA read) from the planar scan or the
+       projected cloud; "": as the run trained (the baseline: scan) -->
+  <arg name="state_source" default=""/>
   <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml"/>  <!-- astar_dwa, guidance:=path -->
   <arg name="states" default=""/>  <!-- a CSV path: every step's state, action and command ("": none) -->
 
@@ -36,6 +39,7 @@
     <param name="max_steps" value="$(arg max_steps)"/>
     <param name="reward" value="$(arg reward)"/>
     <param name="guidance" value="$(arg guidance)"/>
+    <param name="state_source" value="$(arg state_source)"/>
     <param name="baseline_config" value="$(arg baseline_config)"/>
     <param name="states" value="$(arg states)"/>
     <param name="bag" value="$(arg bag)"/>  <!-- recorded by the evaluator; an existing bag is never replaced -->

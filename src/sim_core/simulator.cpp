@@ -412,6 +412,7 @@ const Observation& Simulator::reset(const ResetOptions& request) {
     throw SimError(m.str());
   }
   if (request.seed) reseed(*request.seed);
+  if (request.state_source) config_.state.source = *request.state_source;
   // Movables are placed after start and goal, so they are judged against the fixed obstacles only here.
   auto fixedFree = [&](const char* what, double x, double y) { checkFree(what, x, y, !world_.randomizer.enabled); };
   Pose2D start;

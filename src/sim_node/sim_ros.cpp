@@ -253,6 +253,15 @@ bool SimNode::onReset(Reset::Request& req, Reset::Response& res) {
   if (!req.random_goal) r.goal = std::array<double, 2>{req.goal_x, req.goal_y};
   if (req.reseed) r.seed = req.seed;
   r.max_goal_distance = req.max_goal_distance;
+  if (req.state_source == "scan" || req.state_source == "cloud") {
+    r.state_source = req.state_source == "cloud" ? StateSource::Cloud : StateSource::Scan;
+  } else if (!req.state_source.empty()) {
+    res.success = false;
+    res.message = "state_source '" + req.state_source + "': expected scan or cloud (or empty: as it was)";
+    ++refused_resets_;
+    ROS_WARN("reset refused: %s", res.message.c_str());
+    return true;
+  }
   try {
     const Observation& obs = sim_->reset(r);
     cmd_time_ns_ = -1;
@@ -368,7 +377,9 @@ void SimNode::publish(const Observation& obs) {
     scan.scan_time = static_cast<float>(sim_->config().control_period);
     scan.range_min = static_cast<float>(lc.min_range);
     scan.range_max = static_cast<float>(lc.max_range);
-    scan.ranges = obs.scan;
+    // What the state sees: with the cloud state, the projected cloud, so that the mapper, the path guide and the
+    // baseline's costmap see what the policy sees.
+    scan.ranges = sim_->stateScan();
     scan_pub_.publish(scan);
   }
   if (options_.publish_cloud && cloud_pub_.getNumSubscribers() > 0) {

@@ -30,8 +30,9 @@ class FakeSim:
                                command_linear=v, command_angular=w, min_range=5.0, collision_with="",
                                collision_moving=False)
 
-    def reset(self, start=None, goal=None, seed=None, max_goal_distance=0.0):
-        self.x, self.n, self.last_reset = 0.0, 0, dict(start=start, goal=goal, seed=seed, limit=max_goal_distance)
+    def reset(self, start=None, goal=None, seed=None, max_goal_distance=0.0, **state):
+        self.x, self.n, self.last_reset = 0.0, 0, dict(start=start, goal=goal, seed=seed, limit=max_goal_distance,
+                                                       **state)
         return self._obs()
 
     def step(self, v, w):
@@ -197,3 +198,15 @@ def test_curriculum_widens_the_goal_draw():
     env.total_steps = 100
     env.reset()
     assert sim.last_reset["limit"] == 0.0  # the whole world
+
+
+def test_the_state_source_goes_to_the_simulator_at_every_reset():
+    sim = FakeSim()
+    env = NavEnv(sim, Reward("dense", REWARDS), FakeMapper(), state_source="cloud")
+    env.reset(seed=1)
+    assert sim.last_reset["state_source"] == "cloud"
+    env.eval_episodes, env.fixed = 1, [((0.0, 0.0, 0.0), (2.05, 0.0))]
+    env.reset_eval(0)
+    assert sim.last_reset["state_source"] == "cloud"
+    NavEnv(sim, Reward("dense", REWARDS), FakeMapper()).reset(seed=1)
+    assert "state_source" not in sim.last_reset  # "": the simulator as it is

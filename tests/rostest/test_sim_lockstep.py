@@ -73,6 +73,17 @@ class LockstepTest(unittest.TestCase):
         obs = self.sim.reset(start=(0.0, -8.0, 0.0), goal=(0.0, 8.0))  # still serving
         self.assertEqual(obs.refused_resets - before.refused_resets, 1)
 
+    def test_the_state_source_is_chosen_at_reset(self):
+        cloud = self.sim.reset(start=(0.0, -8.0, 1.5708), goal=(0.0, 8.0), seed=5, state_source="cloud")
+        scan = self.sim.reset(start=(0.0, -8.0, 1.5708), goal=(0.0, 8.0), seed=5, state_source="scan")
+        # The same boxes (seed 5), none below the scan plane: both see the same, within the sensor's noise.
+        self.assertLess(max(abs(a - b) for a, b in zip(cloud.sectors, scan.sectors)), 0.1)
+        with self.assertRaises(SimRefused) as ctx:
+            self.sim.reset(start=(0.0, -8.0, 0.0), goal=(0.0, 8.0), state_source="lidar")
+        self.assertIn("state_source 'lidar': expected scan or cloud", str(ctx.exception))
+        self.assertEqual(self.sim.reset(start=(0.0, -8.0, 0.0), goal=(0.0, 8.0)).refused_resets,
+                         scan.refused_resets + 1)
+
     def rollout(self, seed):
         rng = np.random.default_rng(4)
         obs = self.sim.reset(seed=seed)

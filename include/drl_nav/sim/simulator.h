@@ -107,6 +107,7 @@ struct ResetOptions {
   std::optional<std::array<double, 2>> goal;
   std::optional<std::uint64_t> seed;  // reseeds every random stream
   double max_goal_distance = 0;       // > 0 overrides reset/max_goal_distance for this draw
+  std::optional<StateSource> state_source;  // from this reset on: a run's state, whatever the node started with
 };
 
 class Simulator {
@@ -121,6 +122,10 @@ class Simulator {
 
   bool ready() const { return ready_; }
   const Observation& observation() const { return obs_; }
+  // What the state's sectors were taken from: the planar scan, or with state/source cloud the projected cloud.
+  const std::vector<float>& stateScan() const {
+    return config_.state.source == StateSource::Cloud ? projected_ : obs_.scan;
+  }
   const World& world() const { return world_; }  // movable boxes and movers at their current placement
   const Movers* movers() const { return movers_.get(); }  // null in a world without any
   const SimConfig& config() const { return config_; }

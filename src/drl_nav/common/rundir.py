@@ -89,6 +89,10 @@ class RunDir:
         choice existed, which is what those were trained with."""
         return (self.config().get("env") or {}).get("initial_action", "zero")
 
+    def state_source(self):
+        """Where the run's state took its sectors from (scan, cloud); scan for a run from before the choice."""
+        return (self.config().get("env") or {}).get("state_source", "scan")
+
     # The agents ------------------------------------------------------------------------------------------------
     def policy(self):
         """The agent to evaluate: the one the validation worlds picked, else the training world's best, else the

@@ -16,6 +16,7 @@ from drl_nav.msg import EpisodeEvent
 from drl_nav.planning.baseline import ClassicalPlanner, goal_in_map
 from drl_nav.planning.params import load_planner_params
 from drl_nav.rl.actions import from_velocity
+from drl_nav.rl.config import STATE_SOURCES
 from drl_nav.rl.env import ACT_DIM, OBS_DIM, STATE_NAMES, NavEnv, load_episodes
 from drl_nav.rl.rewards import Reward, load_config
 from drl_nav.ros import params
@@ -123,12 +124,19 @@ def main():
     reward = Reward(rospy.get_param("~reward", "dense"), load_config())
     events = rospy.Publisher(EVENTS_TOPIC, EpisodeEvent, queue_size=1000)
     cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1000)
-    # The baseline's planner does not read the state's previous action.
+    # The baseline's planner does not read the state's previous action. ~state_source: as the run was trained
+    # (the baseline: scan), or scan | cloud, which is also what the mapper's grid and so the baseline's costmap see.
+    state_source = rospy.get_param("~state_source", "") or (
+        RunDir.of_policy(policy).state_source() if policy != BASELINE else "scan")
+    if state_source not in STATE_SOURCES:
+        rospy.logfatal("evaluator: state_source:=%s: expected %s", state_source, " or ".join(STATE_SOURCES))
+        return 2
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=max_steps,
                  eval_episodes_file=episodes_file, guide=guide,
-                 initial_action=RunDir.of_policy(policy).initial_action() if policy != BASELINE else "zero")
+                 initial_action=RunDir.of_policy(policy).initial_action() if policy != BASELINE else "zero",
+                 state_source=state_source)
     driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)
-    rospy.loginfo("evaluator: %s on %s, guidance %s", policy, world, guidance)
+    rospy.loginfo("evaluator: %s on %s, guidance %s, state from the %s", policy, world, guidance, state_source)
     bag = rospy.get_param("~bag", "")
     try:
         recorder = BagRecorder(params.path("bag", bag), BAG_TOPICS) if bag else None

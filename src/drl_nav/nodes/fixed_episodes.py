@@ -22,14 +22,15 @@ def main(algorithm=None):
     except CheckpointError as e:
         rospy.logfatal("%s", e)
         return 2
-    if algorithm and agent.name != algorithm:
+    if algorithm and agent.name.split("_")[0] != algorithm:  # sac_gru and sac_stack are SAC with memory
         rospy.logfatal("%s holds a %s policy, not %s", policy, agent.name, algorithm)
         return 2
     world = rospy.get_param("~world", "train")
     reward = Reward(rospy.get_param("~reward", "dense"), load_config())
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper") if reward.needs_gain else None,
                  max_steps=params.whole("max_steps", rospy.get_param("~max_steps", 500), minimum=1),
-                 eval_episodes_file=world_files(world)[1], initial_action=RunDir.of_policy(policy).initial_action())
+                 eval_episodes_file=world_files(world)[1], initial_action=RunDir.of_policy(policy).initial_action(),
+                 state_source=RunDir.of_policy(policy).state_source())
     result = evaluate(env, agent)
     for e in result["episodes"]:
         print("episode %2d  %-9s  %3d steps  return %8.2f" % (e["index"], e["outcome"], e["steps"], e["return"]))

@@ -102,7 +102,8 @@ def main(algorithm=None):
         return 2
     env = NavEnv(sim, reward, mapper, max_steps=cfg.env.max_steps, eval_episodes_file=world_files(world)[1],
                  curriculum_start=cfg.env.curriculum_start, curriculum_steps=cfg.env.curriculum_steps,
-                 cell_area=resolution ** 2, guide=guide, initial_action=cfg.env.initial_action)
+                 cell_area=resolution ** 2, guide=guide, initial_action=cfg.env.initial_action,
+                 state_source=cfg.env.state_source)
     agent = make_agent(algorithm, OBS_DIM, ACT_DIM, cfg)
     resume = bool(p("resume", ""))
     if resume and not RunDir(run_dir).exists(CHECKPOINT):

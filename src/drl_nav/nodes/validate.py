@@ -50,7 +50,8 @@ def main():
         rospy.logfatal("validator: %s: %s", RunDir(run_dir).file(CONFIG), e)
         return 2
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=max_steps,
-                 eval_episodes_file=world_files(world)[1], guide=guide, initial_action=RunDir(run_dir).initial_action())
+                 eval_episodes_file=world_files(world)[1], guide=guide, initial_action=RunDir(run_dir).initial_action(),
+                 state_source=RunDir(run_dir).state_source())
     remove_pick(run_dir)
     name = os.path.basename(run_dir.rstrip("/"))
     rows, agents = [], []

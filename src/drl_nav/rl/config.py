@@ -10,6 +10,9 @@ from drl_nav.common.config import ConfigError, as_dict, choice, load, load_file 
 # reads as 0.5 m/s straight on although the robot stands; rest, the shipped grid's, is the action that stands it
 # (v = 0, w = 0).
 INITIAL_ACTIONS = {"zero": (0.0, 0.0), "rest": (-1.0, 0.0)}
+# Where the state's 21 sectors come from (the simulator's state/source): the planar scan, as the thesis's state
+# and every shipped policy, or the 16-ring cloud projected between a floor and the robot's height.
+STATE_SOURCES = ("scan", "cloud")
 
 
 @dataclasses.dataclass
@@ -18,6 +21,7 @@ class EnvConfig:
     curriculum_start: float = 4.0   # m: drawn goals start this close and reach the whole world ...
     curriculum_steps: int = 60000   # ... after this many steps (0: no curriculum)
     initial_action: str = choice("zero", INITIAL_ACTIONS)
+    state_source: str = choice("scan", STATE_SOURCES)
 
     def validate(self):
         for name in ("max_steps", "curriculum_start", "curriculum_steps"):

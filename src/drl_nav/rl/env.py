@@ -47,7 +47,8 @@ def load_episodes(path):
 
 class NavEnv:
     def __init__(self, sim, reward, mapper=None, max_steps=300, eval_episodes_file=None, eval_seed=10 ** 6,
-                 curriculum_start=0.0, curriculum_steps=0, cell_area=0.0025, guide=None, initial_action="zero"):
+                 curriculum_start=0.0, curriculum_steps=0, cell_area=0.0025, guide=None, initial_action="zero",
+                 state_source=""):
         if reward.needs_gain and mapper is None:
             raise ValueError("the %s reward needs the mapper's gain" % reward.name)
         if guide is not None and mapper is None:
@@ -56,6 +57,9 @@ class NavEnv:
             raise ValueError("env/initial_action: unknown '%s' (choose from %s)" % (initial_action,
                                                                                    ", ".join(INITIAL_ACTIONS)))
         self.initial_action = np.array(INITIAL_ACTIONS[initial_action], np.float32)
+        # scan or cloud: told to the simulator at each reset, so that a policy sees what it was trained on
+        # whatever the simulator was started with; "": as it is.
+        self.state = {"state_source": state_source} if state_source else {}
         # guide (guidance:=path): begin(obs, pose) at each reset and goal(obs, pose) -> (distance,
         # heading error) at each step replace the state's goal with one along the plan on the map.
         self.sim, self.reward, self.mapper, self.guide = sim, reward, mapper, guide
@@ -87,7 +91,7 @@ class NavEnv:
         self._evaluating = False
         if self.mapper is not None:
             self.mapper.reset()
-        obs = self.sim.reset(seed=seed, max_goal_distance=self.goal_limit())
+        obs = self.sim.reset(seed=seed, max_goal_distance=self.goal_limit(), **self.state)
         return self._begin(obs)
 
     def reset_eval(self, index):
@@ -96,7 +100,7 @@ class NavEnv:
         start, goal = self.fixed[index]
         if self.mapper is not None:
             self.mapper.reset()
-        return self._begin(self.sim.reset(start=start, goal=goal, seed=self.eval_seed + index))
+        return self._begin(self.sim.reset(start=start, goal=goal, seed=self.eval_seed + index, **self.state))
 
     def _state(self, obs):
         sectors = np.asarray(obs.sectors, np.float32)

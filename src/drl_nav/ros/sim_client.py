@@ -45,11 +45,12 @@ class SimClient:
     def via_socket(self):
         return self._socket is not None
 
-    def reset(self, start=None, goal=None, seed=None, max_goal_distance=0.0):
+    def reset(self, start=None, goal=None, seed=None, max_goal_distance=0.0, state_source=""):
         """start: (x, y, yaw) or None to draw; goal: (x, y) or None, drawn within max_goal_distance
-        when > 0; seed: reseeds every stream."""
+        when > 0; seed: reseeds every stream; state_source: scan or cloud from now on ("": as it was)."""
         req = ResetRequest()
         req.max_goal_distance = float(max_goal_distance)
+        req.state_source = state_source
         req.random_start = start is None
         if start is not None:
             req.start = Pose2D(*start)
