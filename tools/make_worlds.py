@@ -111,6 +111,19 @@ def scatter(rng, shapes, count, prefix, region, gap, size_range=(0.4, 1.0), cyli
     return place(rng, shapes, count, region, gap, make)
 
 
+def scatter_low(rng, shapes, count, prefix, region, gap, steps=0.3):
+    """Adds `count` obstacles below the scan plane (0.32 m): boxes 0.15-0.3 m high, and with probability `steps`
+    a low step instead, a curb 1.5-3 m long and 0.12-0.2 m high. The chassis (its underside 0.07 m up) hits
+    every one of them; the planar scan passes over them all."""
+    def make(i, x, y):
+        if rng.random() < steps:
+            return Shape(f"{prefix}_{i}", "box", x, y, rng.uniform(-math.pi, math.pi),
+                         (rng.uniform(1.5, 3.0), 0.3, rng.uniform(0.12, 0.2)))
+        return Shape(f"{prefix}_{i}", "box", x, y, rng.uniform(-math.pi, math.pi),
+                     (rng.uniform(0.3, 0.8), rng.uniform(0.3, 0.8), rng.uniform(0.15, 0.3)))
+    return place(rng, shapes, count, region, gap, make)
+
+
 def scatter_walls(rng, shapes, count, prefix, region, gap, length):
     """Adds `count` straight walls `length` long at random headings."""
     def make(i, x, y):
@@ -448,6 +461,33 @@ def main(out_dir):
 
     dynamic_worlds(out_dir, doors, boxes, sparse)
     corridor_worlds(out_dir)
+    low_worlds(out_dir, doors, boxes)
+
+
+def low_worlds(out_dir, doors, door_boxes):
+    """Obstacles below the scan plane, which only the cloud state sees: a training world, a validation world and
+    an unseen test world (64 episodes). The static test worlds stay as they are."""
+    # train_low: train_doors_near with 8 more re-placed boxes and steps below the scan plane.
+    rng = random.Random(51)
+    low = scatter_low(rng, list(door_boxes), 8, "random_box_low", (-9, -9, 9, 9), gap=0.8)
+    write_episodes(os.path.join(out_dir, "train_low.episodes.yaml"),
+                   episodes(random.Random(52), doors, count=32, min_dist=3.0),
+                   "32 fixed evaluation episodes of train_low.sdf (boxes placed by the simulator with seed = index).")
+    write_world(os.path.join(out_dir, "train_low.sdf"), "train_low", low,
+                "Training world with obstacles below the scan plane: train_doors_near.sdf and 8 more re-placed\n"
+                "     boxes and steps 0.12-0.3 m high, which the planar scan passes over.", randomizer(0.15))
+    for name, seed, count, comment in (
+            ("low_obstacles", 53, 64, "Unseen test world with obstacles below the scan plane: 6 obstacles of "
+             "the usual height\n     and 14 boxes and steps 0.12-0.3 m high."),
+            ("validation_low", 54, 32, "Validation world with obstacles below the scan plane: the kind of "
+             "low_obstacles, another layout.")):
+        rng = random.Random(seed)
+        shapes = scatter(rng, walls(), 6, "obstacle", (-8, -8, 8, 8), gap=2.0, size_range=(0.6, 1.2))
+        shapes = scatter_low(rng, shapes, 14, "low", (-8.5, -8.5, 8.5, 8.5), gap=1.0)
+        write_world(os.path.join(out_dir, name + ".sdf"), name, shapes, comment)
+        write_episodes(os.path.join(out_dir, name + ".episodes.yaml"), episodes(random.Random(seed + 100), shapes,
+                                                                              count=count),
+                       "The %d fixed episodes of %s.sdf, all reachable." % (count, name))
 
 
 def corridor_worlds(out_dir):

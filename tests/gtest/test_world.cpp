@@ -175,7 +175,7 @@ bool reachable(const std::vector<char>& free, const Episode& e) {
 TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
   for (const char* name : {"sparse", "cluttered", "validation", "validation_open", "validation_dynamic",
                            "validation_crowd", "sparse_dynamic", "crowd", "corridors", "validation_corridors",
-                           "validation_traps"}) {
+                           "validation_traps", "low_obstacles", "validation_low"}) {
     const World w = loadWorld(resolveWorldPath(name, kWorlds), 0.3);
     const bool test_world = std::string(name).rfind("validation", 0) != 0;
     EXPECT_EQ(w.episodes.size(), test_world ? 64u : 32u) << name;
@@ -261,4 +261,20 @@ TEST(World, ShippedWorldsWithMovers) {
   EXPECT_EQ(train.actors.size(), 1u);
   EXPECT_EQ(train.mover_groups[0].behaviours.size(), 3u);
   for (const char* name : {"validation_dynamic", "validation_crowd"}) EXPECT_TRUE(groups(name).hasMovers()) << name;
+}
+
+TEST(World, ShippedWorldsWithObstaclesBelowTheScanPlane) {
+  // The scan plane lies 0.32 m up; the chassis' underside 0.07 m: these obstacles are hit but not scanned.
+  auto low = [](const World& w) {
+    return std::count_if(w.obstacles.begin(), w.obstacles.end(), [](const Obstacle& o) {
+      return o.pose.p.z + 0.5 * o.size.z < 0.32 && o.pose.p.z + 0.5 * o.size.z >= 0.12;
+    });
+  };
+  for (const char* name : {"low_obstacles", "validation_low"}) EXPECT_EQ(low(loadWorld(resolveWorldPath(name, kWorlds), 0.3)), 14) << name;
+  const World train = loadWorld(resolveWorldPath("train_low", kWorlds), 0.3);
+  EXPECT_TRUE(train.randomizer.enabled);
+  EXPECT_EQ(low(train), 8);
+  EXPECT_TRUE(std::all_of(train.obstacles.begin(), train.obstacles.end(), [](const Obstacle& o) {
+    return o.model.rfind("random_box_low", 0) != 0 || o.movable;
+  }));
 }

@@ -3,7 +3,7 @@ fixed episodes of the unseen sparse world through evaluate.launch, records the
 bag, and scores it from the bag alone: prints the metrics table and writes
 summary.json, episodes.csv, table.md, the figures and an rviz screenshot.
 
-    rosrun drl_nav demo [--out DIR] [--world sparse] [--episodes 64] [--policy astar_dwa]
+    rosrun drl_nav demo [--out DIR] [--world sparse] [--episodes 64] [--policy astar_dwa] [--state-source cloud]
 """
 import argparse
 import os
@@ -20,6 +20,9 @@ def main():
     ap.add_argument("--episodes", type=int, default=64)
     ap.add_argument("--policy", default="", help="run directory, checkpoint, or astar_dwa (classical baseline); "
                                                  "default: evaluate.launch's, the shipped SAC-dense policy")
+    ap.add_argument("--state-source", default="", choices=["", "scan", "cloud"],
+                    help="the state's sectors and /scan from the planar scan or the projected cloud; default: as "
+                         "the policy was trained (the baseline: scan)")
     args = ap.parse_args()
     # roslaunch runs the recorder in ROS_HOME: a relative bag path would land there.
     args.out = os.path.abspath(args.out)
@@ -34,6 +37,8 @@ def main():
     launch_args = ["world:=" + args.world, "episodes:=%d" % args.episodes, "bag:=" + bag]
     if args.policy:
         launch_args.append("policy:=" + args.policy)
+    if args.state_source:
+        launch_args.append("state_source:=" + args.state_source)
     with open(log, "w") as out:
         subprocess.run(["roslaunch", "-p", str(port), "drl_nav", "evaluate.launch"] + launch_args,
                        env=rosenv.loopback_env(port), stdout=out, stderr=subprocess.STDOUT, check=False)
