@@ -42,6 +42,10 @@ void RayCaster::castRing(const Transform& T, double elevation, double az_min, do
     const Vec3 c = Rt * (ob.pose.p - T.p);  // centre in the sensor frame
     const double dist = c.norm();
     if (dist - radius > max_range) continue;
+    // A long wall's bounding sphere reaches everywhere: its footprint tells, for a ring cast a short way (the
+    // cloud state's tilted rings), that no ray can get there. No ray goes less far in the plane than that.
+    // (Upright shapes only: planarDistance is exact for them.)
+    if (radius > max_range && ob.pose.R.m[8] > 0.9999 && ob.planarDistance(T.p.x, T.p.y) > max_range) continue;
     const double dxy = std::hypot(c.x, c.y);
     // Elevation cut: the ring's cone must pass through the bounding sphere.
     if (dist > radius) {
@@ -119,10 +123,13 @@ void Lidar::cloud(const Transform& T, NoiseStream& noise, std::vector<CloudPoint
 
 void Lidar::projectedScan(const Transform& T, NoiseStream& noise, double floor, double top,
                           std::vector<float>& ranges) {
-  ranges.assign(config_.samples, std::numeric_limits<float>::infinity());
+  // The nearest in-band return per column, exact; then one noise draw per column, as the planar scan has: a
+  // draw per return of every ring cost more than all the casting.
+  nearest_.assign(config_.samples, kNoHit);
   const double step = config_.horizontal_fov / (config_.samples - 1), h = T.p.z;
+  const Vec3 up(T.R.m[6], T.R.m[7], T.R.m[8]);  // the world's z in the sensor frame: a return's height is h + up.(t d)
   for (int ring = 0; ring < config_.rings; ++ring) {
-    const double el = config_.ringElevation(ring), slope = std::sin(el);
+    const double el = config_.ringElevation(ring), slope = std::sin(el), across = std::cos(el);
     // How far the ring stays in the band, for a level sensor (5 % more for the chassis' pitch when it brakes).
     double reach = config_.max_range;
     if (slope > 1e-9) reach = std::min(reach, 1.05 * (top - h) / slope);
@@ -130,14 +137,14 @@ void Lidar::projectedScan(const Transform& T, NoiseStream& noise, double floor, 
     if (reach <= config_.min_range || (std::abs(slope) <= 1e-9 && (h < floor || h > top))) continue;
     caster_.castRing(T, el, -0.5 * config_.horizontal_fov, step, ring_dirs_[ring], reach, false, ring_);
     for (int s = 0; s < config_.samples; ++s) {
-      if (!std::isfinite(ring_[s])) continue;
-      const Vec3 d = ring_dirs_[ring][s];
-      const double z = T.apply(d * ring_[s]).z;
-      if (z < floor || z > top) continue;
-      const float r = noisy(ring_[s] * std::hypot(d.x, d.y), noise);  // the horizontal distance, with noise
-      if (r < ranges[s]) ranges[s] = r;
+      const double t = ring_[s];
+      if (!std::isfinite(t)) continue;
+      const double z = h + up.dot(ring_dirs_[ring][s]) * t;
+      if (z >= floor && z <= top && t * across < nearest_[s]) nearest_[s] = t * across;  // horizontal distance
     }
   }
+  ranges.resize(config_.samples);
+  for (int s = 0; s < config_.samples; ++s) ranges[s] = noisy(nearest_[s], noise);
 }
 
 std::vector<float> Lidar::sectorMinima(const std::vector<float>& ranges) const {

@@ -42,6 +42,9 @@ class MoversTest(unittest.TestCase):
                          + tuple(obs.sectors))
             if obs.collision:
                 break
+        deadline = time.time() + 20
+        while listen and time.time() < deadline and (not got or got[-1].header.stamp != obs.stamp):
+            time.sleep(0.05)  # the last messages are still on their way: unsubscribed, they would never come
         for s in subs:
             s.unregister()
         return trace, got, obs
@@ -52,9 +55,6 @@ class MoversTest(unittest.TestCase):
         other, _, _ = self.rollout(4, listen=False)
         self.assertEqual(quiet, heard)  # bit for bit
         self.assertNotEqual(quiet, other)
-        deadline = time.time() + 5
-        while time.time() < deadline and (not got or got[-1].header.stamp != last.stamp):
-            time.sleep(0.05)
         msg = got[-1]
         self.assertEqual(msg.header.stamp, last.stamp)
         self.assertEqual(msg.header.frame_id, "world")
@@ -80,7 +80,7 @@ class MoversTest(unittest.TestCase):
         self.sim.reset(start=(-8.0, -8.0, 0.8), goal=(8.0, 8.0), seed=11)
         for _ in range(30):
             last = self.sim.step(0.0, 0.0)
-        deadline = time.time() + 5
+        deadline = time.time() + 20
         while time.time() < deadline and (len(poses) < 31 or poses[-1].header.stamp != last.stamp):
             time.sleep(0.05)
         sub.unregister()

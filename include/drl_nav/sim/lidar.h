@@ -90,6 +90,7 @@ class Lidar {
   std::vector<Vec3> planar_dirs_;
   std::vector<std::vector<Vec3>> ring_dirs_;
   std::vector<double> ring_;  // scratch: one ring's exact ranges
+  std::vector<double> nearest_;  // scratch: the projected scan's exact ranges
 };
 
 }  // namespace drl_nav
