@@ -92,8 +92,18 @@ double intersectCylinderLocal(double radius, double half_length, const Vec3& o, 
   return best;
 }
 
+double intersectSphereLocal(double radius, const Vec3& o, const Vec3& d) {
+  const double c = o.dot(o) - radius * radius;
+  if (c <= 0) return 0.0;  // inside: as for the other shapes
+  const double b = o.dot(d), disc = b * b - c;  // d is a unit vector
+  if (disc < 0) return kNoHit;
+  const double t = -b - std::sqrt(disc);
+  return t >= 0 ? t : kNoHit;
+}
+
 double Obstacle::boundingRadius() const {
   if (type == ShapeType::Box) return 0.5 * size.norm();
+  if (type == ShapeType::Sphere) return size.x;
   return std::sqrt(size.x * size.x + 0.25 * size.z * size.z);
 }
 
@@ -106,12 +116,14 @@ double Obstacle::intersect(const Vec3& origin, const Vec3& dir) const {
   const Vec3 o = pose.applyInverse(origin);
   const Vec3 d = pose.R.transposed() * dir;
   if (type == ShapeType::Box) return intersectBoxLocal(size * 0.5, o, d);
+  if (type == ShapeType::Sphere) return intersectSphereLocal(size.x, o, d);
   return intersectCylinderLocal(size.x, 0.5 * size.z, o, d);
 }
 
 double Obstacle::planarDistance(double x, double y) const {
   const Vec3 local = pose.applyInverse(Vec3(x, y, pose.p.z));
-  if (type == ShapeType::Cylinder) return std::hypot(local.x, local.y) - size.x;
+  // A sphere's footprint, as a cylinder's, is the disc of its radius.
+  if (type == ShapeType::Cylinder || type == ShapeType::Sphere) return std::hypot(local.x, local.y) - size.x;
   const double dx = std::abs(local.x) - 0.5 * size.x;
   const double dy = std::abs(local.y) - 0.5 * size.y;
   const double outside = std::hypot(std::max(dx, 0.0), std::max(dy, 0.0));
@@ -119,7 +131,7 @@ double Obstacle::planarDistance(double x, double y) const {
 }
 
 std::array<double, 4> Obstacle::footprintBounds() const {
-  if (type == ShapeType::Cylinder)
+  if (type == ShapeType::Cylinder || type == ShapeType::Sphere)
     return {pose.p.x - size.x, pose.p.y - size.x, pose.p.x + size.x, pose.p.y + size.x};
   double ex = 0, ey = 0;
   const Vec3 half = size * 0.5;

@@ -62,8 +62,9 @@ void RayCaster::castRing(const Transform& T, double elevation, double az_min, do
       hi = std::min(hi, count - 1);
       for (int i = lo; i <= hi; ++i) {
         const Vec3 d = M * dirs[i];
-        const double t = ob.type == ShapeType::Box ? intersectBoxLocal(half, o_local, d)
-                                                   : intersectCylinderLocal(ob.size.x, half.z, o_local, d);
+        const double t = ob.type == ShapeType::Box      ? intersectBoxLocal(half, o_local, d)
+                         : ob.type == ShapeType::Sphere ? intersectSphereLocal(ob.size.x, o_local, d)
+                                                        : intersectCylinderLocal(ob.size.x, half.z, o_local, d);
         if (t < out[i] && t <= max_range) out[i] = t;
       }
     };

@@ -187,8 +187,9 @@ Simulator::Simulator(World world, const SimConfig& config) : world_(std::move(wo
   ode_->info[dCreatePlane(ode_->static_space, 0, 0, 1, 0)] = {GeomKind::Ground, nullptr};
   for (const auto& ob : world_.obstacles) {
     dSpaceID space = ob.moving ? ode_->mover_space : ode_->static_space;
-    dGeomID g = ob.type == ShapeType::Box ? dCreateBox(space, ob.size.x, ob.size.y, ob.size.z)
-                                          : dCreateCylinder(space, ob.size.x, ob.size.z);
+    dGeomID g = ob.type == ShapeType::Box      ? dCreateBox(space, ob.size.x, ob.size.y, ob.size.z)
+                : ob.type == ShapeType::Sphere ? dCreateSphere(space, ob.size.x)
+                                               : dCreateCylinder(space, ob.size.x, ob.size.z);
     setGeomPose(g, ob.pose);
     ode_->obstacle_geoms.push_back(g);
     ode_->info[g] = {GeomKind::Obstacle, &ob};

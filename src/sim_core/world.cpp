@@ -116,11 +116,16 @@ class ModelCollector {
         ob.size = Vec3(geom->CylinderShape()->Radius(), geom->CylinderShape()->Radius(),
                        geom->CylinderShape()->Length());
         break;
+      case sdf::GeometryType::SPHERE:
+        ob.type = ShapeType::Sphere;
+        ob.size = Vec3(geom->SphereShape()->Radius(), geom->SphereShape()->Radius(),
+                       2 * geom->SphereShape()->Radius());
+        break;
       case sdf::GeometryType::PLANE:
         return;  // the simulator has its own ground plane
       case sdf::GeometryType::MESH:
         world_.warnings.push_back(label_ + ": model '" + model + "': mesh collision '" + ob.name +
-                                  "' skipped (only box and cylinder collisions are simulated)");
+                                  "' skipped (only box, cylinder and sphere collisions are simulated)");
         return;
       default:
         world_.warnings.push_back(label_ + ": model '" + model + "': collision '" + ob.name +

@@ -221,3 +221,25 @@ TEST(CloudState, SeesALowBoxTheScanPlanePassesOver) {
     EXPECT_NE(std::string(e.what()).find("state/floor must be below state/top"), std::string::npos);
   }
 }
+
+TEST(Spheres, AreReadSeenAndTouched) {
+  // A ball of 0.4 m radius, its centre at the scan plane's height, 2 m ahead of the robot.
+  World w = loadWorldFromString(arenaSdf("<model name='ball'><static>true</static><pose>0 2 0.32 0 0 0</pose>"
+                                         "<link name='link'><collision name='collision'><geometry><sphere><radius>"
+                                         "0.4</radius></sphere></geometry></collision></link></model>"), "ball.sdf");
+  const Obstacle& ball = w.obstacles.back();
+  ASSERT_EQ(ball.type, ShapeType::Sphere);
+  EXPECT_EQ(ball.name, "ball::link::collision");
+  EXPECT_DOUBLE_EQ(ball.size.x, 0.4);
+  EXPECT_DOUBLE_EQ(ball.size.z, 0.8);
+  EXPECT_NEAR(ball.planarDistance(0, 1), 0.6, 1e-9);
+  EXPECT_TRUE(w.warnings.empty());
+  Simulator sim(w, quiet());
+  const Observation& o = sim.reset(at(0, 0, M_PI / 2, -4, -4, 0));
+  EXPECT_NEAR(o.scan[o.scan.size() / 2], 2.0 - 0.4, 0.01);  // straight ahead, through its centre
+  bool hit = false;
+  for (int i = 0; i < 40 && !hit; ++i) hit = sim.step(0.6, 0.0).collision;
+  EXPECT_TRUE(hit);
+  EXPECT_EQ(sim.observation().collision_with, "ball::link::collision");
+  EXPECT_FALSE(sim.observation().collision_moving);
+}

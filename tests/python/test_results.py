@@ -369,3 +369,13 @@ def test_each_claim_of_the_thesis_gets_a_verdict_with_its_number(tmp_path):
         in claims
     # Without the worlds' files there are no goals behind a wall to judge the local minima by.
     assert "- The dense reward escapes local minima: untested" in claims
+
+
+def test_the_top_view_draws_a_sphere_as_its_footprint(tmp_path):
+    from drl_nav.analysis.figures import world_footprints
+
+    world = tmp_path / "ball.sdf"
+    world.write_text("<sdf version='1.6'><world name='w'><model name='b'><pose>1 2 0 0 0 0</pose><link name='l'>"
+                     "<collision name='c'><geometry><sphere><radius>0.5</radius></sphere></geometry></collision>"
+                     "</link></model></world></sdf>")
+    assert world_footprints(str(world)) == [("cylinder", 1.0, 2.0, 0.0, (0.5,))]

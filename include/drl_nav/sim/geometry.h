@@ -63,10 +63,11 @@ struct Pose2D {
   }
 };
 
-enum class ShapeType { Box, Cylinder };
+enum class ShapeType { Box, Cylinder, Sphere };
 
 // A static collision shape placed in the world. `size` is the full box
-// extent, or (radius, radius, length) for a cylinder whose axis is local z.
+// extent, (radius, radius, length) for a cylinder whose axis is local z, or
+// (radius, radius, diameter) for a sphere.
 struct Obstacle {
   std::string name;  // "model::link::collision", as Gazebo scopes it
   std::string model;
@@ -94,5 +95,6 @@ constexpr double kNoHit = std::numeric_limits<double>::infinity();
 // Exact ray casts for shapes given in their own frame.
 double intersectBoxLocal(const Vec3& half, const Vec3& o, const Vec3& d);
 double intersectCylinderLocal(double radius, double half_length, const Vec3& o, const Vec3& d);
+double intersectSphereLocal(double radius, const Vec3& o, const Vec3& d);
 
 }  // namespace drl_nav

@@ -21,7 +21,7 @@ def _pose(el):
 
 
 def world_footprints(sdf_path):
-    """(kind, x, y, yaw, size) of every box and cylinder collision, model and link poses composed in the
+    """(kind, x, y, yaw, size) of every box, cylinder and sphere collision, model and link poses composed in the
     plane (upright worlds, as ours). Includes are not followed: ground planes and lights are skipped anyway."""
     shapes = []
     for model in ET.parse(sdf_path).getroot().iter("model"):
@@ -33,7 +33,10 @@ def world_footprints(sdf_path):
                 ox, oy = lx + math.cos(lyaw) * cx - math.sin(lyaw) * cy, ly + math.sin(lyaw) * cx + math.cos(lyaw) * cy
                 x = mx + math.cos(myaw) * ox - math.sin(myaw) * oy
                 y = my + math.sin(myaw) * ox + math.cos(myaw) * oy
-                box, cyl = col.find("geometry/box/size"), col.find("geometry/cylinder/radius")
+                box = col.find("geometry/box/size")
+                cyl = col.find("geometry/cylinder/radius")
+                if cyl is None:
+                    cyl = col.find("geometry/sphere/radius")  # its footprint, as a cylinder's, is a disc
                 if box is not None:
                     sx, sy, _ = (float(v) for v in box.text.split())
                     shapes.append(("box", x, y, myaw + lyaw + cyaw, (sx, sy)))
