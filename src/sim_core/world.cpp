@@ -81,6 +81,11 @@ class ModelCollector {
     if (!errors.empty()) throw WorldError(describeErrors(errors, label_ + " model '" + scope + model.Name() + "'"));
     const Transform world_T_model = parent_T_world * toTransform(raw);
     const std::string name = scope + model.Name();
+    // The simulator has no dynamics for the world's models: one that Gazebo would let fall or be pushed stays
+    // where the file puts it (a nested model says it through its parent).
+    if (scope.empty() && !model.Static() && model.LinkCount() + model.ModelCount() > 0)
+      world_.warnings.push_back(label_ + ": model '" + name + "' is not <static>: simulated as static, where the "
+                                "file places it");
     for (uint64_t i = 0; i < model.LinkCount(); ++i) {
       const sdf::Link& link = *model.LinkByIndex(i);
       ignition::math::Pose3d link_raw;

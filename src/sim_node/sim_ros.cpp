@@ -52,6 +52,7 @@ void readParameters(const ros::NodeHandle& pnh, SimNodeOptions& o, SimConfig& c)
   o.worlds_dir = ros::package::getPath("drl_nav") + "/worlds";
   p.get("worlds_dir", o.worlds_dir);
   p.get("lockstep", o.lockstep);
+  p.get("world_strict", o.world_strict);
   p.get("step_socket", o.step_socket);
   p.get("real_time_factor", o.real_time_factor);
   p.get("cmd_timeout", o.cmd_timeout);
@@ -115,6 +116,12 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   readParameters(pnh_, options_, config);
   const std::string path = resolveWorldPath(options_.world, options_.worlds_dir);
   World world = loadWorld(path, config.robot.radius);
+  if (options_.world_strict && !world.warnings.empty()) {
+    std::string all;
+    for (const auto& w : world.warnings) all += "\n  " + w;
+    throw WorldError(pnh_.resolveName("world_strict") + " is true, and the world has elements the simulator skips:" +
+                     all);
+  }
   for (const auto& w : world.warnings) ROS_WARN("%s", w.c_str());
   std::size_t movers = world.actors.size();
   for (const auto& g : world.mover_groups) movers += g.count_max;

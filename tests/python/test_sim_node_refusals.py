@@ -35,3 +35,17 @@ def test_refused_at_start(master, args, fragments):
     assert code == 2, out
     for f in fragments:
         assert f in out, out
+
+
+def test_a_strict_world_refuses_what_the_loader_skips(master, tmp_path):
+    world = tmp_path / "skips.sdf"
+    world.write_text(
+        "<?xml version='1.0'?><sdf version='1.6'><world name='w'>"
+        "<model name='hydrant'><static>true</static><link name='l'><collision name='c'><geometry><mesh>"
+        "<uri>file:///nowhere/hydrant.dae</uri></mesh></geometry></collision></link></model>"
+        "<model name='crate'><pose>2 0 0.25 0 0 0</pose><link name='l'><collision name='c'><geometry><box>"
+        "<size>0.5 0.5 0.5</size></box></geometry></collision></link></model></world></sdf>")
+    code, out = run_sim("sim_strict", "_world:=%s" % world, "_world_strict:=true")
+    assert code == 2, out
+    assert "/sim_strict/world_strict is true, and the world has elements the simulator skips" in out
+    assert "mesh collision 'hydrant::l::c' skipped" in out and "model 'crate' is not <static>" in out

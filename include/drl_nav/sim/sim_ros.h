@@ -26,6 +26,7 @@ struct SimNodeOptions {
   bool step_socket = true;        // lockstep: also serve ~step on a Unix socket (~step_socket_path)
   double real_time_factor = 1.0;  // free-running only; 0 runs as fast as possible
   bool publish_cloud = true;
+  bool world_strict = false;      // every element the loader skips (a mesh, a dynamic model) stops the node
   double cmd_timeout = 0.5;       // s of sim time without cmd_vel before the robot stops
   std::string world_frame = "world", odom_frame = "odom", base_frame = "base_link", sensor_frame = "velodyne";
   std::vector<double> start, goal;  // free-running initial placement; empty: first episode, else drawn
