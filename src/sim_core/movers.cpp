@@ -116,7 +116,7 @@ Movers::Movers(std::vector<ActorSpec> actors, std::vector<MoverGroup> groups, co
     m.behaviour = MoverBehaviour::Scripted;
     m.shape = actors_[a].shape;
     m.size = actors_[a].size;
-    m.radius = m.shape == ShapeType::Cylinder ? m.size.x : 0.5 * std::hypot(m.size.x, m.size.y);
+    m.radius = actors_[a].footprintRadius();
     m.actor = static_cast<int>(a);
     states_.push_back(m);
   }
@@ -402,7 +402,7 @@ double actorGapAtStart(const std::vector<ActorSpec>& actors, double x, double y,
 double actorPathGap(const std::vector<ActorSpec>& actors, double x, double y) {
   double best = kNoHit;
   for (const ActorSpec& a : actors) {
-    const double radius = a.shape == ShapeType::Cylinder ? a.size.x : 0.5 * std::hypot(a.size.x, a.size.y);
+    const double radius = a.footprintRadius();
     for (std::size_t k = 0; k < a.waypoints.size(); ++k) {
       const Waypoint2D& p = a.waypoints[k];
       const Waypoint2D& q = a.waypoints[std::min(k + 1, a.waypoints.size() - 1)];

@@ -471,12 +471,12 @@ const Observation& Simulator::step(double linear, double angular) {
   ode_->touched = ode_->touched_moving = false;
   ode_->touched_obstacle = nullptr;
   double turned_left = 0, turned_right = 0;  // wheel rotation this period, as encoders count it
+  // Movers move at 10 Hz (a 1.2 m/s mover 12 cm a move, less than any mover or the chassis is wide, so nothing
+  // passes through anything between two moves), and contacts are looked for at every physics step. Moving them at
+  // every physics step cost a third of the core's rate with 20 of them.
+  const int every = std::max(1, static_cast<int>(std::lround(kMoverPeriod / config_.physics_step)));
   for (int i = 0; i < substeps; ++i) {
     if (movers_) {
-      // Movers move at 10 Hz (a 1.2 m/s mover 12 cm a move, less than any mover or the chassis is wide, so
-      // nothing passes through anything between two moves), and contacts are looked for at every physics step.
-      // Moving them at every physics step cost a third of the core's rate with 20 of them.
-      const int every = std::max(1, static_cast<int>(std::lround(kMoverPeriod / config_.physics_step)));
       if (i % every == 0) {
         movers_->advance(every * config_.physics_step, mover_rng_);
         syncMovers(false);

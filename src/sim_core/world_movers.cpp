@@ -79,8 +79,10 @@ ActorSpec parseActor(const sdf::Actor& actor, const std::string& label) {
 
 // The actor's path, sampled every 5 cm, must keep its footprint out of the static obstacles.
 void checkPath(const ActorSpec& a, const World& world, const std::string& label) {
-  const double radius = a.shape == ShapeType::Cylinder ? a.size.x : 0.5 * std::hypot(a.size.x, a.size.y);
-  for (std::size_t k = 0; k + 1 < a.waypoints.size() || k == 0; ++k) {
+  const double radius = a.footprintRadius();
+  // Each leg between consecutive waypoints; a single waypoint is a leg of no length.
+  const std::size_t legs = std::max<std::size_t>(1, a.waypoints.size() - 1);
+  for (std::size_t k = 0; k < legs; ++k) {
     const Waypoint2D& p = a.waypoints[k];
     const Waypoint2D& q = a.waypoints[std::min(k + 1, a.waypoints.size() - 1)];
     const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(q.x - p.x, q.y - p.y) / 0.05)));
@@ -95,7 +97,6 @@ void checkPath(const ActorSpec& a, const World& world, const std::string& label)
         throw WorldError(m.str());
       }
     }
-    if (a.waypoints.size() == 1) break;
   }
 }
 

@@ -19,6 +19,14 @@ std::string arenaSdf(const std::string& extra) {
   return "<?xml version='1.0'?><sdf version='1.6'><world name='arena'>" + walls + extra + "</world></sdf>";
 }
 
+// One static model with one collision of `geometry`, its link at `link_pose` in the model.
+std::string staticModel(const std::string& name, const std::string& pose, const std::string& link_pose,
+                        const std::string& geometry) {
+  return "<model name='" + name + "'><static>true</static><pose>" + pose + "</pose><link name='link'><pose>" +
+         link_pose + "</pose><collision name='collision'><geometry>" + geometry + "</geometry></collision></link>"
+         "</model>";
+}
+
 std::string actor(const std::string& name, const std::string& waypoints, const std::string& inside = "") {
   return "<actor name='" + name + "'>" + inside + "<script><loop>true</loop><delay_start>0</delay_start>" +
          "<auto_start>true</auto_start><trajectory id='0' type='walk'>" + waypoints + "</trajectory></script></actor>";
@@ -194,10 +202,8 @@ TEST(Movers, AreSeenByTheScanAndTheirContactIsAMovingCollision) {
 
 TEST(CloudState, SeesALowBoxTheScanPlanePassesOver) {
   // A 0.2 m high box 2 m ahead: under the 0.32 m scan plane, inside the cloud state's 0.12-0.5 m band.
-  World w = loadWorldFromString(arenaSdf("<model name='low'><static>true</static><pose>0 2 0 0 0 0</pose><link "
-                                         "name='link'><pose>0 0 0.1 0 0 0</pose><collision name='collision'>"
-                                         "<geometry><box><size>1 0.4 0.2</size></box></geometry></collision>"
-                                         "</link></model>"), "low.sdf");
+  World w = loadWorldFromString(
+      arenaSdf(staticModel("low", "0 2 0 0 0 0", "0 0 0.1 0 0 0", "<box><size>1 0.4 0.2</size></box>")), "low.sdf");
   SimConfig scan = quiet(), cloud = quiet();
   cloud.state.source = StateSource::Cloud;
   Simulator a(w, scan), b(w, cloud);
@@ -224,9 +230,9 @@ TEST(CloudState, SeesALowBoxTheScanPlanePassesOver) {
 
 TEST(Spheres, AreReadSeenAndTouched) {
   // A ball of 0.4 m radius, its centre at the scan plane's height, 2 m ahead of the robot.
-  World w = loadWorldFromString(arenaSdf("<model name='ball'><static>true</static><pose>0 2 0.32 0 0 0</pose>"
-                                         "<link name='link'><collision name='collision'><geometry><sphere><radius>"
-                                         "0.4</radius></sphere></geometry></collision></link></model>"), "ball.sdf");
+  World w = loadWorldFromString(
+      arenaSdf(staticModel("ball", "0 2 0.32 0 0 0", "0 0 0 0 0 0", "<sphere><radius>0.4</radius></sphere>")),
+      "ball.sdf");
   const Obstacle& ball = w.obstacles.back();
   ASSERT_EQ(ball.type, ShapeType::Sphere);
   EXPECT_EQ(ball.name, "ball::link::collision");

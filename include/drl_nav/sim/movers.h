@@ -46,6 +46,10 @@ struct ActorSpec {
   double delay_start = 0;
   // Pose and planar velocity `t` seconds after a reset.
   void at(double t, double& x, double& y, double& yaw, double& vx, double& vy) const;
+  // Radius of the circle round its footprint.
+  double footprintRadius() const {
+    return shape == ShapeType::Cylinder ? size.x : 0.5 * std::hypot(size.x, size.y);
+  }
 };
 
 // Smallest planar gap from (x, y) to an actor's footprint where it stands at t = 0, which a start or a goal must

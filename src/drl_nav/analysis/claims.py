@@ -22,7 +22,7 @@ def _goals(cells, lab, world):
     return [runs[s]["goal"] for s in sorted(runs)]
 
 
-def _lowest(cells, keys, what):
+def _lowest(cells, keys):
     """SAC-Dense lowest in each of `keys` among the learned combinations with >= 50 % success, in both worlds."""
     parts, holds, tested = [], True, False
     for world in WORLDS:
@@ -65,9 +65,9 @@ def claims(cells, blocked=None):
 
     # 2 and 3. The smoothest; the fewest steps and the shortest paths.
     out.append("- SAC-Dense is the smoothest: " + _lowest(
-        cells, (("mean_linear_jerk", " m/s³"), ("mean_angular_jerk", " rad/s³")), "jerk") + ".")
+        cells, (("mean_linear_jerk", " m/s³"), ("mean_angular_jerk", " rad/s³"))) + ".")
     out.append("- SAC-Dense takes the fewest steps and the shortest paths: " + _lowest(
-        cells, (("mean_steps", ""), ("mean_path_length", " m")), "steps") + ".")
+        cells, (("mean_steps", ""), ("mean_path_length", " m"))) + ".")
 
     # 4. The sparse reward is competitive: no algorithm's sparse runs fewer successes than its dense ones by an
     # interval that excludes 0.

@@ -22,14 +22,18 @@ def _among(cells, world):
 
 
 def movers_text(cells, world):
-    """The table of how the episodes met the movers, mean over seeds ± 95 % CI."""
+    """The table of how the episodes met the movers, mean over seeds ± 95 % CI; None where no combination was
+    evaluated among movers in world."""
+    among = _among(cells, world)
+    if not among:
+        return None
     lines = ["Among the movers (mean over seeds ± 95 % CI): collisions with a mover and with the static world "
              "(of 64), the closest approach to a mover (the gap from a 0.3 m disc round the robot to a mover's "
              "footprint: the episodes' minima, their mean and the smallest; a collision reads slightly below 0, "
              "the chassis being smaller than the disc), and the time spent within 0.5 m of one.", "",
              "| Algorithm | Seeds | Collisions with movers | Collisions with the static world | Closest approach, "
              "mean (m) | Closest approach, smallest (m) | Time within 0.5 m (s) |", "|---|---|---|---|---|---|---|"]
-    for lab, runs in _among(cells, world):
+    for lab, runs in among:
         stats = [mean_ci95([t[k] for t in runs.values()]) for k in
                  ("collision_moving", "collision_static", "mean_min_mover_distance", "min_mover_distance",
                   "mean_time_near_mover")]

@@ -91,9 +91,9 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
         table = THESIS_TABLES.get(world)
         parts += ["## %s world%s" % (world.capitalize(), " (thesis Table %s)" % table if table else ""), ""]
         parts += [world_table(rows, world) if rows else "No evaluations yet.", ""]
-        if rows and any("mean_min_mover_distance" in t for seeds in (cells.get((r["label"], world), {})
-                                                                     for r in rows) for t in seeds.values()):
-            parts += [movers_text(cells, world), ""]
+        among = movers_text(cells, world)
+        if among:
+            parts += [among, ""]
     compared = []
     for folder in [compare] if isinstance(compare, str) else list(compare or ()):
         other, _ = collect(folder, worlds)
