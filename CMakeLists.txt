@@ -11,7 +11,22 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 find_package(catkin REQUIRED COMPONENTS
   roscpp roslib std_msgs geometry_msgs sensor_msgs nav_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs visualization_msgs
   message_generation)
-find_package(sdformat12 REQUIRED)
+# The world loader is written against sdformat 12's API (Debian 12: libsdformat12-dev). Ubuntu 20.04's Noetic has
+# sdformat 9 with Gazebo 11, whose API differs: stop with what to install rather than fail in the compiler.
+find_package(sdformat12 QUIET)
+if(NOT sdformat12_FOUND)
+  set(DRL_NAV_OTHER_SDFORMAT "none")
+  foreach(v 9 10 11 13 14)
+    find_package(sdformat${v} QUIET)
+    if(sdformat${v}_FOUND)
+      set(DRL_NAV_OTHER_SDFORMAT "sdformat ${v}")
+      break()
+    endif()
+  endforeach()
+  message(FATAL_ERROR "drl_nav needs sdformat 12 (found: ${DRL_NAV_OTHER_SDFORMAT}). Debian 12: apt-get install "
+    "libsdformat12-dev; Ubuntu 20.04: libsdformat12-dev from packages.osrfoundation.org (it installs beside "
+    "Gazebo 11's sdformat 9)")
+endif()
 find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED ode)

@@ -20,7 +20,8 @@ APT_PACKAGES := \
   python3-rospy python3-rostest python3-rosbag python3-roslaunch python3-rostopic python3-rosservice \
   libode-dev libsdformat-dev libyaml-cpp-dev libgtest-dev liboctomap-dev octomap-tools \
   python3-numpy python3-scipy python3-yaml python3-pytest python3-matplotlib python3-torch \
-  rviz xvfb xauth imagemagick libgl1-mesa-dri python3-visualization-msgs libvisualization-msgs-dev
+  rviz xvfb xauth imagemagick libgl1-mesa-dri python3-visualization-msgs libvisualization-msgs-dev \
+  python3-actionlib python3-move-base-msgs
 
 .PHONY: all deps build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
   retrain-dynamic clean

@@ -25,14 +25,28 @@
   <depend>tf2_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>octomap</depend>
-  <depend>libode-dev</depend>
+  <!-- rosdep keys: ODE is opende; sdformat 12 (CMakeLists.txt says so where it finds an older one) -->
+  <depend>opende</depend>
   <depend>sdformat</depend>
   <depend>yaml-cpp</depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>actionlib</exec_depend>
+  <exec_depend>actionlib_msgs</exec_depend>
+  <exec_depend>move_base_msgs</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rostopic</exec_depend>
+  <exec_depend>rosservice</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-pytorch-pip</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>python3-pytest</test_depend>
 </package>

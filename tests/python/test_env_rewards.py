@@ -9,7 +9,8 @@ import pytest
 import yaml
 
 from drl_nav.rl.actions import to_velocity
-from drl_nav.rl.env import OBS_DIM, NavEnv, ObservationError, heading_eq3
+from drl_nav.rl.env import OBS_DIM, NavEnv, ObservationError
+from drl_nav.rl.state import heading_eq3
 from drl_nav.rl.rewards import Reward, RewardError, load_config
 from drl_nav.common.paths import package_path
 from drl_nav.common.rundir import RunDir

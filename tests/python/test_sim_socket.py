@@ -1,8 +1,11 @@
 """The simulator's step socket: the same trajectory as the ~step service, the same refusals, reachable only by
-the user that started the node, and gone with it."""
+the user that started the node, and gone with it. On the same simulator (one rospy node per test process): the
+scan it publishes, brought onto the state's sectors as a robot's scan is (drl_nav.rl.state), gives the sectors
+it computes itself."""
 import io
 import os
 import stat
+import time
 
 import numpy as np
 import pytest
@@ -61,6 +64,33 @@ def test_the_socket_steps_as_the_service_does(sim):
     finally:
         service.close()
         fast.close()
+
+
+def test_a_robots_scan_gives_the_simulators_own_sectors(sim):
+    from sensor_msgs.msg import LaserScan
+    from drl_nav.rl import state as rules
+    scans = {}
+    sub = rospy.Subscriber("/scan", LaserScan, lambda m: scans.__setitem__(m.header.stamp, m), queue_size=50)
+    client = SimClient("/sim")
+    try:
+        deadline = time.monotonic() + 10
+        while sub.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        client.reset(seed=3)
+        rule, checked = rules.SectorRule(), 0
+        for _ in range(40):
+            obs = client.step(0.6, 0.3)
+            deadline = time.monotonic() + 5
+            while obs.stamp not in scans and time.monotonic() < deadline:
+                time.sleep(0.005)
+            m = scans[obs.stamp]
+            pts, _ = rules.scan_points(m.ranges, m.angle_min, m.angle_increment, m.range_min, m.range_max)
+            assert rule.minima(*rules.planar(pts)).tolist() == pytest.approx(list(obs.sectors), abs=1e-5)
+            checked += 1
+        assert checked == 40
+    finally:
+        sub.unregister()
+        client.close()
 
 
 def test_the_socket_is_private_and_goes_with_the_node(sim, tmp_path):

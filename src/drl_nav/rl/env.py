@@ -16,8 +16,8 @@ import yaml
 
 from drl_nav.rl.actions import to_velocity
 from drl_nav.rl.config import INITIAL_ACTIONS
+from drl_nav.rl.state import SECTORS, build_state
 
-SECTORS, LIDAR_RANGE, DISTANCE_SCALE = 21, 10.0, 10.0
 OBS_DIM, ACT_DIM = SECTORS + 4, 2
 STATE_NAMES = ["sector_%02d" % i for i in range(SECTORS)] + ["goal_distance", "goal_heading", "prev_action_linear",
                                                              "prev_action_angular"]
@@ -25,15 +25,6 @@ STATE_NAMES = ["sector_%02d" % i for i in range(SECTORS)] + ["goal_distance", "g
 
 class ObservationError(RuntimeError):
     """The simulator answered with something that cannot enter the network (NaN, wrong size)."""
-
-
-def heading_eq3(delta):
-    """Thesis eq. 3: the heading error brought into [-pi, pi] and divided by pi."""
-    if delta > math.pi:
-        delta -= 2 * math.pi
-    elif delta < -math.pi:
-        delta += 2 * math.pi
-    return delta / math.pi
 
 
 def load_episodes(path):
@@ -109,9 +100,7 @@ class NavEnv:
                                    % (sectors.size, SECTORS))
         goal = (obs.goal_distance, obs.heading_error) if self.guide is None else \
             self.guide.goal(obs, self.last_gain.pose)
-        state = np.concatenate([np.minimum(sectors, LIDAR_RANGE) / LIDAR_RANGE,
-                                [min(goal[0] / DISTANCE_SCALE, 3.0), heading_eq3(goal[1])],
-                                self.prev_action]).astype(np.float32)
+        state = build_state(sectors, goal[0], goal[1], self.prev_action)
         if not np.all(np.isfinite(state)):
             bad = ["sectors"] * (not np.all(np.isfinite(sectors))) + \
                   ["goal_distance"] * (not math.isfinite(obs.goal_distance)) + \
