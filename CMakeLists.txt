@@ -53,6 +53,7 @@ add_library(drl_nav_geometry src/sim_core/geometry.cpp)
 add_library(drl_nav_sim_core
   src/sim_core/world.cpp
   src/sim_core/world_movers.cpp
+  src/sim_core/episodes.cpp
   src/sim_core/movers.cpp
   src/sim_core/lidar.cpp
   src/sim_core/simulator.cpp)
@@ -104,6 +105,8 @@ target_link_libraries(drl_nav_loopback ${CMAKE_DL_LIBS})
 # Core benchmark, without ROS.
 add_executable(sim_core_bench src/sim_core/bench_main.cpp)
 target_link_libraries(sim_core_bench drl_nav_sim_core)
+add_executable(make_episodes src/sim_core/make_episodes_main.cpp)
+target_link_libraries(make_episodes drl_nav_sim_core)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -135,7 +138,7 @@ endif()
 # installed from where the links point.
 get_filename_component(DRL_NAV_ROOT ${CMAKE_CURRENT_LIST_FILE} REALPATH)
 get_filename_component(DRL_NAV_ROOT ${DRL_NAV_ROOT} DIRECTORY)
-install(TARGETS sim_node mapper_node mapper_eval sim_core_bench
+install(TARGETS sim_node mapper_node mapper_eval sim_core_bench make_episodes
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core drl_nav_planner_core drl_nav_mapper_eval
                 drl_nav_ros_common drl_nav_sim_ros drl_nav_mapper_ros drl_nav_loopback

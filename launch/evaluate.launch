@@ -2,21 +2,19 @@
        roslaunch drl_nav evaluate.launch policy:=<run dir or checkpoint> world:=sparse
      Score it with rosrun drl_nav evaluate_bag, giving the bag and an output folder. -->
 <launch>
-  <arg name="loopback" default="true"/>        <!-- every node's sockets on 127.0.0.1 only (README, Security) -->
+  <arg name="loopback" default="true" doc="every node's sockets on 127.0.0.1 only (README, Security)"/>
   <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
-  <arg name="policy" default="$(find drl_nav)/results/grids/rest/sac_dense_s1"/>  <!-- or astar_dwa: the classical baseline -->
-  <arg name="world" default="sparse"/>                 <!-- a name in worlds/ or a path to an SDF file -->
-  <arg name="episodes" default="64"/>
-  <arg name="first" default="0"/>                      <!-- index of the first episode run -->
-  <arg name="max_steps" default="500"/>                <!-- an episode's step limit (the thesis code's max_ep) -->
-  <arg name="bag" default="$(env PWD)/evaluation_$(arg world).bag"/>
-  <arg name="reward" default="dense"/>                 <!-- the reward summed per episode -->
-  <arg name="guidance" default=""/>  <!-- direct | path: the goal along the plan on the map; "": as the run trained -->
-  <!-- scan | cloud: the state's sectors (and /scan, which the mapper and so A*+DWA read) from the planar scan or the
-       projected cloud; "": as the run trained (the baseline: scan) -->
-  <arg name="state_source" default=""/>
-  <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml"/>  <!-- astar_dwa, guidance:=path -->
-  <arg name="states" default=""/>  <!-- a CSV path: every step's state, action and command ("": none) -->
+  <arg name="policy" default="$(find drl_nav)/results/grids/rest/sac_dense_s1" doc="a run directory (its selected agent), a checkpoint, or astar_dwa: the classical baseline"/>
+  <arg name="world" default="sparse" doc="a name in worlds/ or a path to an SDF file"/>
+  <arg name="episodes" default="64" doc="how many fixed episodes, from first:="/>
+  <arg name="first" default="0" doc="index of the first episode run"/>
+  <arg name="max_steps" default="500" doc="an episode's step limit (the thesis code's max_ep)"/>
+  <arg name="bag" default="$(eval env('PWD') + '/evaluation_' + arg('world').rstrip('/').split('/')[-1].replace('.sdf', '') + '.bag')" doc="the bag recorded: evaluation_&lt;world&gt;.bag in the current folder (world:= a path: its file's name without .sdf); never replaced"/>
+  <arg name="reward" default="dense" doc="the reward summed per episode"/>
+  <arg name="guidance" default="" doc="direct | path: the goal along the plan on the map; empty: as the run trained"/>
+  <arg name="state_source" default="" doc="scan | cloud: the state's sectors (and /scan, which the mapper and so A*+DWA read) from the planar scan or the projected cloud; empty: as the run trained (the baseline: scan)"/>
+  <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml" doc="astar_dwa, guidance:=path"/>
+  <arg name="states" default="" doc="a CSV path: every step's state, action and command (empty: none)"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">

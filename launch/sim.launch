@@ -2,14 +2,14 @@
        roslaunch drl_nav sim.launch world:=cluttered
      Parameters: config/sim.yaml; any of them can be overridden with the args below. -->
 <launch>
-  <arg name="loopback" default="true"/>        <!-- every node's sockets on 127.0.0.1 only (README, Security) -->
+  <arg name="loopback" default="true" doc="every node's sockets on 127.0.0.1 only (README, Security)"/>
   <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
-  <arg name="world" default="cluttered"/>            <!-- name in worlds/ or path to an SDF file -->
-  <arg name="real_time_factor" default="1.0"/>       <!-- 0: as fast as possible -->
-  <arg name="lockstep" default="false"/>
-  <arg name="seed" default="0"/>
-  <arg name="publish_cloud" default="true"/>
-  <arg name="rviz" default="false"/>
+  <arg name="world" default="cluttered" doc="name in worlds/ or path to an SDF file"/>
+  <arg name="real_time_factor" default="1.0" doc="0: as fast as possible"/>
+  <arg name="lockstep" default="false" doc="true: time advances only through the ~step service (training); false: free-running on the wall clock"/>
+  <arg name="seed" default="0" doc="seeds every random draw of the simulator (noise, boxes, movers)"/>
+  <arg name="publish_cloud" default="true" doc="publish the 16-ring /velodyne_points"/>
+  <arg name="rviz" default="false" doc="rviz with rviz/sim.rviz"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find drl_nav)/urdf/p3dx.urdf"/>

@@ -2,24 +2,19 @@
        roslaunch drl_nav train.launch algorithm:=sac reward:=dense seed:=0
      Ctrl-C leaves a loadable checkpoint in the run directory; resume:=<run dir> continues it. -->
 <launch>
-  <arg name="loopback" default="true"/>        <!-- every node's sockets on 127.0.0.1 only (README, Security) -->
+  <arg name="loopback" default="true" doc="every node's sockets on 127.0.0.1 only (README, Security)"/>
   <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
-  <arg name="algorithm" default="sac"/>        <!-- sac | td3 | ddpg -->
-  <arg name="reward" default="dense"/>         <!-- sparse | slam | dense -->
-  <arg name="seed" default="0"/>
-  <arg name="steps" default="0"/>              <!-- total env steps; 0: config/train.yaml's -->
-  <arg name="run_dir" default=""/>             <!-- default: ./runs/<algorithm>_<reward>_s<seed>_<time> -->
-  <arg name="resume" default=""/>              <!-- a run directory to continue -->
-  <arg name="world" default="train"/>
-  <arg name="config" default="$(find drl_nav)/config/train.yaml"/>
-  <arg name="rewards" default="$(find drl_nav)/config/rewards.yaml"/>
-  <!-- direct: the thesis's state; path: its goal moved onto the global plan on the mapper's grid
-       (config/baseline.yaml's planner). A resumed run keeps its own. -->
-  <arg name="guidance" default="direct"/>
-  <!-- The SLAM and dense rewards read the mapper's information gain and the path guide its map; the sparse
-       reward alone needs none, and a mapper beside it would only restart its map at every reset.
-       mapping:=true starts it anyway (for rviz). -->
-  <arg name="mapping" default="$(eval arg('reward') != 'sparse' or arg('guidance') == 'path')"/>
+  <arg name="algorithm" default="sac" doc="sac | td3 | ddpg"/>
+  <arg name="reward" default="dense" doc="sparse | slam | dense"/>
+  <arg name="seed" default="0" doc="the run's seed: the agent's initialisation, exploration and the simulator's draws"/>
+  <arg name="steps" default="0" doc="total env steps; 0: config/train.yaml's"/>
+  <arg name="run_dir" default="" doc="default: ./runs/&lt;algorithm&gt;_&lt;reward&gt;_s&lt;seed&gt;_&lt;time&gt;"/>
+  <arg name="resume" default="" doc="a run directory to continue"/>
+  <arg name="world" default="train" doc="the training world: a name in worlds/ or a path to an SDF file"/>
+  <arg name="config" default="$(find drl_nav)/config/train.yaml" doc="the training configuration, or a file of the fields it changes"/>
+  <arg name="rewards" default="$(find drl_nav)/config/rewards.yaml" doc="the reward coefficients, or a file of those it changes"/>
+  <arg name="guidance" default="direct" doc="direct: the thesis's state; path: its goal moved onto the global plan on the mapper's grid (config/baseline.yaml's planner). A resumed run keeps its own"/>
+  <arg name="mapping" default="$(eval arg('reward') != 'sparse' or arg('guidance') == 'path')" doc="start the mapper: the SLAM and dense rewards read its information gain and the path guide its map; the sparse reward alone needs none. true starts it anyway (for rviz)"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">

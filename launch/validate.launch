@@ -10,14 +10,14 @@
      has not judged over as many episodes (by checkpoint digest), so an interrupted validation goes on where it
      stopped (<run_dir>/validation/<world>.partial.csv); delete <run_dir>/validation to judge all anew. -->
 <launch>
-  <arg name="loopback" default="true"/>        <!-- every node's sockets on 127.0.0.1 only (README, Security) -->
+  <arg name="loopback" default="true" doc="every node's sockets on 127.0.0.1 only (README, Security)"/>
   <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
-  <arg name="run_dir"/>
-  <arg name="world" default="validation"/>  <!-- the world this launch judges the agents in -->
-  <arg name="worlds" default="validation validation_open"/>  <!-- the worlds whose episodes the pick pools -->
-  <arg name="from_step" default="50000"/>  <!-- earlier agents are not candidates -->
-  <arg name="max_steps" default="500"/>    <!-- an episode's step limit, as in training and evaluation -->
-  <arg name="episodes" default="0"/>       <!-- 0: all 32 fixed episodes of the world -->
+  <arg name="run_dir" doc="the run whose kept agents are judged (required)"/>
+  <arg name="world" default="validation" doc="the world this launch judges the agents in"/>
+  <arg name="worlds" default="validation validation_open" doc="the worlds whose episodes the pick pools"/>
+  <arg name="from_step" default="50000" doc="earlier agents are not candidates"/>
+  <arg name="max_steps" default="500" doc="an episode's step limit, as in training and evaluation"/>
+  <arg name="episodes" default="0" doc="0: all 32 fixed episodes of the world"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <deque>
 #include <fstream>
 
+#include "drl_nav/sim/episodes.h"
 #include "drl_nav/sim/world.h"
 
 using namespace drl_nav;
@@ -277,4 +279,69 @@ TEST(World, ShippedWorldsWithObstaclesBelowTheScanPlane) {
   EXPECT_TRUE(std::all_of(train.obstacles.begin(), train.obstacles.end(), [](const Obstacle& o) {
     return o.model.rfind("random_box_low", 0) != 0 || o.movable;
   }));
+}
+
+// make_episodes on two rooms 5 m x 6 m, side by side, the partition between them at x = 0 with a door of
+// `door` m (0: none) centred at y = 0.
+namespace {
+World twoRooms(double door) {
+  std::string body = boxModel("north", "0 3.1 0 0 0 0", "0 0 0.5 0 0 0", "<box><size>10.4 0.2 1</size></box>") +
+                     boxModel("south", "0 -3.1 0 0 0 0", "0 0 0.5 0 0 0", "<box><size>10.4 0.2 1</size></box>") +
+                     boxModel("west", "-5.1 0 0 0 0 0", "0 0 0.5 0 0 0", "<box><size>0.2 6.4 1</size></box>") +
+                     boxModel("east", "5.1 0 0 0 0 0", "0 0 0.5 0 0 0", "<box><size>0.2 6.4 1</size></box>");
+  const double half = (6.0 - door) / 2.0;  // each leaf of the partition
+  body += boxModel("leaf_n", "0 " + std::to_string(3.0 - half / 2) + " 0 0 0 0", "0 0 0.5 0 0 0",
+                   "<box><size>0.2 " + std::to_string(half) + " 1</size></box>");
+  body += boxModel("leaf_s", "0 " + std::to_string(-3.0 + half / 2) + " 0 0 0 0", "0 0 0.5 0 0 0",
+                   "<box><size>0.2 " + std::to_string(half) + " 1</size></box>");
+  return loadWorldFromString(sdfWorld(body), "two_rooms");
+}
+
+int crossings(const std::vector<Episode>& eps) {
+  int n = 0;
+  for (const auto& e : eps) n += (e.start_x < 0) != (e.goal_x < 0);
+  return n;
+}
+}  // namespace
+
+TEST(MakeEpisodes, GoalsAreReachableFromTheirStartsByTheRobotsDisc) {
+  EpisodeDrawConfig c;
+  c.count = 40;
+  const World closed = twoRooms(0.0), open = twoRooms(1.2);
+  const auto shut = drawEpisodes(closed, c);
+  ASSERT_EQ(shut.size(), 40u);
+  EXPECT_EQ(crossings(shut), 0);  // no way from one room to the other
+  EXPECT_GT(crossings(drawEpisodes(open, c)), 5);  // a 1.2 m door lets a 0.6 m disc through
+  c.radius = 0.65;
+  c.margin = 0.05;
+  EXPECT_EQ(crossings(drawEpisodes(open, c)), 0);  // but not a 1.3 m one
+  World check = open;
+  check.episodes = shut;
+  EXPECT_NO_THROW(validateEpisodes(check, 0.3));
+}
+
+TEST(MakeEpisodes, TheSeedFixesTheEpisodesAndTheLimitsHold) {
+  EpisodeDrawConfig c;
+  c.count = 20;
+  c.max_path = 6.0;
+  c.min_distance = 2.0;
+  const World w = twoRooms(1.2);
+  const auto a = drawEpisodes(w, c), b = drawEpisodes(w, c);
+  c.seed = 1;
+  const auto other = drawEpisodes(w, c);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].start_x, b[i].start_x) << i;
+  EXPECT_NE(a[0].start_x, other[0].start_x);
+  const ReachGrid grid(w, c.radius, c.resolution);
+  for (const auto& e : a) {
+    EXPECT_GE(std::hypot(e.goal_x - e.start_x, e.goal_y - e.start_y), 2.0 - 0.1);
+    const auto d = grid.distancesFrom(grid.cell(e.start_x, e.start_y));
+    EXPECT_LE(d[grid.cell(e.goal_x, e.goal_y)], 6.0 + 0.1);
+  }
+  // What cannot be met is said, naming the world.
+  c.min_distance = 30.0;
+  c.max_tries = 50;
+  expectWorldError([&] { drawEpisodes(w, c); }, {"two_rooms", "0 of 20 episodes"});
+  c.count = 0;
+  expectWorldError([&] { drawEpisodes(w, c); }, {"count must be >= 1"});
 }

@@ -211,3 +211,26 @@ def test_an_interrupted_validation_keeps_the_agents_it_judged_over_as_many_episo
     vn.write_world_results(str(tmp_path), "validation", [row])
     assert not os.path.exists(vn.partial_results_path(str(tmp_path), "validation"))
     assert vn.read_world_results(str(tmp_path), "validation") == [row]
+
+
+def test_the_default_bag_is_named_after_the_world_also_when_world_is_a_path(tmp_path):
+    world = os.path.abspath(os.path.join(LAUNCH, "..", "worlds", "sparse.sdf"))
+    for arg in ("sparse", world):
+        p = subprocess.run(["roslaunch", "--dump-params", "drl_nav", "evaluate.launch", "world:=" + arg],
+                           cwd=tmp_path, env=dict(os.environ, PWD=str(tmp_path)), capture_output=True, text=True,
+                           timeout=60)
+        assert p.returncode == 0, p.stderr
+        assert yaml.safe_load(p.stdout)["/evaluator/bag"] == str(tmp_path / "evaluation_sparse.bag")
+
+
+def test_a_world_without_fixed_episodes_is_told_how_to_make_them_and_then_runs(tmp_path):
+    shutil.copy(os.path.join(LAUNCH, "..", "worlds", "sparse.sdf"), tmp_path / "plain.sdf")
+    out = launch(tmp_path, world=tmp_path / "plain.sdf", episodes=1, bag=tmp_path / "a.bag")
+    assert "rosrun drl_nav make_episodes %s --count 64 writes them" % (tmp_path / "plain.sdf") in out, out
+    assert "Traceback" not in out and not (tmp_path / "a.bag").exists()
+    p = subprocess.run(["rosrun", "drl_nav", "make_episodes", str(tmp_path / "plain.sdf"), "--count", "3",
+                        "--max-path", "30"], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and "3 episodes" in p.stdout, p.stdout + p.stderr
+    assert len(yaml.safe_load((tmp_path / "plain.episodes.yaml").read_text())) == 3
+    out = launch(tmp_path, world=tmp_path / "plain.sdf", episodes=1, bag=tmp_path / "b.bag")
+    assert "evaluator: " in out and (tmp_path / "b.bag").exists(), out

@@ -22,3 +22,13 @@ def test_links_resolve_to_the_top_level():
         path = os.path.join(PACKAGE_VIEW, e)
         if os.path.islink(path):
             assert os.path.realpath(path) == os.path.join(os.path.realpath(ROOT), e)
+
+
+def test_every_launch_argument_is_documented():
+    """roslaunch --ros-args shows each argument's doc=: the launches' one reference."""
+    import xml.etree.ElementTree as ET
+    launch = os.path.join(ROOT, "launch")
+    missing = ["%s: %s" % (name, arg.get("name")) for name in sorted(os.listdir(launch))
+               for arg in ET.parse(os.path.join(launch, name)).iter("arg")
+               if arg.get("value") is None and not arg.get("doc")]
+    assert not missing

@@ -120,19 +120,22 @@ def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
     out = launch(tmp_path, run_dir=tmp_path / "e", config=bad)
     assert "bad.yaml: env.initial_action: unknown 'moving' (choose from zero, rest)" in out
     assert not (tmp_path / "c").exists() and not (tmp_path / "e").exists()
-    # Arguments checked where they enter, each named with its value. plain.sdf: a world without fixed episodes.
+    # Arguments checked where they enter, each named with its value.
     shutil.copy(os.path.join(os.path.dirname(__file__), "..", "..", "worlds", "sparse.sdf"), tmp_path / "plain.sdf")
     for args, said in ((dict(steps="abc"), "steps:='abc': expected a whole number >= 0"),
                        (dict(steps=-5), "steps:=-5: expected a whole number >= 0 (0: the training config's)"),
                        (dict(resume="true"), "resume:=True: expected a path"),
                        # The simulator refuses it first, and roslaunch stops the trainer while it is importing torch.
                        (dict(seed=-1), "/sim/seed must be >= 0"),
-                       (dict(resume=tmp_path / "nowhere"), "resume:=%s: not a run directory" % (tmp_path / "nowhere")),
-                       (dict(world=tmp_path / "plain.sdf"), "no fixed episodes for its evaluations (%s is missing)"
-                        % (tmp_path / "plain.episodes.yaml"))):
+                       (dict(resume=tmp_path / "nowhere"), "resume:=%s: not a run directory" % (tmp_path / "nowhere"))):
         out = launch(tmp_path, run_dir=tmp_path / "f", config=tiny_config, **args)
         assert said in out and "Traceback" not in out, out
     assert not (tmp_path / "f").exists()
+    # A world without fixed episodes trains; its evaluations run episodes the simulator draws from fixed seeds.
+    out = launch(tmp_path, run_dir=tmp_path / "plain_run", config=tiny_config, world=tmp_path / "plain.sdf",
+                 reward="sparse")
+    assert "has no fixed episodes (%s)" % (tmp_path / "plain.episodes.yaml") in out and "make_episodes" in out, out
+    assert rows(tmp_path / "plain_run" / "evals.csv"), out
 
 
 def test_a_run_stopped_before_its_first_checkpoint_starts_again_in_place(tmp_path, tiny_config):

@@ -20,3 +20,12 @@ def world_files(world):
     if world.endswith(".sdf") or "/" in world:
         return world, os.path.splitext(world)[0] + ".episodes.yaml"
     return package_path("worlds", world + ".sdf"), package_path("worlds", world + ".episodes.yaml")
+
+
+def require_episodes(world):
+    """The world's fixed episodes file; an OSError saying how to make it where there is none."""
+    sdf, episodes = world_files(world)
+    if not os.path.exists(episodes):
+        raise OSError("world:=%s has no fixed episodes (%s is missing): rosrun drl_nav make_episodes %s --count 64 "
+                      "writes them" % (world, episodes, sdf))
+    return episodes

@@ -10,7 +10,7 @@ from geometry_msgs.msg import Pose2D, Twist
 from drl_nav.agents import CheckpointError, load_agent
 from drl_nav.common import files, threads
 from drl_nav.common.names import BASELINE, EVENTS_TOPIC
-from drl_nav.common.paths import package_path, world_files
+from drl_nav.common.paths import package_path, require_episodes
 from drl_nav.common.rundir import RunDir
 from drl_nav.msg import EpisodeEvent
 from drl_nav.planning.baseline import ClassicalPlanner, goal_in_map
@@ -104,7 +104,7 @@ def main():
                                   (RunDir.of_policy(policy).guidance() if policy != BASELINE else "direct"))
         if policy == BASELINE and guidance != "direct":
             raise ValueError("guidance:=%s: the classical baseline plans by itself (guidance:=direct)" % guidance)
-        _, episodes_file = world_files(world)
+        episodes_file = require_episodes(world)
         available = len(load_episodes(episodes_file))
         guide = make_guide(guidance, baseline_config)  # waits for the mapper's grid: after the checks above
     except (CheckpointError, OSError, ValueError) as e:

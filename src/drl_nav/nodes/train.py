@@ -23,6 +23,9 @@ from drl_nav.ros.guide import make_guide
 from drl_nav.ros.mapper_client import MapperClient
 from drl_nav.ros.sim_client import SimClient
 
+# The evaluations of a training world without fixed episodes: as many as a validation world has.
+DRAWN_EVAL_EPISODES = 32
+
 
 def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rewards_file, world, guidance="direct"):
     """Everything checked before any run directory is touched: names, types, ranges. Returns the TrainConfig, the
@@ -37,9 +40,6 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
     params.whole("steps", steps, note=" (0: the training config's)")
     params.path("resume", resume)
     params.path("run_dir", run_dir)
-    episodes = world_files(world)[1]
-    if not os.path.exists(episodes):
-        raise ConfigError("world:=%s: no fixed episodes for its evaluations (%s is missing)" % (world, episodes))
     if resume:
         if not os.path.isdir(resume) or not RunDir(resume).exists(CONFIG):
             raise ConfigError("resume:=%s: not a run directory of this trainer (no %s)" % (resume, CONFIG))
@@ -100,10 +100,16 @@ def main(algorithm=None):
     except (OSError, ValueError) as e:
         rospy.logfatal("trainer: %s", e)
         return 2
-    env = NavEnv(sim, reward, mapper, max_steps=cfg.env.max_steps, eval_episodes_file=world_files(world)[1],
+    episodes_file = world_files(world)[1]
+    if not os.path.exists(episodes_file):
+        rospy.logwarn("trainer: %s has no fixed episodes (%s): its evaluations run %d episodes the simulator draws "
+                      "from fixed seeds; rosrun drl_nav make_episodes %s writes fixed ones", world, episodes_file,
+                      DRAWN_EVAL_EPISODES, world_files(world)[0])
+        episodes_file = None
+    env = NavEnv(sim, reward, mapper, max_steps=cfg.env.max_steps, eval_episodes_file=episodes_file,
                  curriculum_start=cfg.env.curriculum_start, curriculum_steps=cfg.env.curriculum_steps,
                  cell_area=resolution ** 2, guide=guide, initial_action=cfg.env.initial_action,
-                 state_source=cfg.env.state_source)
+                 state_source=cfg.env.state_source, drawn_eval_episodes=DRAWN_EVAL_EPISODES)
     agent = make_agent(algorithm, OBS_DIM, ACT_DIM, cfg)
     resume = bool(p("resume", ""))
     if resume and not RunDir(run_dir).exists(CHECKPOINT):

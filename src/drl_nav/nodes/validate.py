@@ -6,7 +6,7 @@ import rospy
 
 from drl_nav.agents import CheckpointError, load_agent
 from drl_nav.common import threads
-from drl_nav.common.paths import package_path, world_files
+from drl_nav.common.paths import package_path, require_episodes
 from drl_nav.common.rundir import CONFIG, SELECTED, RunDir, digest
 from drl_nav.rl.env import NavEnv
 from drl_nav.rl.evaluation import evaluate
@@ -30,7 +30,8 @@ def main():
         episodes = params.whole("episodes", rospy.get_param("~episodes", 0), note=" (0: all of the world's)")
         max_steps = params.whole("max_steps", rospy.get_param("~max_steps", 500), minimum=1)
         worlds = parse_worlds(rospy.get_param("~worlds", " ".join(DEFAULT_WORLDS)))
-    except ValueError as e:
+        episodes_file = require_episodes(world)
+    except (OSError, ValueError) as e:
         rospy.logfatal("validator: %s", e)
         return 2
     if world not in worlds:
@@ -50,7 +51,7 @@ def main():
         rospy.logfatal("validator: %s: %s", RunDir(run_dir).file(CONFIG), e)
         return 2
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=max_steps,
-                 eval_episodes_file=world_files(world)[1], guide=guide, initial_action=RunDir(run_dir).initial_action(),
+                 eval_episodes_file=episodes_file, guide=guide, initial_action=RunDir(run_dir).initial_action(),
                  state_source=RunDir(run_dir).state_source())
     remove_pick(run_dir)
     name = os.path.basename(run_dir.rstrip("/"))

@@ -39,7 +39,7 @@ def load_episodes(path):
 class NavEnv:
     def __init__(self, sim, reward, mapper=None, max_steps=300, eval_episodes_file=None, eval_seed=10 ** 6,
                  curriculum_start=0.0, curriculum_steps=0, cell_area=0.0025, guide=None, initial_action="zero",
-                 state_source=""):
+                 state_source="", drawn_eval_episodes=0):
         if reward.needs_gain and mapper is None:
             raise ValueError("the %s reward needs the mapper's gain" % reward.name)
         if guide is not None and mapper is None:
@@ -56,8 +56,10 @@ class NavEnv:
         self.sim, self.reward, self.mapper, self.guide = sim, reward, mapper, guide
         self.max_steps, self.eval_seed, self.cell_area = int(max_steps), int(eval_seed), float(cell_area)
         self.curriculum_start, self.curriculum_steps = float(curriculum_start), int(curriculum_steps)
+        # A world without fixed episodes (no .episodes.yaml) is evaluated on drawn_eval_episodes episodes that the
+        # simulator draws from the seeds eval_seed + i: the same episodes at every evaluation.
         self.fixed = load_episodes(eval_episodes_file) if eval_episodes_file else []
-        self.eval_episodes = len(self.fixed)
+        self.eval_episodes = len(self.fixed) or int(drawn_eval_episodes)
         self.total_steps = 0  # training steps, for the curriculum
         self._evaluating = False
 
@@ -86,9 +88,10 @@ class NavEnv:
         return self._begin(obs)
 
     def reset_eval(self, index):
-        """Fixed episode `index` of the world, its boxes placed by the seed eval_seed + index."""
+        """Fixed episode `index` of the world, its boxes placed by the seed eval_seed + index (in a world without
+        fixed episodes, its start and goal drawn from that seed too)."""
         self._evaluating = True
-        start, goal = self.fixed[index]
+        start, goal = self.fixed[index] if self.fixed else (None, None)
         if self.mapper is not None:
             self.mapper.reset()
         return self._begin(self.sim.reset(start=start, goal=goal, seed=self.eval_seed + index, **self.state))
