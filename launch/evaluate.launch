@@ -16,9 +16,12 @@
   <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml" doc="astar_dwa, guidance:=path"/>
   <arg name="states" default="" doc="a CSV path: every step's state, action and command (empty: none)"/>
 
+  <arg name="perturb" default="" doc="a domain randomisation file (config/perturb.yaml: ranges drawn per episode from its seed); empty: none"/>
+
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">
     <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
+    <rosparam if="$(eval arg('perturb') != '')" command="load" file="$(arg perturb)" ns="perturb"/>
     <param name="world" value="$(arg world)"/>
     <param name="lockstep" value="true"/>
     <param name="lidar/publish_cloud" value="false"/>

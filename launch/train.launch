@@ -16,9 +16,12 @@
   <arg name="guidance" default="direct" doc="direct: the thesis's state; path: its goal moved onto the global plan on the mapper's grid (config/baseline.yaml's planner). A resumed run keeps its own"/>
   <arg name="mapping" default="$(eval arg('reward') != 'sparse' or arg('guidance') == 'path')" doc="start the mapper: the SLAM and dense rewards read its information gain and the path guide its map; the sparse reward alone needs none. true starts it anyway (for rviz)"/>
 
+  <arg name="perturb" default="" doc="a domain randomisation file (config/perturb.yaml: ranges drawn per episode from its seed); empty: none"/>
+
   <param name="/use_sim_time" value="true"/>
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">
     <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
+    <rosparam if="$(eval arg('perturb') != '')" command="load" file="$(arg perturb)" ns="perturb"/>
     <param name="world" value="$(arg world)"/>
     <param name="lockstep" value="true"/>
     <param name="seed" value="$(arg seed)"/>

@@ -91,6 +91,8 @@ Lidar::Lidar(const LidarConfig& config, const std::vector<Obstacle>& obstacles)
 
 float Lidar::noisy(double range, NoiseStream& noise) const {
   if (!std::isfinite(range)) return std::numeric_limits<float>::infinity();
+  if (dropout_ > 0 && std::uniform_real_distribution<double>(0.0, 1.0)(noise.engine) < dropout_)
+    return std::numeric_limits<float>::infinity();
   double r = range;
   if (config_.noise_stddev > 0) r += config_.noise_stddev * noise();
   if (r > config_.max_range) return std::numeric_limits<float>::infinity();

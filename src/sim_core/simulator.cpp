@@ -94,6 +94,22 @@ std::vector<std::string> SimConfig::validate() const {
   if (reset.max_goal_distance > 0 && reset.max_goal_distance < reset.min_goal_distance)
     errors.push_back("reset/max_goal_distance must be 0 (unbounded) or >= reset/min_goal_distance");
   if (reset.max_tries < 1) errors.push_back("reset/max_tries must be >= 1");
+  auto range = [&](const char* name, const Range& r, double min, double max) {
+    if (!r.set() && std::isnan(r.hi)) return;
+    if (!(r.lo >= min && r.hi <= max && r.lo <= r.hi)) {
+      std::ostringstream m;
+      m << "perturb/" << name << " must be [lo, hi] with " << min << " <= lo <= hi <= " << max << ", got [" << r.lo
+        << ", " << r.hi << "]";
+      errors.push_back(m.str());
+    }
+  };
+  range("lidar_noise", perturb.lidar_noise, 0, 1);
+  range("dropout", perturb.dropout, 0, 1);
+  range("latency", perturb.latency, 0, 20);
+  range("wheel_noise", perturb.wheel_noise, 0, 1);
+  range("friction", perturb.friction, 0.05, 10);
+  range("mass", perturb.mass, 0.5, 1000);
+  range("torque", perturb.torque, 0.05, 1000);
   non_negative("state/floor", state.floor);
   positive("state/top", state.top);
   if (state.floor >= state.top) errors.push_back("state/floor must be below state/top");
@@ -111,6 +127,7 @@ struct Simulator::Ode {
   std::vector<dGeomID> obstacle_geoms;
   std::map<dGeomID, GeomInfo> info;
   double chassis_z = 0;  // chassis centre above base_link
+  double wheel_mu = 1.0;  // the episode's wheel-ground friction
   // Filled by the near callback during one physics step.
   bool touched = false, touched_moving = false;
   const Obstacle* touched_obstacle = nullptr;
@@ -148,7 +165,7 @@ struct Simulator::Ode {
     for (int i = 0; i < n; ++i) {
       dSurfaceParameters& s = contact[i].surface;
       s.mode = dContactSoftCFM | dContactSoftERP | dContactApprox1;
-      s.mu = ra->kind == GeomKind::Wheel ? 1.0 : (ra->kind == GeomKind::Caster ? 0.0 : 0.3);
+      s.mu = ra->kind == GeomKind::Wheel ? self->wheel_mu : (ra->kind == GeomKind::Caster ? 0.0 : 0.3);
       s.soft_cfm = 1e-4;
       s.soft_erp = 0.4;
       dJointID j = dJointCreateContact(self->world, self->contacts, &contact[i]);
@@ -195,6 +212,7 @@ Simulator::Simulator(World world, const SimConfig& config) : world_(std::move(wo
     ode_->info[g] = {GeomKind::Obstacle, &ob};
   }
   lidar_ = std::make_unique<Lidar>(config_.lidar, world_.obstacles);
+  episode_ = configured();
   reseed(config_.seed);
 }
 
@@ -205,8 +223,9 @@ void Simulator::reseed(std::uint64_t seed) {
   auto seq = [seed](std::uint32_t id) {
     return std::seed_seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), id};
   };
-  auto s1 = seq(1), s2 = seq(2), s3 = seq(3), s4 = seq(4), s5 = seq(5), s6 = seq(6);
+  auto s1 = seq(1), s2 = seq(2), s3 = seq(3), s4 = seq(4), s5 = seq(5), s6 = seq(6), s7 = seq(7);
   placement_rng_.seed(s1);
+  perturb_rng_.seed(s7);
   mover_rng_.seed(s5);
   state_noise_.seed(s6);
   scan_noise_.seed(s2);
@@ -244,7 +263,7 @@ void Simulator::buildRobot(const Pose2D& start) {
   dMatrix3 R;
   dRFromAxisAndAngle(R, 0, 0, 1, start.yaw);
   dBodySetRotation(ode_->chassis, R);
-  dMassSetBoxTotal(&m, rc.chassis_mass, rc.chassis_length, rc.chassis_width, rc.chassis_height);
+  dMassSetBoxTotal(&m, episode_.mass, rc.chassis_length, rc.chassis_width, rc.chassis_height);
   dBodySetMass(ode_->chassis, &m);
   dGeomID box = dCreateBox(ode_->robot_space, rc.chassis_length, rc.chassis_width, rc.chassis_height);
   dGeomSetBody(box, ode_->chassis);
@@ -274,7 +293,7 @@ void Simulator::buildRobot(const Pose2D& start) {
     // pointing right, a positive motor velocity rolls the wheel forward.
     const Vec3 axis = base.R * Vec3(0, -1, 0);
     dJointSetHingeAxis(hinge, axis.x, axis.y, axis.z);
-    dJointSetHingeParam(hinge, dParamFMax, rc.wheel_torque);
+    dJointSetHingeParam(hinge, dParamFMax, episode_.torque);
     dJointSetHingeParam(hinge, dParamVel, 0.0);
   };
   wheel(+1.0, ode_->wheel_left, ode_->hinge_left);
@@ -436,9 +455,11 @@ const Observation& Simulator::reset(const ResetOptions& request) {
   checkFree("start", start.x, start.y);
   checkFree("goal", goal[0], goal[1]);
 
+  drawPerturbation();
   dJointGroupEmpty(ode_->contacts);
   buildRobot(start);
   obs_ = Observation{};
+  sector_history_.clear();
   obs_.goal_x = goal[0];
   obs_.goal_y = goal[1];
   // A reset takes one control period of sim time, so stamps stay strictly increasing
@@ -498,9 +519,9 @@ const Observation& Simulator::step(double linear, double angular) {
   const OdomConfig& oc = config_.odom;
   double dl = turned_left * rc.wheel_radius * (1.0 + oc.wheel_radius_bias);
   double dr = turned_right * rc.wheel_radius * (1.0 - oc.wheel_radius_bias);
-  if (oc.wheel_noise > 0) {
-    dl += std::abs(dl) * oc.wheel_noise * odom_noise_();
-    dr += std::abs(dr) * oc.wheel_noise * odom_noise_();
+  if (episode_.wheel_noise > 0) {
+    dl += std::abs(dl) * episode_.wheel_noise * odom_noise_();
+    dr += std::abs(dr) * episode_.wheel_noise * odom_noise_();
   }
   const double ds = 0.5 * (dl + dr), dth = (dr - dl) / rc.wheel_separation;
   const double mid = obs_.odom.yaw + 0.5 * dth;
@@ -540,6 +561,43 @@ void Simulator::observe() {
   } else {
     obs_.sectors = lidar_->sectorMinima(obs_.scan);
   }
+  if (episode_.latency > 0) {
+    // The state as the policy gets it `latency` periods late; the scan, the cloud and the pose are on time.
+    sector_history_.push_back(obs_.sectors);
+    while (static_cast<int>(sector_history_.size()) > episode_.latency + 1) sector_history_.pop_front();
+    obs_.sectors = sector_history_.front();
+  }
+}
+
+Perturbation Simulator::configured() const {
+  return Perturbation{config_.lidar.noise_stddev, 0.0, 0, config_.odom.wheel_noise, 1.0, config_.robot.chassis_mass,
+                      config_.robot.wheel_torque};
+}
+
+void Simulator::drawPerturbation() {
+  const PerturbConfig& p = config_.perturb;
+  episode_ = configured();
+  if (p.enabled) {
+    // Every field is drawn, set or not, in one order: a range added later shifts none of the others' draws.
+    auto draw = [&](const Range& r, double configured) {
+      const double u = std::uniform_real_distribution<double>(0.0, 1.0)(perturb_rng_);
+      return r.set() ? r.lo + u * (r.hi - r.lo) : configured;
+    };
+    episode_.lidar_noise = draw(p.lidar_noise, episode_.lidar_noise);
+    episode_.dropout = draw(p.dropout, 0.0);
+    // Whole periods from lo to hi, each as likely.
+    const double u = std::uniform_real_distribution<double>(0.0, 1.0)(perturb_rng_);
+    if (p.latency.set()) {
+      const int lo = static_cast<int>(std::ceil(p.latency.lo)), hi = static_cast<int>(std::floor(p.latency.hi));
+      episode_.latency = std::max(0, std::min(hi, lo + static_cast<int>(std::floor(u * (hi - lo + 1)))));
+    }
+    episode_.wheel_noise = draw(p.wheel_noise, episode_.wheel_noise);
+    episode_.friction = draw(p.friction, 1.0);
+    episode_.mass = draw(p.mass, episode_.mass);
+    episode_.torque = draw(p.torque, episode_.torque);
+  }
+  lidar_->perturb(episode_.lidar_noise, episode_.dropout);
+  ode_->wheel_mu = episode_.friction;
 }
 
 void Simulator::cloud(std::vector<CloudPoint>& points) {

@@ -98,11 +98,27 @@ void readParameters(const ros::NodeHandle& pnh, SimNodeOptions& o, SimConfig& c)
   if (source != "scan" && source != "cloud")
     throw std::invalid_argument(pnh.resolveName("state/source") + " must be scan or cloud, got '" + source + "'");
   c.state.source = source == "cloud" ? StateSource::Cloud : StateSource::Scan;
+  // Domain randomisation (config/perturb.yaml; train.launch and evaluate.launch perturb:=): [lo, hi] per field.
+  p.get("perturb/enabled", c.perturb.enabled);
+  std::vector<std::string> range_errors;
+  for (auto [name, range] : {std::pair<const char*, Range*>{"lidar_noise", &c.perturb.lidar_noise},
+                             {"dropout", &c.perturb.dropout}, {"latency", &c.perturb.latency},
+                             {"wheel_noise", &c.perturb.wheel_noise}, {"friction", &c.perturb.friction},
+                             {"mass", &c.perturb.mass}, {"torque", &c.perturb.torque}}) {
+    std::vector<double> v;
+    p.get(std::string("perturb/") + name, v);
+    if (v.size() == 2) {
+      range->lo = v[0], range->hi = v[1];
+    } else if (!v.empty()) {
+      range_errors.push_back(std::string("perturb/") + name + " must be [lo, hi]");
+    }
+  }
   p.get("state/floor", c.state.floor);
   p.get("state/top", c.state.top);
   p.warnUnknown();
 
   std::vector<std::string> errors = c.validate();
+  errors.insert(errors.end(), range_errors.begin(), range_errors.end());
   if (!(std::isfinite(o.real_time_factor) && o.real_time_factor >= 0 && o.real_time_factor <= 1e4))
     errors.push_back("real_time_factor must be in [0, 10000] (0: as fast as possible)");
   if (!(std::isfinite(o.cmd_timeout) && o.cmd_timeout > 0)) errors.push_back("cmd_timeout must be > 0 s");

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "drl_nav/sim/simulator.h"
 
 using namespace drl_nav;
@@ -200,4 +202,117 @@ TEST(SimConfig, ValidationNamesTheParameter) {
   ASSERT_EQ(errors.size(), 3u);  // max_range, min_range >= max_range, step does not divide the period
   EXPECT_NE(errors[0].find("physics/step_size"), std::string::npos);
   EXPECT_THROW(Simulator(arena(), c), SimError);
+}
+
+namespace {
+Range range(double lo, double hi) {
+  Range r;
+  r.lo = lo, r.hi = hi;
+  return r;
+}
+
+SimConfig perturbed() {
+  SimConfig c;
+  c.perturb.enabled = true;
+  c.perturb.lidar_noise = range(0.0, 0.05);
+  c.perturb.dropout = range(0.0, 0.1);
+  c.perturb.latency = range(0, 2);
+  c.perturb.wheel_noise = range(0.01, 0.05);
+  c.perturb.friction = range(0.6, 1.2);
+  c.perturb.mass = range(8.0, 12.0);
+  c.perturb.torque = range(2.0, 3.0);
+  return c;
+}
+
+ResetOptions seeded(std::uint64_t seed) {
+  ResetOptions r = at(-3, 0, 0);
+  r.seed = seed;
+  return r;
+}
+}  // namespace
+
+TEST(Perturbation, DrawnPerEpisodeFromItsSeedWithinTheRanges) {
+  Simulator a(arena(), perturbed()), b(arena(), perturbed());
+  std::set<int> latencies;
+  std::set<double> masses;
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    a.reset(seeded(seed));
+    b.reset(seeded(seed));
+    const Perturbation& p = a.perturbation();
+    EXPECT_EQ(p.mass, b.perturbation().mass);
+    EXPECT_EQ(p.latency, b.perturbation().latency);
+    EXPECT_GE(p.lidar_noise, 0.0);
+    EXPECT_LE(p.lidar_noise, 0.05);
+    EXPECT_GE(p.dropout, 0.0);
+    EXPECT_LE(p.dropout, 0.1);
+    EXPECT_GE(p.friction, 0.6);
+    EXPECT_LE(p.friction, 1.2);
+    EXPECT_GE(p.mass, 8.0);
+    EXPECT_LE(p.mass, 12.0);
+    EXPECT_GE(p.torque, 2.0);
+    EXPECT_LE(p.torque, 3.0);
+    latencies.insert(p.latency);
+    masses.insert(p.mass);
+    // The same episode's trajectory, perturbed alike, bit for bit.
+    for (int i = 0; i < 20; ++i) {
+      const Observation& oa = a.step(0.8, 0.2);
+      const Observation& ob = b.step(0.8, 0.2);
+      ASSERT_EQ(oa.pose.x, ob.pose.x);
+      ASSERT_EQ(oa.odom.x, ob.odom.x);
+      ASSERT_EQ(oa.sectors, ob.sectors);
+    }
+  }
+  EXPECT_EQ(latencies, (std::set<int>{0, 1, 2}));  // whole periods, each drawn
+  EXPECT_EQ(masses.size(), 30u);
+  // Off, nothing is drawn: the configured robot and sensor.
+  Simulator plain(arena(), SimConfig{});
+  plain.reset(seeded(3));
+  EXPECT_EQ(plain.perturbation().mass, SimConfig{}.robot.chassis_mass);
+  EXPECT_EQ(plain.perturbation().latency, 0);
+  EXPECT_EQ(plain.perturbation().dropout, 0.0);
+}
+
+TEST(Perturbation, TheStateLagsByTheLatencyAndDropoutsReadAsNoReturn) {
+  SimConfig late = quiet(), now = quiet();
+  late.perturb.enabled = now.perturb.enabled = true;
+  late.perturb.latency = range(2, 2);
+  Simulator a(arena(), late), b(arena(), now);
+  a.reset(seeded(1));
+  b.reset(seeded(1));
+  std::vector<std::vector<float>> on_time{b.observation().sectors};
+  for (int i = 0; i < 15; ++i) {
+    const Observation& oa = a.step(0.7, 0.4);
+    on_time.push_back(b.step(0.7, 0.4).sectors);
+    ASSERT_EQ(oa.pose.x, b.observation().pose.x);  // the latency lags the state, not the robot
+    EXPECT_EQ(oa.sectors, on_time[std::max(0, static_cast<int>(on_time.size()) - 3)]) << i;
+  }
+  SimConfig lost = quiet();
+  lost.perturb.enabled = true;
+  lost.perturb.dropout = range(1.0, 1.0);
+  Simulator c(arena(), lost);
+  c.reset(seeded(1));
+  for (float s : c.step(0.2, 0).sectors) EXPECT_EQ(s, static_cast<float>(lost.lidar.max_range));
+}
+
+TEST(Perturbation, AWeakerMotorAndAHeavierChassisAccelerateLess) {
+  SimConfig strong = quiet(), weak = quiet();
+  strong.perturb.enabled = weak.perturb.enabled = true;
+  strong.perturb.torque = range(3.0, 3.0);
+  weak.perturb.torque = range(1.0, 1.0);
+  weak.perturb.mass = range(14.0, 14.0);
+  Simulator a(arena(), strong), b(arena(), weak);
+  a.reset(at(-3, 0, 0));
+  b.reset(at(-3, 0, 0));
+  for (int i = 0; i < 2; ++i) {
+    a.step(1.0, 0);
+    b.step(1.0, 0);
+  }
+  EXPECT_GT(a.observation().linear_velocity, b.observation().linear_velocity + 0.1);
+  SimConfig bad;
+  bad.perturb.mass = range(5.0, 2.0);
+  bad.perturb.dropout = range(-0.1, 0.5);
+  const auto errors = bad.validate();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NE(errors[0].find("perturb/dropout"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find("perturb/mass"), std::string::npos) << errors[1];
 }

@@ -234,3 +234,15 @@ def test_a_world_without_fixed_episodes_is_told_how_to_make_them_and_then_runs(t
     assert len(yaml.safe_load((tmp_path / "plain.episodes.yaml").read_text())) == 3
     out = launch(tmp_path, world=tmp_path / "plain.sdf", episodes=1, bag=tmp_path / "b.bag")
     assert "evaluator: " in out and (tmp_path / "b.bag").exists(), out
+
+
+def test_a_perturbed_evaluation_perturbs_each_episode_the_same_way_every_time(tmp_path):
+    perturb = os.path.join(LAUNCH, "..", "config", "perturb.yaml")
+    traces = []
+    for k, extra in enumerate(({"perturb": perturb}, {"perturb": perturb}, {})):
+        states = tmp_path / ("states_%d.csv" % k)
+        out = launch(tmp_path, world="sparse", first=5, episodes=1, bag=tmp_path / ("p%d.bag" % k), states=states,
+                     **extra)
+        assert ("every episode perturbed within" in out) == bool(extra), out
+        traces.append(states.read_text())
+    assert traces[0] == traces[1] and traces[0] != traces[2]

@@ -81,11 +81,18 @@ class Lidar {
   // Minimum of each of `state_sectors` consecutive groups of the scan, no-return read as max_range.
   std::vector<float> sectorMinima(const std::vector<float>& ranges) const;
   const LidarConfig& config() const { return config_; }
+  // The episode's perturbation (SimConfig::perturb): range noise, and the share of returns lost. A dropout is
+  // drawn from the noise stream of the range it hits, and only when the share is above 0.
+  void perturb(double noise_stddev, double dropout) {
+    config_.noise_stddev = noise_stddev;
+    dropout_ = dropout;
+  }
 
  private:
   float noisy(double range, NoiseStream& noise) const;
 
   LidarConfig config_;
+  double dropout_ = 0;
   RayCaster caster_;
   std::vector<Vec3> planar_dirs_;
   std::vector<std::vector<Vec3>> ring_dirs_;

@@ -4,7 +4,10 @@
 // give the same trajectory, bit for bit.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -66,6 +69,33 @@ struct StateConfig {
   double top = 0.5;     // m: the robot's height with its sensor; anything higher it drives under
 };
 
+// Domain randomisation (thesis §5.2: transfer through robustness to what differs on a robot): each value drawn
+// uniformly from its range at every reset, from a stream of its own that the reset's seed reseeds as it does the
+// others, so that fixed episode i is perturbed the same way in every evaluation. A range left at NaN is not drawn
+// from: the configured value stands.
+struct Range {
+  double lo = std::numeric_limits<double>::quiet_NaN(), hi = std::numeric_limits<double>::quiet_NaN();
+  bool set() const { return !std::isnan(lo); }
+};
+
+struct PerturbConfig {
+  bool enabled = false;
+  Range lidar_noise;   // m, stddev of every range (scan, cloud, the state's)
+  Range dropout;       // share of returns lost, read as no return (scan, cloud, the state's)
+  Range latency;       // control periods the state's sectors lag the pose (a whole number drawn uniformly)
+  Range wheel_noise;   // odometry's relative wheel noise
+  Range friction;      // wheel-ground friction coefficient (1.0 unperturbed)
+  Range mass;          // kg, the chassis
+  Range torque;        // N m per wheel motor
+};
+
+// What this episode drew (the configured values where nothing is randomised).
+struct Perturbation {
+  double lidar_noise = 0, dropout = 0;
+  int latency = 0;
+  double wheel_noise = 0, friction = 1.0, mass = 0, torque = 0;
+};
+
 struct SimConfig {
   double control_period = 0.1;  // s, one action per period (thesis)
   double physics_step = 0.01;   // s, ODE integration step (100 Hz; 200 Hz moves the robot by < 1 cm per minute differently)
@@ -75,6 +105,7 @@ struct SimConfig {
   LidarConfig lidar;
   ResetConfig reset;
   StateConfig state;
+  PerturbConfig perturb;
 
   // Every problem with the values, each naming the parameter; empty when valid.
   std::vector<std::string> validate() const;
@@ -127,6 +158,7 @@ class Simulator {
     return config_.state.source == StateSource::Cloud ? projected_ : obs_.scan;
   }
   const World& world() const { return world_; }  // movable boxes and movers at their current placement
+  const Perturbation& perturbation() const { return episode_; }
   const Movers* movers() const { return movers_.get(); }  // null in a world without any
   const SimConfig& config() const { return config_; }
   Transform sensorPose() const { return obs_.base * config_.lidar.mount; }
@@ -149,6 +181,8 @@ class Simulator {
   void placeMovers(const Pose2D& start, const std::array<double, 2>& goal);
   void syncMovers(bool resized);
   void observe();
+  void drawPerturbation();
+  Perturbation configured() const;
   std::int64_t periodNs() const { return std::llround(config_.control_period * 1e9); }
 
   World world_;
@@ -162,6 +196,9 @@ class Simulator {
   std::size_t mover_offset_ = 0;   // the movers' obstacles follow the world's own
   NoiseStream scan_noise_, cloud_noise_, odom_noise_, state_noise_;
   std::vector<float> projected_;  // the cloud state's projected scan
+  std::mt19937_64 perturb_rng_;     // its own stream: randomisation off, every other draw is as it was
+  Perturbation episode_;
+  std::deque<std::vector<float>> sector_history_;  // the last latency + 1 sectors, the newest last
   Observation obs_;
   bool ready_ = false;
   std::int64_t time_ns_ = 0;

@@ -96,9 +96,11 @@ class Navigator:
 
     # The robot and its goal ------------------------------------------------------------------------------------
     def global_frame(self):
-        """map where a mapper publishes map -> odom, else odom."""
-        ok = self.tf.can_transform(self.map_frame, self.base_frame, rospy.Time(0), rospy.Duration(0.2))
-        return self.map_frame if ok else self.odom_frame
+        """map where a mapper publishes map -> odom, else odom. The path guide plans on the mapper's grid, in map:
+        with it the node waits for that frame."""
+        wait = rospy.Duration(5.0 if self.guide is not None else 0.2)
+        ok = self.tf.can_transform(self.map_frame, self.base_frame, rospy.Time(0), wait)
+        return self.map_frame if ok or self.guide is not None else self.odom_frame
 
     def pose(self, frame):
         """(x, y, yaw) of base_link in `frame`, the latest tf has."""

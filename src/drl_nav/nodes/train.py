@@ -90,6 +90,11 @@ def main(algorithm=None):
         rospy.logfatal("trainer: %s", e)
         return 2
 
+    # The domain randomisation the simulator applies (train.launch perturb:=), recorded with the run.
+    resolved["perturb"] = rospy.get_param("/sim/perturb", {})
+    if resolved["perturb"].get("enabled"):
+        rospy.loginfo("trainer: every episode perturbed within %s", {k: v for k, v in resolved["perturb"].items()
+                                                                     if k != "enabled"})
     world = resolved["world"]
     sim = SimClient("/sim")
     guided = resolved["guidance"] == "path"
