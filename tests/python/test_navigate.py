@@ -175,3 +175,30 @@ def test_a_late_lossy_scan_that_goes_dark_never_drives_the_robot_blind(tmp_path)
     assert result["stale_stops"] >= 4 * 10, out  # each blackout holds the robot for about 12 periods
     assert result["stale_drives"] == 0 and result["collisions_on_stale_scan"] == 0, out
     assert result["goal"] >= 2, out
+
+
+def test_the_navigator_drives_on_the_projected_cloud(tmp_path):
+    """input:=cloud: the state from /velodyne_points between the floor and the robot's height, as the cloud state
+    is made in training; the scan-trained policy sees the same walls and boxes there."""
+    result, out = navigate_check(tmp_path, "--first", "10", "--episodes", "3", "--input", "cloud")
+    assert result["input"] == "cloud" and result["commands"] > 100
+    assert result["goal"] >= min(2, result["lockstep_goal"]) and result["collision"] == 0, out
+
+
+def test_heights_are_measured_from_the_ground_the_cloud_sees_when_the_robot_pitches():
+    """Braking tips the simulated P3-DX forward by up to 24 degrees, and tf's odom -> base_link stays level: the
+    floor ahead would read as a wall. The band is measured from the ground plane fitted to the cloud's own low
+    returns."""
+    rng = np.random.default_rng(1)
+    floor = np.c_[rng.uniform(0.5, 6, 3000), rng.uniform(-3, 3, 3000), np.zeros(3000)]
+    box = np.c_[np.full(200, 3.0), rng.uniform(-0.2, 0.2, 200), rng.uniform(0.0, 0.25, 200)]  # a 0.25 m box 3 m ahead
+    world = np.r_[floor, box]
+    for pitch in (0.0, math.radians(8), math.radians(20)):
+        # The points as a base_link tipped forward by `pitch` (about its y axis) sees them.
+        c, s = math.cos(pitch), math.sin(pitch)
+        seen = world @ np.array([[c, 0, -s], [0, 1, 0], [s, 0, c]]).T
+        kept = rules.band(seen, 0.12, 0.5, ground=rules.ground_plane(seen))
+        assert 50 < len(kept) <= 200, pitch  # the box's upper half, and none of the floor
+        assert np.all(np.abs(kept[:, 0] * c + kept[:, 2] * s - 3.0) < 0.05)  # back in the level frame: the box
+    level_only = rules.band(world @ np.array([[c, 0, -s], [0, 1, 0], [s, 0, c]]).T, 0.12, 0.5)
+    assert len(level_only) > 300  # without the plane: stretches of the floor are taken for obstacles

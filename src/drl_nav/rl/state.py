@@ -92,11 +92,47 @@ def beam_azimuths(angle_min, angle_increment, count, rotation):
     return np.arctan2(d[:, 1], d[:, 0])
 
 
-def band(points_base, floor, top, base_height=0.0):
-    """The points whose height above the ground (base_link's z plus base_height, base_link's own height above
-    the ground) lies in [floor, top]: the cloud state's rule, the DRL-robot-navigation code's nearest point
-    above a floor threshold, capped at the robot's height, which it drives under."""
-    z = points_base[:, 2] + base_height
+def ground_plane(points_base, base_height=0.0, reach=6.0, tilt=0.45, tolerance=0.03, tries=40):
+    """(a, b, c) of the ground z = a x + b y + c in base_link, found among the cloud's own returns.
+
+    base_link's z is no measure of height once the robot pitches: braking tips the chassis forward by a degree or
+    two, and the ground 6 m ahead then lies 0.2 m "above" a level base_link, a wall of phantom obstacles across
+    every sector (tf's odom -> base_link is planar; the simulator's own state, which knows the true pose, does not
+    see them). The ground is the plane that most of the near, low returns lie on: RANSAC over the returns within
+    `reach` m that a tilt of up to `tilt` rad could put on the floor, refined by least squares on its inliers;
+    the level floor (0, 0, -base_height) where too few returns are low."""
+    level = np.array([0.0, 0.0, -base_height])
+    d = np.hypot(points_base[:, 0], points_base[:, 1])
+    low = points_base[(d < reach) & (np.abs(points_base[:, 2] + base_height) < 0.05 + d * math.tan(tilt))]
+    if len(low) < 30:
+        return level
+    rng = np.random.default_rng(0)  # fixed: the same cloud gives the same state
+    design = np.c_[low[:, 0], low[:, 1], np.ones(len(low))]
+    best, best_count = level, int((np.abs(design @ level - low[:, 2]) < tolerance).sum())
+    for _ in range(tries):
+        pick = rng.choice(len(low), 3, replace=False)
+        try:
+            plane = np.linalg.solve(design[pick], low[pick, 2])
+        except np.linalg.LinAlgError:  # three points in a line
+            continue
+        if abs(plane[0]) > math.tan(tilt) or abs(plane[1]) > math.tan(tilt):
+            continue
+        count = int((np.abs(design @ plane - low[:, 2]) < tolerance).sum())
+        if count > best_count:
+            best, best_count = plane, count
+    inliers = np.abs(design @ best - low[:, 2]) < tolerance
+    if inliers.sum() >= 3:
+        best = np.linalg.lstsq(design[inliers], low[inliers, 2], rcond=None)[0]
+    return best
+
+
+def band(points_base, floor, top, base_height=0.0, ground=None):
+    """The points whose height above the ground lies in [floor, top]: the cloud state's rule, the
+    DRL-robot-navigation code's nearest point above a floor threshold, capped at the robot's height, which it
+    drives under. ground: (a, b, c) of the ground plane in base_link (ground_plane()); None: level, base_height
+    below base_link."""
+    a, b, c = (0.0, 0.0, -base_height) if ground is None else ground
+    z = points_base[:, 2] - (a * points_base[:, 0] + b * points_base[:, 1] + c)
     return points_base[(z >= floor) & (z <= top)]
 
 

@@ -126,7 +126,8 @@ class SectorInput:
         mount = self._mount(msg.header.frame_id)
         if mount is None:
             return
-        self.points = rules.band(rules.to_base(pts, *mount), self.floor, self.top, self.base_height)
+        base = rules.to_base(pts, *mount)
+        self.points = rules.band(base, self.floor, self.top, ground=rules.ground_plane(base, self.base_height))
         self.stamp = msg.header.stamp
 
     def age(self, now):

@@ -143,6 +143,8 @@ def main(argv=None):
     ap.add_argument("--blackout", type=float, nargs=2, action="append", default=[], metavar=("START", "LENGTH"),
                     help="s after each episode's goal is sent during which no scan arrives (repeatable)")
     ap.add_argument("--mapper", action="store_true", help="run the mapper: goals in map, path guidance")
+    ap.add_argument("--input", choices=("scan", "cloud"), default=None,
+                    help="what the navigator reads (default: the source of the run's state)")
     ap.add_argument("--max-steps", type=int, default=500)
     ap.add_argument("--out", default="", help="a folder for navigate_check.json")
     ap.add_argument("--log", default="/tmp/navigate_check.log")
@@ -155,7 +157,8 @@ def main(argv=None):
         launch = rosenv.start_node(["roslaunch", "drl_nav", "navigate.launch", "sim:=true", "world:=" + args.world,
                                     "policy:=" + args.policy, "real_time_factor:=%g" % args.rtf,
                                     "mapper:=%s" % str(args.mapper).lower()] +
-                                   (["scan:=/scan_relayed"] if relayed else []), args.log)
+                                   (["scan:=/scan_relayed"] if relayed else []) +
+                                   (["input:=" + args.input] if args.input else []), args.log)
         relay = None
         try:
             rospy.init_node("navigate_check", disable_signals=True)
@@ -206,6 +209,7 @@ def report(args, results, watch, lockstep):
            "stale_drives": watch.stale_drives, "commands": watch.commands, "stale_stops": watch.stale_stops,
            "collisions_on_stale_scan": sum(r["collision_on_stale_scan"] for r in results),
            "latency": args.latency, "drop": args.drop, "blackout": args.blackout, "rtf": args.rtf,
+           "input": args.input or RunDir.of_policy(args.policy).state_source(),
            "episodes_detail": results}
     if lockstep is not None:
         same = [lockstep.get(r["index"]) for r in results]
