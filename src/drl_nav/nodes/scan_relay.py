@@ -1,8 +1,8 @@
 """A sensor link that is worse than the simulator's: scan_relay republishes `in` on `out` late and with gaps, as a
 robot's LiDAR driver over a loaded network delivers it, to test that the navigator never drives on a stale scan.
 Each message keeps its stamp (the time it was taken) and leaves after a delay drawn from [~latency_min,
-~latency_max] seconds, or with probability ~drop not at all; ~blackout: [start, length] pairs of sim seconds
-during which nothing leaves. Delays are of ROS time, slept on the wall clock divided by ~time_scale (the
+~latency_max] seconds, or with probability ~drop not at all; ~blackout: [start, length] pairs of seconds,
+counted from the stamp of the first message it relays, during which nothing leaves. Delays are of ROS time, slept on the wall clock divided by ~time_scale (the
 simulator's real-time factor): the simulator's clock only advances once per control period. Draws are seeded
 by ~seed."""
 import heapq
@@ -20,13 +20,16 @@ class Relay:
         self.random = random.Random(seed)
         self.queue, self.count, self.lock = [], 0, threading.Condition()
         self.sent = self.dropped = 0
+        self.first = None
         cls, _, _ = rostopic.get_topic_class(rospy.resolve_name("in"), blocking=True)
         self.pub = rospy.Publisher("out", cls, queue_size=10)
         rospy.Subscriber("in", cls, self.on_message, queue_size=10)
         threading.Thread(target=self.send, daemon=True).start()
 
     def dark(self, t):
-        return any(start <= t < start + length for start, length in self.blackout)
+        if self.first is None:
+            self.first = t
+        return any(start <= t - self.first < start + length for start, length in self.blackout)
 
     def on_message(self, msg):
         if self.random.random() < self.drop or self.dark(msg.header.stamp.to_sec()):

@@ -47,7 +47,8 @@ class Watch:
         self.begin(float("inf"))
         rospy.Subscriber("/sim/observation", StepObservation, self.on_observation, queue_size=50)
         rospy.Subscriber("/navigator/status", String, self.on_status, queue_size=50)
-        self.stale_drives = self.commands = self.stale_stops = 0
+        rospy.Subscriber("/scan_relayed", rospy.AnyMsg, self.on_relayed, queue_size=5)
+        self.stale_drives = self.commands = self.stale_stops = self.relayed = 0
 
     def begin(self, t0):
         with self.lock:
@@ -66,6 +67,9 @@ class Watch:
             elif o.collision:
                 self.collision_at = t
                 self.collision_stale = self.scan_age > self.stale_after
+
+    def on_relayed(self, _):
+        self.relayed += 1
 
     def on_status(self, msg):
         t, reason, v, w, age = msg.data.split()
@@ -141,7 +145,9 @@ def main(argv=None):
     ap.add_argument("--latency", type=float, nargs=2, metavar=("MIN", "MAX"), help="s of scan latency")
     ap.add_argument("--drop", type=float, default=0.0, help="the share of scans dropped")
     ap.add_argument("--blackout", type=float, nargs=2, action="append", default=[], metavar=("START", "LENGTH"),
-                    help="s after each episode's goal is sent during which no scan arrives (repeatable)")
+                    help="s of sim time from the first scan of each episode's relay (which starts just before "
+                         "the episode's reset; the goal follows 0.5 s later) during which no scan arrives "
+                         "(repeatable)")
     ap.add_argument("--mapper", action="store_true", help="run the mapper: goals in map, path guidance")
     ap.add_argument("--input", choices=("scan", "cloud"), default=None,
                     help="what the navigator reads (default: the source of the run's state)")
@@ -149,11 +155,12 @@ def main(argv=None):
     ap.add_argument("--out", default="", help="a folder for navigate_check.json")
     ap.add_argument("--log", default="/tmp/navigate_check.log")
     args = ap.parse_args(argv)
+    args.policy = os.path.abspath(args.policy)  # roslaunch starts its nodes in ~/.ros
     _, episodes_file = world_files(args.world)
     episodes = load_episodes(episodes_file)[args.first:args.first + args.episodes]
     config = load_navigate_config(package_path("config", "navigate.yaml"))
     relayed = bool(args.latency or args.drop or args.blackout)
-    with rosenv.ros_master() as _, open(args.log, "w") as log:
+    with rosenv.ros_master():
         launch = rosenv.start_node(["roslaunch", "drl_nav", "navigate.launch", "sim:=true", "world:=" + args.world,
                                     "policy:=" + args.policy, "real_time_factor:=%g" % args.rtf,
                                     "mapper:=%s" % str(args.mapper).lower()] +
@@ -178,7 +185,7 @@ def main(argv=None):
             for k, (start, goal) in enumerate(episodes):
                 i = args.first + k
                 if relayed:
-                    relay = restart_relay(relay, args, i, log)
+                    relay = restart_relay(relay, args, i, watch)
                 r = run_episode(i, start, goal, sim, mapper, client, watch, limit, args.rtf)
                 results.append(r)
                 print("episode %d: %s in %.1f s, %.2f m from the goal at the end, %.2f at the closest (navigator: "
@@ -190,15 +197,22 @@ def main(argv=None):
     return report(args, results, watch, lockstep_outcomes(args.policy, args.world))
 
 
-def restart_relay(relay, args, i, log):
-    """The relay for episode i: its blackouts count from now, its draws are seeded by the episode."""
+def restart_relay(relay, args, i, watch):
+    """The relay for episode i, its draws seeded by the episode, its blackouts counted from its first message;
+    returned once a scan has come through it (a node that is still starting would read as a blackout)."""
     rosenv.stop(relay)
-    now = rospy.Time.now().to_sec()
-    blackout = "[%s]" % ", ".join("[%g, %g]" % (now + 0.5 + s, n) for s, n in args.blackout)
+    blackout = "[%s]" % ", ".join("[%g, %g]" % (s, n) for s, n in args.blackout)
     lo, hi = args.latency or (0.0, 0.0)
-    return rosenv.start_node(["rosrun", "drl_nav", "scan_relay", "in:=/scan", "out:=/scan_relayed",
-                              "_latency_min:=%g" % lo, "_latency_max:=%g" % hi, "_drop:=%g" % args.drop,
-                              "_time_scale:=%g" % args.rtf, "_seed:=%d" % i, "_blackout:=" + blackout])
+    before = watch.relayed
+    relay = rosenv.start_node(["rosrun", "drl_nav", "scan_relay", "in:=/scan", "out:=/scan_relayed",
+                               "_latency_min:=%g" % lo, "_latency_max:=%g" % hi, "_drop:=%g" % args.drop,
+                               "_time_scale:=%g" % args.rtf, "_seed:=%d" % i, "_blackout:=" + blackout])
+    deadline = time.monotonic() + 120
+    while watch.relayed == before:
+        if relay.poll() is not None or time.monotonic() > deadline:
+            raise RuntimeError("the scan relay did not relay a scan (exit code %s)" % relay.poll())
+        time.sleep(0.05)
+    return relay
 
 
 def report(args, results, watch, lockstep):
