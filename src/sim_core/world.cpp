@@ -47,8 +47,9 @@ std::string stem(const std::string& path) {
   return b;
 }
 
-// Gazebo and the model database look in these folders for model:// URIs; our
-// own stand-ins for ground_plane and sun come last so a user's copies win.
+// Gazebo and the model database look in these folders for model:// URIs (GAZEBO_MODEL_PATH, SDF_PATH, then
+// ~/.gazebo/models, then models/ beside the world); our own stand-ins for ground_plane and sun come last so a
+// user's copies win.
 sdf::ParserConfig parserConfig(const std::string& world_dir) {
   sdf::ParserConfig config;
   std::vector<std::string> dirs;
@@ -60,6 +61,8 @@ sdf::ParserConfig parserConfig(const std::string& world_dir) {
     while (std::getline(ss, item, ':'))
       if (!item.empty()) dirs.push_back(item);
   }
+  // Where Gazebo itself keeps the models it has downloaded or the user has added.
+  if (const char* home = std::getenv("HOME")) dirs.push_back(std::string(home) + "/.gazebo/models");
   dirs.push_back(world_dir + "/models");
   dirs.push_back(world_dir + "/../models");
   if (std::string(DRL_NAV_MODELS_DIR).size()) dirs.push_back(DRL_NAV_MODELS_DIR);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <fstream>
 
@@ -344,4 +345,28 @@ TEST(MakeEpisodes, TheSeedFixesTheEpisodesAndTheLimitsHold) {
   expectWorldError([&] { drawEpisodes(w, c); }, {"two_rooms", "0 of 20 episodes"});
   c.count = 0;
   expectWorldError([&] { drawEpisodes(w, c); }, {"count must be >= 1"});
+}
+
+TEST(World, IncludesResolveFromGazebosOwnModelFolder) {
+  // A model in ~/.gazebo/models, as Gazebo's model database leaves it: found by model:// with no path set.
+  const std::string home = testing::TempDir() + "gazebo_home";
+  const std::string model = home + "/.gazebo/models/crate";
+  ASSERT_EQ(std::system(("mkdir -p " + model).c_str()), 0);
+  std::ofstream(model + "/model.config")
+      << "<?xml version='1.0'?><model><name>crate</name><version>1.0</version><sdf version='1.6'>model.sdf</sdf>"
+         "</model>";
+  std::ofstream(model + "/model.sdf") << "<?xml version='1.0'?><sdf version='1.6'>" +
+                                             boxModel("crate", "0 0 0 0 0 0", "0 0 0.25 0 0 0") + "</sdf>";
+  const std::string world = writeTemp("uses_crate.sdf", sdfWorld("<include><uri>model://crate</uri><name>crate_1</name>"
+                                                                 "<pose>2 1 0 0 0 0</pose></include>"));
+  const char* saved = std::getenv("HOME");
+  const std::string saved_home = saved ? saved : "";
+  setenv("HOME", home.c_str(), 1);
+  unsetenv("GAZEBO_MODEL_PATH");
+  World w;
+  EXPECT_NO_THROW(w = loadWorld(world, 0.3));
+  if (saved) setenv("HOME", saved_home.c_str(), 1);
+  ASSERT_EQ(w.obstacles.size(), 1u);
+  EXPECT_NEAR(w.obstacles[0].pose.p.x, 2.0, 1e-9);
+  EXPECT_NEAR(w.obstacles[0].pose.p.y, 1.0, 1e-9);
 }
