@@ -579,22 +579,23 @@ void Simulator::drawPerturbation() {
   episode_ = configured();
   if (p.enabled) {
     // Every field is drawn, set or not, in one order: a range added later shifts none of the others' draws.
-    auto draw = [&](const Range& r, double configured) {
-      const double u = std::uniform_real_distribution<double>(0.0, 1.0)(perturb_rng_);
-      return r.set() ? r.lo + u * (r.hi - r.lo) : configured;
+    auto uniform = [&] { return std::uniform_real_distribution<double>(0.0, 1.0)(perturb_rng_); };
+    auto draw = [&](const Range& r, double& value) {
+      const double u = uniform();
+      if (r.set()) value = r.lo + u * (r.hi - r.lo);
     };
-    episode_.lidar_noise = draw(p.lidar_noise, episode_.lidar_noise);
-    episode_.dropout = draw(p.dropout, 0.0);
+    draw(p.lidar_noise, episode_.lidar_noise);
+    draw(p.dropout, episode_.dropout);
     // Whole periods from lo to hi, each as likely.
-    const double u = std::uniform_real_distribution<double>(0.0, 1.0)(perturb_rng_);
+    const double u = uniform();
     if (p.latency.set()) {
       const int lo = static_cast<int>(std::ceil(p.latency.lo)), hi = static_cast<int>(std::floor(p.latency.hi));
       episode_.latency = std::max(0, std::min(hi, lo + static_cast<int>(std::floor(u * (hi - lo + 1)))));
     }
-    episode_.wheel_noise = draw(p.wheel_noise, episode_.wheel_noise);
-    episode_.friction = draw(p.friction, 1.0);
-    episode_.mass = draw(p.mass, episode_.mass);
-    episode_.torque = draw(p.torque, episode_.torque);
+    draw(p.wheel_noise, episode_.wheel_noise);
+    draw(p.friction, episode_.friction);
+    draw(p.mass, episode_.mass);
+    draw(p.torque, episode_.torque);
   }
   lidar_->perturb(episode_.lidar_noise, episode_.dropout);
   ode_->wheel_mu = episode_.friction;

@@ -7,7 +7,6 @@ sectors from the latest scan or cloud (drl_nav.ros.sensors), the state as in tra
 deterministic policy's action, the safety layer (drl_nav.planning.safety), cmd_vel. The goal ends reached,
 or aborted with its reason (drl_nav.planning.safety.GoalMonitor)."""
 import math
-import threading
 
 import actionlib
 import numpy as np
@@ -34,11 +33,7 @@ from drl_nav.rl.rewards import load_config
 from drl_nav.rl.state import build_state
 from drl_nav.ros.guide import check_guidance
 from drl_nav.ros.mapper_client import MapReader
-from drl_nav.ros.sensors import SectorInput
-
-TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException,
-             tf2_ros.TimeoutException)
-
+from drl_nav.ros.sensors import TF_ERRORS, SectorInput
 
 class Navigator:
     def __init__(self, agent, run, config, input_kind, guidance, base_frame="base_link", odom_frame="odom",
@@ -53,7 +48,6 @@ class Navigator:
         self.monitor = GoalMonitor(config.goal, load_config()["goal_radius"])
         self.guide = self._guide(guidance, baseline_config)
         self.odom_stamp = None
-        self.lock = threading.Lock()
         self.cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.status = rospy.Publisher("~status", String, queue_size=10)
         self.current_goal = rospy.Publisher("move_base/current_goal", PoseStamped, queue_size=1, latch=True)
@@ -162,12 +156,13 @@ class Navigator:
                 distance, heading = self.guide.relative_goal(pose, distance, heading, self.map.grid)
             state = build_state(self.input.sectors(), distance, heading, prev_action)
             action = np.clip(self.agent.act(state, deterministic=True), -1.0, 1.0)
-            v, w = self.safety.filter(*to_velocity(action), self.period, self.input.age(now),
+            scan_age = self.input.age(now)
+            v, w = self.safety.filter(*to_velocity(action), self.period, scan_age,
                                       None if self.odom_stamp is None else (now - self.odom_stamp).to_sec(),
                                       self.input.planar_points())
             self.send(v, w)
             prev_action = np.asarray(action, np.float32)
-            self.report(pose, frame, now, v, w)
+            self.report(pose, frame, now, v, w, scan_age)
             rate.sleep()
         self.stop()
 
@@ -176,7 +171,7 @@ class Navigator:
         """(distance, heading error) of the goal from the pose: the simulator's definition (thesis eq. 2)."""
         return math.hypot(gx - pose[0], gy - pose[1]), wrap(math.atan2(gy - pose[1], gx - pose[0]) - pose[2])
 
-    def report(self, pose, frame, now, v, w):
+    def report(self, pose, frame, now, v, w, age):
         feedback = MoveBaseFeedback()
         feedback.base_position.header.stamp, feedback.base_position.header.frame_id = now, frame
         feedback.base_position.pose.position.x, feedback.base_position.pose.position.y = pose[0], pose[1]
@@ -185,7 +180,6 @@ class Navigator:
         self.server.publish_feedback(feedback)
         # What the safety layer did with this period's command, and the input's age: how a test (or a user)
         # tells that the robot never drove on a stale scan.
-        age = self.input.age(now)
         self.status.publish(String("%.3f %s v=%.3f w=%.3f scan_age=%s" % (
             now.to_sec(), self.safety.reason or "ok", v, w, "none" if age is None else "%.3f" % age)))
 

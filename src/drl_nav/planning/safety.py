@@ -6,7 +6,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from drl_nav.common.config import load, load_file, positive
+from drl_nav.common.config import load_file, positive
 
 
 @dataclass
@@ -64,10 +64,6 @@ class NavigateConfig:
 def load_navigate_config(path):
     """config/navigate.yaml, or another file of the fields it changes."""
     return load_file(NavigateConfig, path)
-
-
-def navigate_config(values=None, source="navigate parameters"):
-    return load(NavigateConfig, values or {}, source)
 
 
 class SafetyLayer:

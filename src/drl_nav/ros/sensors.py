@@ -13,6 +13,9 @@ import tf2_ros
 from drl_nav.rl import state as rules
 
 FLOAT32 = 7  # sensor_msgs/PointField.FLOAT32
+# What a tf lookup raises when it cannot place a frame (yet).
+TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException,
+             tf2_ros.TimeoutException)
 
 
 def rotation_matrix(q):
@@ -77,8 +80,7 @@ class SectorInput:
             return np.eye(3), np.zeros(3)
         try:
             t = self.tf.lookup_transform(self.base_frame, frame, rospy.Time(0), rospy.Duration(0.05)).transform
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException,
-                tf2_ros.TimeoutException) as e:
+        except TF_ERRORS as e:
             self.problem("frame:" + frame, "no transform %s -> %s (%s): its messages are skipped" % (
                 frame, self.base_frame, e))
             return None

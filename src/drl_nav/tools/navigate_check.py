@@ -44,6 +44,7 @@ class Watch:
     def __init__(self, stale_after):
         self.stale_after = stale_after
         self.lock = threading.Lock()
+        self.now = 0.0  # the simulator's clock, as its observations tell it
         self.begin(float("inf"))
         rospy.Subscriber("/sim/observation", StepObservation, self.on_observation, queue_size=50)
         rospy.Subscriber("/navigator/status", String, self.on_status, queue_size=50)
@@ -52,7 +53,7 @@ class Watch:
 
     def begin(self, t0):
         with self.lock:
-            self.t0, self.now, self.goal_at, self.collision_at, self.collision_stale = t0, 0.0, None, None, False
+            self.t0, self.goal_at, self.collision_at, self.collision_stale = t0, None, None, False
             self.scan_age, self.closest, self.distance = 0.0, float("inf"), float("inf")
 
     def on_observation(self, o):
