@@ -21,9 +21,14 @@ APT_PACKAGES := \
   libode-dev libsdformat-dev libyaml-cpp-dev libgtest-dev liboctomap-dev octomap-tools \
   python3-numpy python3-scipy python3-yaml python3-pytest python3-matplotlib python3-torch \
   rviz xvfb xauth imagemagick libgl1-mesa-dri python3-visualization-msgs libvisualization-msgs-dev \
-  python3-actionlib python3-move-base-msgs
+  python3-actionlib python3-move-base-msgs python3-venv
 
-.PHONY: all deps build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
+# The grid runs on Ray, which only PyPI has: a venv beside Debian's packages (numpy pinned to Debian's, which
+# Ray's wheel would otherwise replace). rosrun drl_nav experiments starts itself in it.
+VENV := .venv
+RAY_VERSION := 2.61.0
+
+.PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
   retrain-dynamic clean
 
 all: build
@@ -37,12 +42,19 @@ deps:
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
+venv: $(VENV)/ray-$(RAY_VERSION).installed
+$(VENV)/ray-$(RAY_VERSION).installed: | deps
+	/usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(VENV)/bin/pip install -q --disable-pip-version-check "ray==$(RAY_VERSION)" \
+	  "numpy==$$(/usr/bin/python3 -c 'import numpy; print(numpy.__version__)')"
+	touch $@
+
 build: deps
 	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release -j$(JOBS)
 
 # gtest (core), rostest (wiring), pytest (tools). catkin_make run_tests exits 0
 # even when a test fails: catkin_test_results gives the verdict.
-test: build
+test: build venv
 	rm -rf $(WS)/build/test_results
 	cd $(WS) && catkin_make run_tests -j$(JOBS)
 	cd $(WS) && catkin_test_results build/test_results
@@ -71,15 +83,15 @@ results: build
 # Each grid from scratch, by its recipe (config/grids/<grid>.yaml says what and how long), resumable: run it again
 # after an interruption. Each finished run is validated, evaluated and copied into results/grids/<grid>/; then the
 # grid's report is written.
-retrain: build
+retrain: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/rest.yaml
-retrain-initial-zero: build
+retrain-initial-zero: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/initial_zero.yaml
-retrain-thesis-method: build
+retrain-thesis-method: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/thesis_method.yaml
 # Among moving obstacles: five combinations x 3 seeds trained in train_dynamic, tested on sparse_dynamic and crowd
 # (and on the static worlds) beside A*+DWA.
-retrain-dynamic: build
+retrain-dynamic: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/dynamic.yaml
 
 clean:

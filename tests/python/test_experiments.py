@@ -70,8 +70,8 @@ def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp
     make_run(runs, "sac", "dense", 0, (64, 56), evaluations=False)  # trained before, never evaluated
     events, polls = [], {"sac_dense_s1": 2, "td3_dense_s0": 6, "td3_dense_s1": 9}
 
-    def launch_training(args, out):
-        name = os.path.basename(next(a for a in args if a.startswith("run_dir:="))[len("run_dir:="):])
+    def launch_training(name, algorithm, reward, seed, steps, world, guidance, rewards_file, config_file):
+        assert (steps, world, guidance) == (110000, "train", "direct")
         events.append(("train", name))
 
         def finish():
@@ -80,8 +80,8 @@ def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp
             events.append(("trained", name))
         return FakeProcess(polls[name], finish)
 
-    def launch_evaluation(runs_dir, name, steps, out):
-        assert (runs_dir, steps) == (str(runs), 110000)
+    def launch_evaluation(name, steps):
+        assert steps == 110000
         events.append(("evaluate", name))
 
         def finish():
@@ -90,8 +90,8 @@ def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp
             events.append(("evaluated", name))
         return FakeProcess(3, finish, exit_code=1 if name == "td3_dense_s1" else 0)
 
-    failed = scheduler.train(str(runs), ["sac", "td3"], ["dense"], [0, 1], 110000, jobs=2, evaluate_finished=True,
-                      launch_training=launch_training, launch_evaluation=launch_evaluation)
+    failed = scheduler.train(str(runs), ["sac", "td3"], ["dense"], [0, 1], 110000, launch_training,
+                             launch_evaluation, capacity=lambda: 2, evaluate_finished=True)
     assert [e[1] for e in events if e[0] == "train"] == ["sac_dense_s1", "td3_dense_s0", "td3_dense_s1"]
     # The baseline and what was trained before are evaluated from the start; each run once its training ends.
     # td3_dense_s1's evaluation fails, and is tried once more.
@@ -123,8 +123,8 @@ def test_a_trainer_that_died_resumes_while_it_gets_further_then_is_named_and_not
     evaluations, launches = [], []
     deaths = iter([12000, 14000, 14000])  # one further, then where it died before
 
-    def launch_training(args, out):
-        launches.append([a for a in args if a.startswith(("run_dir:=", "resume:="))])
+    def launch_training(name, *_):
+        launches.append((name, (runs / name / "checkpoint.pt").exists()))
         reached = next(deaths)
 
         def died():  # after one evaluation at 10,000 steps; roslaunch still exits 0
@@ -136,13 +136,14 @@ def test_a_trainer_that_died_resumes_while_it_gets_further_then_is_named_and_not
             (d / "checkpoint.pt").write_bytes(b"x")
         return FakeProcess(2, died)
 
-    failed = scheduler.train(str(runs), ["sac"], ["dense", "slam"], [0], 110000, jobs=2, evaluate_finished=True,
-                      launch_training=launch_training,
-                      launch_evaluation=lambda *a: evaluations.append(a[1]) or FakeProcess(1, lambda: None))
+    failed = scheduler.train(str(runs), ["sac"], ["dense", "slam"], [0], 110000, launch_training,
+                             lambda name, steps: evaluations.append(name) or FakeProcess(1, lambda: None),
+                             capacity=lambda: 2, evaluate_finished=True)
     assert failed == ["sac_slam_s0"] and "sac_slam_s0" not in evaluations
-    run = "resume:=" + str(runs / "sac_slam_s0")
-    assert launches == [["run_dir:=" + str(runs / "sac_slam_s0")], [run], [run]]
+    # New, then resumed from its checkpoint twice.
+    assert launches == [("sac_slam_s0", False), ("sac_slam_s0", True), ("sac_slam_s0", True)]
     out = capsys.readouterr().out
+    assert "train sac_slam_s0 (resume from 10000 steps)" in out
     assert "sac_slam_s0: stopped at 12000 of 110000 steps (exit 0); starting it again" in out
     assert "sac_slam_s0: stopped at 14000 of 110000 steps (exit 0); starting it again" in out
     assert ("sac_slam_s0: stopped at 14000 of 110000 steps, no further than before this start (exit 0); run the same "
@@ -282,9 +283,8 @@ def test_a_stopped_grid_stops_its_trainings_and_evaluations(tmp_path, monkeypatc
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(scheduler.time, "sleep", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        scheduler.train(str(runs), ["sac"], ["dense"], [0, 1], 110000, jobs=3, evaluate_finished=True,
-                 launch_training=lambda args, out: launch("sac_dense_s1"),
-                 launch_evaluation=lambda runs_dir, name, steps, out: launch(name))
+        scheduler.train(str(runs), ["sac"], ["dense"], [0, 1], 110000, lambda *_: launch("sac_dense_s1"),
+                        lambda name, steps: launch(name), capacity=lambda: 3, evaluate_finished=True)
     assert len(procs) == 3 and all(p.poll() == 0 for p in procs)
     assert sorted(f for f in os.listdir(tmp_path) if f.endswith(".stopped")) == [
         "astar_dwa.stopped", "sac_dense_s0.stopped", "sac_dense_s1.stopped"]
@@ -403,12 +403,23 @@ def test_status_tells_how_far_each_run_has_got(tmp_path):
     early.mkdir()
     (early / "episodes.csv").write_text("episode,total_steps\n0,120\n1,2345\n")
     text = st.status(str(tmp_path), ["sac", "td3", "ddpg"], ["dense"], [0], 110000)
-    assert "| sac_dense_s0 | 110000/110000 | picked 110k (97 %) | 64/64 | 59/64 |" in text
-    assert "| td3_dense_s0 | 110000/110000 | validation 3/3, validation_open 1/3 | — | — |" in text
-    assert "| ddpg_dense_s0 | 2345/110000 | — | — | — |" in text
-    assert "| astar_dwa | — | — | — | — |" in text
+    assert "| sac_dense_s0 | 110000/110000 | picked 110k (97 %) | 64/64 | 59/64 | — |" in text
+    assert "| td3_dense_s0 | 110000/110000 | validation 3/3, validation_open 1/3 | — | — | — |" in text
+    assert "| ddpg_dense_s0 | 2345/110000 | — | — | — | — |" in text
+    assert "| astar_dwa | — | — | — | — | — |" in text
     assert text.endswith("2 of 3 runs trained to 110000 steps, 1 validated, 1 of 4 (baseline included) evaluated on "
                          "every test world (sparse, cluttered).")
+    # On Ray: where each task runs, from the grid's state file, and its last progress line.
+    line = "grid: 2345 of 330000 steps trained (1 %); ... so it ends in about 2 h 10 min"
+    state = {"tasks": {"ddpg_dense_s0": {"kind": "train", "node_ip": "10.0.0.2", "attempt": 2, "state": "running",
+                                         "since": time.time() - 190},
+                       "sac_dense_s0": {"kind": "evaluate", "node_ip": "10.0.0.3", "attempt": 1, "state": "ended",
+                                        "since": time.time() - 900}},
+             "progress": {"line": line, "eta_s": 7800.0, "at": time.time() - 125}}
+    text = st.status(str(tmp_path), ["sac", "td3", "ddpg"], ["dense"], [0], 110000, cluster=state)
+    assert "| ddpg_dense_s0 | 2345/110000 | — | — | — | training on 10.0.0.2 (attempt 2, 3 min) |" in text
+    assert "| sac_dense_s0 | 110000/110000 | picked 110k (97 %) | 64/64 | 59/64 | — |" in text
+    assert text.endswith("Last progress, 2 min ago: " + line)
 
 
 @pytest.mark.parametrize("argv, said", [

@@ -12,6 +12,7 @@ from drl_nav.experiments.pipeline import evaluate_all, publish
 from drl_nav.experiments.recipes import grid_root, load_recipe
 from drl_nav.experiments.scheduler import train
 from drl_nav.experiments.status import status
+from drl_nav.experiments.sync import read_state
 from drl_nav.rl.config import load_train_file
 from drl_nav.rl.rewards import load_config
 from drl_nav.rl.validation import DEFAULT_WORLDS
@@ -90,7 +91,16 @@ def parser():
         common(p)
         grid(p)
         p.add_argument("--jobs", type=at_least(1), default=1,
-                       help="trainings (and, with all, evaluations) at once: at most one per core")
+                       help="without --address: the CPUs of the local Ray, so the trainings (and, with all, "
+                       "evaluations) at once: at most one per core")
+        p.add_argument("--address", default="", help="a Ray cluster's address (head:port, as `ray start --head` "
+                       "printed); its CPUs set how many run at once. Default: a local Ray of --jobs CPUs")
+        p.add_argument("--shared-runs", action="store_true", help="--runs is the same folder on every node (a "
+                       "shared file system): tasks work in it instead of sending each checkpoint to the head")
+        p.add_argument("--retries", type=at_least(0), default=3, help="times a task whose node or worker died "
+                       "is run again elsewhere, from the run's last checkpoint")
+        p.add_argument("--gpus-per-run", type=float, default=0.0, help="GPUs each training asks Ray for (the "
+                       "learner then runs on CUDA where the node has it); default 0: CPU")
         p.add_argument("--world", default="train")
         p.add_argument("--guidance", choices=GUIDANCE, default="direct",
                        help="the state's goal: the true goal (the thesis's) or the path guide's (train.launch)")
@@ -114,6 +124,7 @@ def parser():
     p = sub.add_parser("status", help="where each run of a grid stands: training, validation, test worlds")
     common(p)
     grid(p)
+    p.add_argument("--address", default="", help="a Ray cluster's address: its nodes and CPUs too")
     p = sub.add_parser("publish", help="copy finished runs' small files into the grid's folder")
     common(p)
     p.add_argument("--to", required=False, default="")
@@ -159,10 +170,14 @@ def main(argv=None):
 
     if args.command in ("train", "all"):
         steps = budget(args.steps)
-        failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, args.world, args.jobs,
-                       args.guidance, args.rewards_file, evaluate_finished=args.command == "all",
-                       config_file=args.config_file, combinations=args.combinations, test_worlds=args.test_worlds,
-                       validation_worlds=args.validation_worlds)
+        from drl_nav.experiments.cluster import Cluster  # Ray: the grid's commands only
+        with Cluster(args.runs, args.address, args.jobs, args.shared_runs, args.retries, args.gpus_per_run) as c:
+            failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, c.train,
+                           lambda name, budget_steps: c.evaluate(name, budget_steps, args.test_worlds,
+                                                                 args.validation_worlds),
+                           c.capacity, args.world, args.guidance, args.rewards_file,
+                           evaluate_finished=args.command == "all", config_file=args.config_file,
+                           combinations=args.combinations, test_worlds=args.test_worlds, on_progress=c.progress)
         if failed:
             log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))
             return 1
@@ -176,8 +191,11 @@ def main(argv=None):
                      min_steps=budget(args.steps), only=args.only, guidance=args.guidance,
                      validation_worlds=args.validation_worlds)
     elif args.command == "status":
+        if args.address:
+            from drl_nav.experiments.cluster import cluster_view
+            print("\n".join(cluster_view(args.address)) + "\n")
         print(status(args.runs, args.algorithms, args.rewards, args.seeds, budget(args.steps), args.combinations,
-                     args.test_worlds, args.validation_worlds))
+                     args.test_worlds, args.validation_worlds, read_state(args.runs)))
     elif args.command == "publish":
         publish(args.runs, args.to, budget(args.steps), args.test_worlds)
     elif args.command == "report":

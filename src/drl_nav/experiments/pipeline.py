@@ -30,11 +30,12 @@ def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="dire
         + (["config:=" + os.path.abspath(config_file)] if config_file else [])
 
 
-def start_evaluation(runs, name, steps, out, test_worlds=WORLDS, validation_worlds=DEFAULT_WORLDS):
+def start_evaluation(runs, name, steps, out, test_worlds=WORLDS, validation_worlds=DEFAULT_WORLDS, preexec_fn=None):
     """`experiments evaluate` of one run (or the baseline) in a process of its own, output to `out`."""
     return subprocess.Popen(["rosrun", "drl_nav", "experiments", "evaluate", "--runs", runs, "--only", name,
                              "--steps", str(steps), "--test-worlds"] + list(test_worlds) + ["--validation-worlds"]
-                            + list(validation_worlds), stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+                            + list(validation_worlds), stdout=out, stderr=subprocess.STDOUT, start_new_session=True,
+                            preexec_fn=preexec_fn)
 
 
 def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance=""):

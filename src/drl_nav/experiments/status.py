@@ -1,5 +1,7 @@
-"""Where a grid's runs stand: trained, validated, evaluated; the table `experiments status` prints."""
+"""Where a grid's runs stand: trained, validated, evaluated, and where each task runs; the table `experiments
+status` prints."""
 import os
+import time
 
 from drl_nav.common.names import BASELINE, WORLDS, run_name
 from drl_nav.common.rundir import BEST, SELECTED, RunDir, cut_short
@@ -56,12 +58,25 @@ def validation_state(run_dir, worlds=DEFAULT_WORLDS):
     return ", ".join(done) or "not started"
 
 
+def task_state(task, now):
+    """A task of the grid's state file (drl_nav.experiments.sync) in words: 'training on 10.0.0.2 (attempt 2,
+    12 min)'; '—' for one that ended."""
+    if not task or task.get("state") != "running":
+        return "—"
+    return "%s on %s (attempt %d, %d min)" % ("training" if task["kind"] == "train" else "evaluating",
+                                              task["node_ip"], task["attempt"], (now - task["since"]) // 60)
+
+
 def status(runs, algorithms, rewards, seeds, steps, combinations=None, worlds=WORLDS,
-           validation_worlds=DEFAULT_WORLDS):
-    """A table of the grid's runs: steps trained, validation, the test worlds' goals; and a count of each.
-    combinations: the (algorithm, reward) pairs, where not every algorithm with every reward."""
-    lines = ["| Run | Trained | Validation | " + " | ".join(w.capitalize() for w in worlds) + " |",
-             "|---|---|---|" + "---|" * len(worlds)]
+           validation_worlds=DEFAULT_WORLDS, cluster=None):
+    """A table of the grid's runs: steps trained, validation, the test worlds' goals, where its task runs; and a
+    count of each. combinations: the (algorithm, reward) pairs, where not every algorithm with every reward.
+    cluster: the grid's state file (sync.read_state), whose tasks and last progress line are shown; a grid that
+    is not running leaves its last tasks as they were, which the line's age tells."""
+    cluster = cluster or {"tasks": {}}
+    now = time.time()
+    lines = ["| Run | Trained | Validation | " + " | ".join(w.capitalize() for w in worlds) + " | Task |",
+             "|---|---|---|" + "---|" * len(worlds) + "---|"]
     pairs = combinations or [(a, r) for a in algorithms for r in rewards]
     names = [run_name(a, r, s) for s in seeds for a, r in pairs] + [BASELINE]
     counts = {"trained": 0, "validated": 0, "evaluated": 0}
@@ -71,15 +86,20 @@ def status(runs, algorithms, rewards, seeds, steps, combinations=None, worlds=WO
         got = [goals(run_dir, world) or "—" for world in worlds]
         counts["evaluated"] += not any(run.evaluation_shortfall(world) for world in worlds)
         if name == BASELINE:
-            lines.append("| %s | — | — | %s |" % (name, " | ".join(got)))
+            lines.append("| %s | — | — | %s | %s |" % (name, " | ".join(got),
+                                                       task_state(cluster["tasks"].get(name), now)))
             continue
         done, so_far = run.trained_steps(), run.steps_so_far()
         counts["trained"] += done >= steps
         state = validation_state(run_dir, validation_worlds) if done >= steps else "—"
         counts["validated"] += state.startswith("picked")
-        lines.append("| %s | %s | %s | %s |" % (name, "%d/%d" % (so_far, steps) if so_far else "not started",
-                                               state, " | ".join(got)))
+        lines.append("| %s | %s | %s | %s | %s |" % (name, "%d/%d" % (so_far, steps) if so_far else "not started",
+                                                    state, " | ".join(got), task_state(cluster["tasks"].get(name),
+                                                                                       now)))
     lines += ["", "%d of %d runs trained to %d steps, %d validated, %d of %d (baseline included) evaluated on every "
               "test world (%s)." % (counts["trained"], len(names) - 1, steps, counts["validated"],
                                    counts["evaluated"], len(names), ", ".join(worlds))]
+    if cluster.get("progress"):
+        lines.append("Last progress, %d min ago: %s" % ((now - cluster["progress"]["at"]) // 60,
+                                                      cluster["progress"]["line"]))
     return "\n".join(lines)

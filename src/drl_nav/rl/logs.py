@@ -24,11 +24,13 @@ class CsvLog:
 
     def __init__(self, path, fields):
         self.path, self.fields = path, list(fields)
-        new = not os.path.exists(path)
+        # Empty: created by a run killed before its header reached the disk, or copied so from its node.
+        new = not os.path.exists(path) or os.path.getsize(path) == 0
         self.file = open(path, "a", newline="")
         self.writer = csv.DictWriter(self.file, fieldnames=self.fields, extrasaction="ignore")
         if new:
             self.writer.writeheader()
+            self.file.flush()
 
     def write(self, row):
         self.writer.writerow(row)
