@@ -10,6 +10,7 @@
   <arg name="steps" default="0" doc="total env steps; 0: config/train.yaml's"/>
   <arg name="run_dir" default="" doc="default: ./runs/&lt;algorithm&gt;_&lt;reward&gt;_s&lt;seed&gt;_&lt;time&gt;"/>
   <arg name="resume" default="" doc="a run directory to continue"/>
+  <arg name="device" default="cpu" doc="the learner's torch device: cpu, or cuda (cuda:N) where torch here has one; the simulator stays on the CPU"/>
   <arg name="world" default="train" doc="the training world: a name in worlds/ or a path to an SDF file"/>
   <arg name="config" default="$(find drl_nav)/config/train.yaml" doc="the training configuration, or a file of the fields it changes"/>
   <arg name="rewards" default="$(find drl_nav)/config/rewards.yaml" doc="the reward coefficients, or a file of those it changes"/>
@@ -38,6 +39,7 @@
     <param name="steps" value="$(arg steps)"/>
     <param name="run_dir" value="$(arg run_dir)"/>
     <param name="resume" value="$(arg resume)"/>
+    <param name="device" value="$(arg device)"/>
     <param name="world" value="$(arg world)"/>
     <param name="config" value="$(arg config)"/>
     <param name="rewards" value="$(arg rewards)"/>

@@ -268,3 +268,31 @@ def test_a_kill_between_the_buffer_and_the_checkpoint_leaves_a_consistent_pair(t
     (run / "buffer_0000900.npz").write_bytes(b"not a buffer")
     with pytest.raises(ValueError, match="buffer_0000900.npz: not a readable replay buffer"):
         Trainer(env, make_agent("sac", env.obs_dim, env.act_dim, cfg), cfg, str(run), resume=True)
+
+
+def test_the_learner_runs_on_the_device_it_is_given_and_checkpoints_load_without_it(tmp_path):
+    from drl_nav.agents.base import torch_device
+
+    with pytest.raises(ValueError, match="'gpu': not a torch device"):
+        torch_device("gpu")
+    devices = [torch_device("cpu")]
+    if torch.cuda.is_available():
+        devices.append(torch_device("cuda"))
+    else:  # asked for a GPU this machine lacks: refused, not trained on the CPU unawares
+        with pytest.raises(ValueError, match="'cuda': torch .* here sees 0 CUDA device"):
+            torch_device("cuda")
+    env = PointGoal(0)
+    for device in devices:
+        for algorithm, memory in (("sac", "none"), ("td3", "none"), ("sac", "gru")):
+            cfg = resolve_config(dict(SMALL, steps=300, start_steps=100, batch_size=16,
+                                      memory={"kind": memory, "length": 4, "burn_in": 2}))
+            agent = make_agent(algorithm, env.obs_dim, env.act_dim, cfg).to(device)
+            run = tmp_path / ("%s_%s_%s" % (algorithm, memory, device.type))
+            Trainer(env, agent, cfg, str(run)).run(progress=False)
+            assert all(p.device.type == device.type for m in agent.modules.values() for p in m.parameters())
+            # Written from CPU copies: it loads (and acts alike) where there is no GPU.
+            back = load_agent(str(run / "checkpoint.pt"))
+            obs = PointGoal(3).reset()
+            agent.reset()
+            back.reset()
+            assert np.allclose(back.act(obs, deterministic=True), agent.act(obs, deterministic=True), atol=1e-5)

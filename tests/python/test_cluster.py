@@ -15,9 +15,9 @@ from drl_nav.common.rundir import RunDir
 from drl_nav.experiments import cluster, sync
 from drl_nav.ros.launch import free_port, loopback_env
 
-TINY = {"steps": 3000, "start_steps": 300, "batch_size": 32, "hidden": [16, 16], "eval_every": 0,
-        "checkpoint_every": 500, "buffer_size": 5000, "log_every_updates": 20,
-        "env": {"max_steps": 40, "curriculum_start": 3.0, "curriculum_steps": 1000}}
+TINY_FILE = os.path.join(os.path.dirname(__file__), "..", "..", "config", "train_tiny.yaml")
+with open(TINY_FILE) as _f:
+    TINY = yaml.safe_load(_f)
 
 
 def tree(root):
@@ -120,13 +120,12 @@ def rows(path):
 
 def grid(runs, log, *extra):
     return subprocess.Popen(["rosrun", "drl_nav", "experiments", "train", "--runs", str(runs), "--rewards", "sparse",
-                             "--steps", str(TINY["steps"]), "--config-file", str(runs.parent / "tiny.yaml")]
+                             "--steps", str(TINY["steps"]), "--config-file", os.path.abspath(TINY_FILE)]
                             + list(extra), stdout=log, stderr=subprocess.STDOUT, env=loopback_env(free_port()))
 
 
 def test_a_grid_on_two_nodes_completes_when_one_dies_and_its_run_resumes_from_the_heads_checkpoint(tmp_path):
     assert os.path.exists(cluster.venv_python()), "no Ray: make venv (make test makes it first)"
-    (tmp_path / "tiny.yaml").write_text(yaml.safe_dump(TINY))
     runs = tmp_path / "runs"
     temp = tempfile.mkdtemp(prefix="rt", dir="/tmp")  # short: Ray's socket paths under it must fit 107 bytes
     head_port, worker_port = free_port(), free_port()

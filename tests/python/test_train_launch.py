@@ -6,6 +6,7 @@ import shutil
 import subprocess
 
 import pytest
+import torch
 import yaml
 
 from drl_nav.ros import launch as rosenv
@@ -112,6 +113,10 @@ def test_bad_names_are_refused_and_nothing_is_written(tmp_path, tiny_config):
     out = launch(tmp_path, guidance="maybe", run_dir=tmp_path / "d", config=tiny_config)
     assert "guidance: unknown 'maybe'" in out
     assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists() and not (tmp_path / "d").exists()
+    if not torch.cuda.is_available():  # a GPU asked for where there is none
+        out = launch(tmp_path, device="cuda", run_dir=tmp_path / "g", config=tiny_config)
+        assert "device 'cuda': torch" in out and "(train.launch device:=)" in out
+        assert not (tmp_path / "g").exists()
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(dict(TINY, batch_size="large")))
     out = launch(tmp_path, run_dir=tmp_path / "c", config=bad)

@@ -31,6 +31,20 @@ class Agent:
         self.rng = np.random.default_rng(self.seed)
         self.updates = 0
         self.modules, self.optimizers = {}, {}
+        self.device = torch.device("cpu")
+
+    def to(self, device):
+        """Puts the networks on a torch device ("cpu", "cuda", "cuda:1"); the optimisers follow them (torch moves
+        parameters in place), and so do the batches sample() gives. Checkpoints are written from CPU copies, so
+        that a run trained on a GPU resumes or is evaluated on a machine without one."""
+        self.device = torch.device(device)
+        for module in self.modules.values():
+            module.to(self.device)
+        return self
+
+    def tensor(self, obs):
+        """One observation as the networks take it: a batch of one, on their device."""
+        return to_tensor(obs).to(self.device)
 
     # The interface -----------------------------------------------------------------
     def act(self, obs, deterministic=False):
@@ -46,7 +60,10 @@ class Agent:
 
     def sample(self, buffer, batch, rng):
         """The batch update() takes: transitions for a memoryless agent (sequences for one with memory)."""
-        return buffer.sample(batch, rng)
+        return self.on_device(buffer.sample(batch, rng))
+
+    def on_device(self, batch):
+        return batch if self.device.type == "cpu" else {k: v.to(self.device) for k, v in batch.items()}
 
     def hyperparameters(self):
         return {"obs_dim": self.obs_dim, "act_dim": self.act_dim, "hidden": list(self.hidden), "gamma": self.gamma,
@@ -57,13 +74,13 @@ class Agent:
         tensors = {}
         for name, module in self.modules.items():
             for key, value in module.state_dict().items():
-                tensors["module/%s/%s" % (name, key)] = value
+                tensors["module/%s/%s" % (name, key)] = value.detach().cpu()
         groups = {}
         for name, opt in self.optimizers.items():
             sd = opt.state_dict()
             for idx, state in sd["state"].items():
                 for key, value in state.items():
-                    tensors["optim/%s/%d/%s" % (name, idx, key)] = torch.as_tensor(value)
+                    tensors["optim/%s/%d/%s" % (name, idx, key)] = torch.as_tensor(value).cpu()
             groups[name] = sd["param_groups"]
         tensors["rng/torch"] = torch.get_rng_state()
         meta = {"algorithm": self.name, "hyperparameters": self.hyperparameters(), "updates": self.updates,
@@ -119,6 +136,21 @@ def load_failure(error):
     if "WeightsUnpickler error:" in text:
         return "it holds more than tensors (%s), and is not run" % text.split("WeightsUnpickler error:")[-1].strip()
     return text or "%s: the file is empty or cut short" % type(error).__name__
+
+
+def torch_device(name):
+    """The learner's device from its name (cpu, cuda, cuda:N); a ValueError naming it where torch here has no such
+    device, so that a run asked for a GPU does not train on the CPU unawares."""
+    try:
+        device = torch.device(name)
+    except RuntimeError:
+        raise ValueError("device %r: not a torch device (cpu, cuda, cuda:N)" % name) from None
+    if device.type not in ("cpu", "cuda"):
+        raise ValueError("device %r: the learner runs on cpu or cuda" % name)
+    if device.type == "cuda" and (not torch.cuda.is_available() or (device.index or 0) >= torch.cuda.device_count()):
+        raise ValueError("device %r: torch %s here sees %d CUDA device(s)" % (name, torch.__version__,
+                                                                           torch.cuda.device_count()))
+    return device
 
 
 def to_tensor(obs):

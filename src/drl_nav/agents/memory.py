@@ -15,7 +15,6 @@ import numpy as np
 import torch
 from torch import nn
 
-from drl_nav.agents.base import to_tensor
 from drl_nav.agents.networks import GaussianActor, adam, frozen, mlp
 from drl_nav.agents.sac import SAC
 
@@ -35,7 +34,7 @@ def unroll(gru, obs, starts=None, h=None):
     for k in sorted(set(cols.tolist())):
         idx = rows[cols == k]
         again, _ = gru(obs[idx, k:])
-        steps = torch.arange(k, obs.shape[1])
+        steps = torch.arange(k, obs.shape[1], device=obs.device)
         out = out.index_put((idx[:, None], steps[None, :]), again)
     return out, out[:, -1]
 
@@ -98,12 +97,12 @@ class RecurrentSAC(SAC):
 
     def act(self, obs, deterministic=False):
         with torch.no_grad():
-            a, _, self.h = self.actor(to_tensor(obs).unsqueeze(0), h=self.h, deterministic=deterministic,
+            a, _, self.h = self.actor(self.tensor(obs).unsqueeze(0), h=self.h, deterministic=deterministic,
                                       with_log_prob=False)
-        return a[0, 0].numpy().astype(np.float32)
+        return a[0, 0].cpu().numpy().astype(np.float32)
 
     def sample(self, buffer, batch, rng):
-        return buffer.sample_sequences(batch, self.burn_in + self.length, rng)
+        return self.on_device(buffer.sample_sequences(batch, self.burn_in + self.length, rng))
 
     def update(self, b):
         starts = b["starts"]
@@ -158,7 +157,7 @@ class StackedSAC(SAC):
         return super().act(np.concatenate(frames), deterministic)
 
     def sample(self, buffer, batch, rng):
-        return buffer.sample_sequences(batch, self.frames, rng)
+        return self.on_device(buffer.sample_sequences(batch, self.frames, rng))
 
     def update(self, b):
         # Frame j of a window is part of its last step's episode when no episode starts after it: the others read

@@ -6,7 +6,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from drl_nav.agents.base import Agent, to_tensor
+from drl_nav.agents.base import Agent
 from drl_nav.agents.networks import Critic, GaussianActor, adam, frozen, soft_update
 
 
@@ -38,8 +38,8 @@ class SAC(Agent):
 
     def act(self, obs, deterministic=False):
         with torch.no_grad():
-            a, _ = self.actor(to_tensor(obs), deterministic=deterministic, with_log_prob=False)
-        return a[0].numpy().astype(np.float32)
+            a, _ = self.actor(self.tensor(obs), deterministic=deterministic, with_log_prob=False)
+        return a[0].cpu().numpy().astype(np.float32)
 
     def update(self, b):
         alpha = self.temperature.log_alpha.exp().detach()

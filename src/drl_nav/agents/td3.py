@@ -9,7 +9,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from drl_nav.agents.base import Agent, to_tensor
+from drl_nav.agents.base import Agent
 from drl_nav.agents.networks import Critic, DeterministicActor, adam, frozen, soft_update
 
 
@@ -36,7 +36,7 @@ class TD3(Agent):
 
     def act(self, obs, deterministic=False):
         with torch.no_grad():
-            a = self.actor(to_tensor(obs))[0].numpy()
+            a = self.actor(self.tensor(obs))[0].cpu().numpy()
         if not deterministic:
             a = a + self.rng.normal(0.0, self.exploration_noise, size=a.shape)
         return np.clip(a, -1.0, 1.0).astype(np.float32)

@@ -149,7 +149,8 @@ def run_stage(store, head_node, kind, name, job, shared):
     if kind == "train":
         inputs = _write_inputs(tempfile.mkdtemp(prefix="drl_nav_inputs_"), job["inputs"])
         args = train_command(os.path.join(root, name), job["algorithm"], job["reward"], job["seed"], job["steps"],
-                             job["world"], job["guidance"], inputs.get("rewards", ""), inputs.get("config", ""))
+                             job["world"], job["guidance"], inputs.get("rewards", ""), inputs.get("config", ""),
+                             job["device"])
         buffers = sorted(n for n in os.listdir(os.path.join(root, name)) if n.startswith("buffer_")) \
             if any(a.startswith("resume:=") for a in args) else []
         # On a line of its own: the last attempt's progress bar ended without one.
@@ -268,8 +269,10 @@ class Cluster:
                 return None
             with open(path) as f:
                 return f.read()
+        # Ray gives a task that asked for GPUs its own in CUDA_VISIBLE_DEVICES: the learner's cuda is one of them.
         job = dict(algorithm=algorithm, reward=reward, seed=seed, steps=steps, world=world, guidance=guidance,
-                   inputs={"rewards": text(rewards_file), "config": text(config_file)})
+                   inputs={"rewards": text(rewards_file), "config": text(config_file)},
+                   device="cuda" if self.gpus_per_run else "cpu")
         extra = {"num_gpus": self.gpus_per_run} if self.gpus_per_run else {}
         return self._submit("train", name, job, memory=TRAIN_MEMORY, **extra)
 

@@ -15,12 +15,14 @@ from drl_nav.rl.validation import DEFAULT_WORLDS, remove_pick
 from drl_nav.ros.launch import start_launch, wait_launch
 
 
-def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="direct", rewards_file="", config_file=""):
+def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="direct", rewards_file="", config_file="",
+                  device="cpu"):
     """train.launch's arguments for a new run or for the resume of an unfinished one. A resumed run keeps the
     reward coefficients and the training configuration it began with (its config.yaml); world and guidance must
-    match it, or the trainer refuses."""
+    match it, or the trainer refuses. device: the learner's, for this start only (a run may resume elsewhere)."""
     args = ["train.launch", "algorithm:=" + algorithm, "reward:=" + reward, "seed:=%d" % seed,
-            "steps:=%d" % steps, "world:=" + world, "guidance:=" + guidance]
+            "steps:=%d" % steps, "world:=" + world, "guidance:=" + guidance] + \
+        (["device:=" + device] if device != "cpu" else [])
     if RunDir(run_dir).exists(CHECKPOINT):
         return args + ["resume:=" + run_dir]
     if os.path.isdir(run_dir) and os.listdir(run_dir):

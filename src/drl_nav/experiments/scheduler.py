@@ -7,7 +7,6 @@ from drl_nav.common.names import BASELINE, WORLDS, run_name
 from drl_nav.common.rundir import RunDir
 from drl_nav.experiments.console import duration, log
 from drl_nav.experiments.status import evaluated, goals
-from drl_nav.rl.validation import DEFAULT_WORLDS
 from drl_nav.ros.launch import stop
 
 STOP_GRACE_S = 60

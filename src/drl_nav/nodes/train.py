@@ -9,6 +9,7 @@ import time
 import rospy
 import yaml
 
+from drl_nav.agents.base import torch_device
 from drl_nav.common import threads
 from drl_nav.common.config import ConfigError, as_dict
 from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS
@@ -116,6 +117,11 @@ def main(algorithm=None):
                  cell_area=resolution ** 2, guide=guide, initial_action=cfg.env.initial_action,
                  state_source=cfg.env.state_source, drawn_eval_episodes=DRAWN_EVAL_EPISODES)
     agent = make_agent(algorithm, OBS_DIM, ACT_DIM, cfg)
+    try:
+        agent.to(torch_device(p("device", "cpu")))
+    except ValueError as e:
+        rospy.logfatal("trainer: %s (train.launch device:=)", e)
+        return 2
     resume = bool(p("resume", ""))
     if resume and not RunDir(run_dir).exists(CHECKPOINT):
         # Stopped before its first checkpoint: nothing to go on from, and its logs describe steps no agent
@@ -130,8 +136,9 @@ def main(algorithm=None):
         rospy.logfatal("trainer: %s", e)
         return 2
     env.total_steps = trainer.total_steps
-    rospy.loginfo("trainer: %s with the %s reward, seed %d, %d steps -> %s%s", algorithm, reward.name, cfg.seed,
-                  cfg.steps, run_dir, " (resumed at step %d)" % trainer.total_steps if resume else "")
+    rospy.loginfo("trainer: %s with the %s reward, seed %d, %d steps -> %s%s%s", algorithm, reward.name, cfg.seed,
+                  cfg.steps, run_dir, " (resumed at step %d)" % trainer.total_steps if resume else "",
+                  "" if agent.device.type == "cpu" else ", learner on %s" % agent.device)
     t0 = time.time()
     try:
         try:

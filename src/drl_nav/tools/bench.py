@@ -39,6 +39,10 @@ lockstep_share_of_core     lockstep_2core_steps_per_s / the core's rate measured
     ~/sb3/bin/pip install --no-deps stable-baselines3==2.3.2 gymnasium==0.29.1 cloudpickle farama-notifications
     apt-get install python3-pandas
     rosrun drl_nav bench --peers ~/sb3/bin/python
+--cluster: instead of the above, drl_nav.tools.bench_cluster's figures: the wall time of one small grid
+    (config/train_tiny.yaml, 2 algorithms x 2 seeds) on a Ray cluster of one single-CPU node and of two, on this
+    machine (cluster_grid_1node_s, cluster_grid_2nodes_s), and their ratio, cluster_speedup_2nodes (goal >= 1.8).
+    Needs make venv.
 plan_ms                    one global plan (costmap and Dijkstra potential) across a 20 x 20 m map of 5 cm
                            cells with 40 boxes: the path guide and the baseline make one every second
 """
@@ -66,6 +70,7 @@ from drl_nav.rl.rewards import Reward, load_config
 from drl_nav.ros import launch as rosenv
 from drl_nav.ros.mapper_client import MapperClient
 from drl_nav.ros.sim_client import SimClient
+from drl_nav.tools.bench_cluster import cluster_figures
 from drl_nav.tools.bench_learner import learner_figures
 
 
@@ -218,7 +223,11 @@ def main():
     ap.add_argument("--peers", default="", metavar="PYTHON",
                     help="an interpreter that can import Stable-Baselines3 (see above): time its SAC update too")
     ap.add_argument("--updates", type=int, default=60, help="updates per timed learner figure")
+    ap.add_argument("--cluster", action="store_true", help="only the grid on one Ray node against two (see above)")
     args = ap.parse_args()
+    if args.cluster:
+        print(json.dumps(cluster_figures()))
+        return
 
     libdir = devel_lib()
     world_file = package_path("worlds", args.world + ".sdf")
