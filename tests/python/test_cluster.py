@@ -4,6 +4,7 @@ resumed from the last checkpoint the head had (make venv installs Ray; make test
 import csv
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
@@ -196,3 +197,27 @@ def test_a_log_copied_empty_from_a_node_gets_its_header_on_resume(tmp_path):
     log.write({"total_steps": 3000, "wall_s": 1.0})
     log.close()
     assert RunDir(tmp_path).trained_steps() == 3000
+
+
+def test_a_grid_on_the_local_ray_stopped_midway_checkpoints_its_training_and_resumes(tmp_path):
+    """Ray's workers run with SIGINT blocked, which their children would inherit: the stop's SIGINT must still
+    reach the trainer, which writes its checkpoint, and nothing of the run may be left running."""
+    runs = tmp_path / "runs"
+    log = open(tmp_path / "grid.log", "w")
+    proc = grid(runs, log, "--algorithms", "td3", "--seeds", "0", "--jobs", "1")
+    episodes = runs / "td3_sparse_s0" / "episodes.csv"
+    deadline = time.time() + 300
+    while time.time() < deadline and not (episodes.exists() and len(episodes.read_text().splitlines()) > 20):
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=180) == 130
+    log.close()
+    train_log = (runs / "td3_sparse_s0.train.log").read_text()
+    assert "interrupted at step" in train_log and "checkpoint in %s" % (runs / "td3_sparse_s0") in train_log
+    assert not cluster.node_processes(str(runs / "td3_sparse_s0")), "a process of the stopped run is left"
+    stopped_at = RunDir(runs / "td3_sparse_s0").steps_so_far()
+    assert 0 < stopped_at < TINY["steps"]
+    with open(tmp_path / "again.log", "w") as again:
+        assert grid(runs, again, "--algorithms", "td3", "--seeds", "0", "--jobs", "1").wait(timeout=600) == 0
+    assert RunDir(runs / "td3_sparse_s0").trained_steps() == TINY["steps"]
+    assert "resume from buffer_" in (runs / "td3_sparse_s0.train.log").read_text()

@@ -5,9 +5,10 @@ import os
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 PACKAGE_VIEW = os.path.join(ROOT, "catkin_ws", "src", "drl_nav")
 # Repository entries that are not part of the catkin package.
-# out/ and runs/ are what make demo and training write (git ignores them); results/ (the grids and the pilots) is
-# part of the package: evaluate.launch's default policy lies in it.
-NOT_PACKAGE = {".git", ".ci", ".gitignore", "catkin_ws", "Makefile", "README.md", "docs", ".pytest_cache", "out", "runs"}
+# out/ and runs/ are what make demo and training write, .venv/ what make venv makes (git ignores them); results/
+# (the grids and the pilots) is part of the package: evaluate.launch's default policy lies in it.
+NOT_PACKAGE = {".git", ".ci", ".gitignore", "catkin_ws", "Makefile", "README.md", "docs", ".pytest_cache", "out", "runs",
+               ".venv"}
 
 
 def test_every_package_entry_is_linked():

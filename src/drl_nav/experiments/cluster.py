@@ -108,11 +108,17 @@ def kill_processes(marker):
             os.kill(pid, signal.SIGKILL)
 
 
-def _die_with_parent():
-    """In the child, before exec: a SIGINT when the Ray worker that started it dies, as a stop would send; a node
-    that dies takes its launches with it instead of leaving them to train on alone."""
+def _child_setup():
+    """In a task's child, before exec. A Ray worker runs with SIGINT blocked, and a blocked signal stays blocked
+    across exec, down to roslaunch and its nodes: stop()'s SIGINT would wait there until the SIGKILL, and the
+    trainer would never write its checkpoint. So the mask is cleared and SIGINT and SIGTERM take their default
+    action (roslaunch and the nodes install their own). Then a SIGINT when the Ray worker dies, as a stop would
+    send: a node that dies takes its launches with it instead of leaving them to train on alone."""
     import ctypes
     import signal
+    signal.pthread_sigmask(signal.SIG_SETMASK, set())
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, signal.SIG_DFL)
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGINT)  # PR_SET_PDEATHSIG
 
 
@@ -157,10 +163,10 @@ def run_stage(store, head_node, kind, name, job, shared):
         log.write(("\n" if log.tell() else "") + "[experiments] %s on %s (%s), attempt %s\n" % (
             "resume from %s" % buffers[-1] if buffers else "new", node_ip, node_id[:12], token))
         log.flush()
-        proc = start_launch(args, log, preexec_fn=_die_with_parent)
+        proc = start_launch(args, log, preexec_fn=_child_setup)
     else:
         proc = start_evaluation(root, name, job["steps"], log, job["test_worlds"], job["validation_worlds"],
-                                preexec_fn=_die_with_parent)
+                                preexec_fn=_child_setup)
 
     def push():
         nonlocal sent
