@@ -17,6 +17,10 @@ def test_screenshot_of_a_bag(tmp_path):
     assert img.shape[0] >= 800 and img.shape[1] >= 1000
     # Not a blank window: rviz drew the panels, the grid and the trajectories.
     assert len(np.unique(img.reshape(-1, img.shape[-1])[:, :3], axis=0)) > 20
+    # No display in error: rviz writes the name of one in red (the RobotModel's was, 290 such pixels here, while
+    # the wheels' joint states went out unstamped and their transforms were unusable).
+    names = img[85:230, 45:170, :3].reshape(-1, 3)
+    assert ((names[:, 0] > 0.55) & (names[:, 1] < 0.3) & (names[:, 2] < 0.3)).sum() == 0
 
 
 def test_the_screenshot_shows_the_movers(tmp_path):

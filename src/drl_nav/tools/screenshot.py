@@ -116,7 +116,11 @@ def render(bag_path, png_path, rviz_config, urdf, seconds=10.0, display=None):
 
             def spin_joints():
                 while not stop.is_set():
-                    joints.publish(JointState(name=["left_wheel_joint", "right_wheel_joint"], position=[0.0, 0.0]))
+                    state = JointState(name=["left_wheel_joint", "right_wheel_joint"], position=[0.0, 0.0])
+                    # Stamped: robot_state_publisher gives the wheels' transforms the joint states' stamp, and
+                    # rviz's RobotModel reported an error on transforms stamped zero.
+                    state.header.stamp = rospy.Time.now()
+                    joints.publish(state)
                     time.sleep(0.1)
 
             threading.Thread(target=spin_joints, daemon=True).start()
