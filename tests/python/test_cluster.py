@@ -137,13 +137,16 @@ def test_a_grid_on_two_nodes_completes_when_one_dies_and_its_run_resumes_from_th
         cluster.start_node(head_port, temp, node_manager_port=worker_port)
         proc = grid(runs, log, "--algorithms", "sac", "td3", "--seeds", "0", "1",
                     "--address", "127.0.0.1:%d" % head_port)
-        # A training on the other node whose first checkpoint has reached the head: its node dies.
-        victim, deadline = None, time.time() + 600
+        # The other node's second training, once a checkpoint of it has reached the head: its node dies.
+        victim, deadline, finished_there = None, time.time() + 600, set()
         while victim is None and time.time() < deadline and proc.poll() is None:
             state = sync.read_state(str(runs))
             for name, task in state["tasks"].items():
-                if task["kind"] == "train" and task["state"] == "running" and task["node_id"] != state["head"] \
-                        and (runs / name / "checkpoint.pt").exists():
+                if task["node_id"] == state["head"]:
+                    continue
+                if task["state"] == "ended":
+                    finished_there.add(name)
+                elif finished_there and (runs / name / "checkpoint.pt").exists():
                     victim = name
             time.sleep(0.1)
         assert victim, open(tmp_path / "grid.log").read()
@@ -160,9 +163,15 @@ def test_a_grid_on_two_nodes_completes_when_one_dies_and_its_run_resumes_from_th
     out = open(tmp_path / "grid.log").read()
     for name in ("sac_sparse_s0", "td3_sparse_s0", "sac_sparse_s1", "td3_sparse_s1"):
         assert RunDir(runs / name).trained_steps() == TINY["steps"], out
-    task = sync.read_state(str(runs))["tasks"][victim]
     state = sync.read_state(str(runs))
+    task = state["tasks"][victim]
     assert task["attempt"] == 2 and task["node_id"] == state["head"] and task["returncode"] == 0
+    # A run the other node finished was sent whole to the head, and its copy there removed.
+    elsewhere = [n for n, t in state["tasks"].items() if t["node_id"] != state["head"]]
+    assert elsewhere
+    for name in elsewhere:
+        assert not os.path.exists(os.path.join(cluster.scratch_folder(str(runs), state["tasks"][name]["node_id"]),
+                                               name))
     # The retry took up from the last checkpoint the head had when the node died: that of `resumed` steps.
     train_log = (runs / (victim + ".train.log")).read_text()
     line = next(x for x in train_log.splitlines() if x.endswith("attempt %s#2" % victim))

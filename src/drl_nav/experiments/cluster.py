@@ -10,6 +10,7 @@ head's copy. Ray is imported here only, and only by the grid's commands: make de
 """
 import contextlib
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -122,7 +123,8 @@ def _child_setup():
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGINT)  # PR_SET_PDEATHSIG
 
 
-def _scratch(runs, node_id):
+def scratch_folder(runs, node_id):
+    """Where a node other than the head keeps its copies of the runs of --runs while it trains or evaluates them."""
     base = os.environ.get("DRL_NAV_SCRATCH") or os.path.join(tempfile.gettempdir(), "drl_nav_runs")
     return os.path.join(base, node_id[:12], os.path.abspath(runs).strip("/").replace("/", "_"))
 
@@ -146,14 +148,15 @@ def run_stage(store, head_node, kind, name, job, shared):
     node_id, node_ip = context.get_node_id(), ray.util.get_node_ip_address()
     token = ray.get(store.claim.remote(name, kind, node_id, node_ip))
     in_place = shared or node_id == head_node
-    root = job["runs"] if in_place else _scratch(job["runs"], node_id)
+    root = job["runs"] if in_place else scratch_folder(job["runs"], node_id)
     os.makedirs(root, exist_ok=True)
     if not in_place:
         sync.replace(root, name, ray.get(store.get.remote(name)))
     sent = sync.listing(root, name)
+    scratch_inputs = tempfile.mkdtemp(prefix="drl_nav_inputs_")
     log = open(os.path.join(root, name + (".train.log" if kind == "train" else ".evaluate.log")), "a")
     if kind == "train":
-        inputs = _write_inputs(tempfile.mkdtemp(prefix="drl_nav_inputs_"), job["inputs"])
+        inputs = _write_inputs(scratch_inputs, job["inputs"])
         args = train_command(os.path.join(root, name), job["algorithm"], job["reward"], job["seed"], job["steps"],
                              job["world"], job["guidance"], inputs.get("rewards", ""), inputs.get("config", ""),
                              job["device"])
@@ -198,9 +201,11 @@ def run_stage(store, head_node, kind, name, job, shared):
         if not in_place:
             push()
         raise
+    finally:
+        shutil.rmtree(scratch_inputs, ignore_errors=True)
     log.close()
-    if not in_place and not superseded:
-        push()
+    if not in_place and not superseded and push():
+        sync.remove(root, name)  # the head has it all: the node's copy would only fill its disk
     ray.get(store.finish.remote(name, token, proc.returncode))
     return {"returncode": proc.returncode, "node_ip": node_ip, "superseded": superseded}
 
@@ -245,7 +250,9 @@ class Cluster:
         if self.address:
             ray.init(address=self.address, **common)
         else:
-            ray.init(num_cpus=self.jobs, _node_ip_address="127.0.0.1", **common)
+            # "local": a Ray of its own; without it ray.init joins any cluster it finds running on this machine
+            # (a test's, the bench's, another grid's).
+            ray.init(address="local", num_cpus=self.jobs, _node_ip_address="127.0.0.1", **common)
         os.makedirs(self.runs, exist_ok=True)
         self.head = ray.get_runtime_context().get_node_id()
         on_head = ray.util.scheduling_strategies.NodeAffinitySchedulingStrategy(self.head, soft=False)

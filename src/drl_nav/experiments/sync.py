@@ -91,12 +91,17 @@ def read_all(root, name):
     return changed
 
 
-def replace(root, name, contents):
-    """Makes root's copy of a run exactly `contents` (what the head holds), before a node starts on it."""
+def remove(root, name):
+    """A run's copy under root gone, its logs with it."""
     shutil.rmtree(os.path.join(root, name), ignore_errors=True)
     for suffix in LOGS:
         if os.path.exists(os.path.join(root, name + suffix)):
             os.remove(os.path.join(root, name + suffix))
+
+
+def replace(root, name, contents):
+    """Makes root's copy of a run exactly `contents` (what the head holds), before a node starts on it."""
+    remove(root, name)
     apply(root, name, contents, list(contents))
 
 
