@@ -29,10 +29,10 @@ def progress(start, mark, done, total, training, evaluating, waiting, sink=None)
     overall = rate_since(start)
     left = (total - done) / overall if overall > 0 and done < total else None
     eta = ", so it ends in about %s" % duration(left) if left is not None else ""
-    line = ("grid: %d of %d steps trained (%.0f %%); %.1f steps/s over the last %s in %d training%s, %.1f over %s%s; "
-        "evaluations: %d running, %d waiting"
-        % (done, total, 100.0 * done / total, rate_since(mark), duration(now - mark[0]), training,
-           "" if training == 1 else "s", overall, duration(now - start[0]), eta, evaluating, waiting))
+    line = ("grid: %d of %d steps trained (%.0f %%); %.1f steps/s over the last %s in %d training%s, %.1f over "
+            "%s%s; evaluations: %d running, %d waiting"
+            % (done, total, 100.0 * done / total, rate_since(mark), duration(now - mark[0]), training,
+               "" if training == 1 else "s", overall, duration(now - start[0]), eta, evaluating, waiting))
     log(line)
     if sink:
         sink(line, left)
