@@ -88,11 +88,11 @@ def test_a_checkpoint_written_during_the_read_is_read_again(tmp_path, monkeypatc
     run.mkdir()
     checkpoint(run, 500)
     stamps = iter([(1, 1), (1, 2), (1, 2), (1, 2)])  # moved during the first read, still during the second
-    monkeypatch.setattr(sync, "_stamp", lambda root, name: next(stamps))
+    monkeypatch.setattr(sync, "checkpoint_stamp", lambda root, name: next(stamps))
     monkeypatch.setattr(sync.time, "sleep", lambda s: None)
     changed, _ = sync.snapshot(str(tmp_path), "sac_dense_s0", {})
     assert "sac_dense_s0/checkpoint.pt" in changed
-    monkeypatch.setattr(sync, "_stamp", lambda root, name: time.monotonic())  # never still
+    monkeypatch.setattr(sync, "checkpoint_stamp", lambda root, name: time.monotonic())  # never still
     with pytest.raises(RuntimeError, match="sac_dense_s0: its checkpoint changed under each of 5 reads; not sent"):
         sync.snapshot(str(tmp_path), "sac_dense_s0", {})
 

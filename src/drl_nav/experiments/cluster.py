@@ -180,13 +180,13 @@ def run_stage(store, head_node, kind, name, job, shared):
             sent = keep
         return True
 
-    stamp, pushed_at, superseded = sync.listing(root, name).get(os.path.join(name, "checkpoint.pt")), time.time(), False
+    stamp, pushed_at, superseded = sync.checkpoint_stamp(root, name), time.time(), False
     try:
         while proc.poll() is None:
             time.sleep(SYNC_POLL_S)
             if in_place:
                 continue
-            now_stamp = sync.listing(root, name).get(os.path.join(name, "checkpoint.pt"))
+            now_stamp = sync.checkpoint_stamp(root, name)
             due = now_stamp != stamp if kind == "train" else time.time() - pushed_at >= EVALUATION_SYNC_S
             if due:
                 log.flush()
@@ -243,16 +243,7 @@ class Cluster:
 
     def __enter__(self):
         ray = self.ray
-        # Nothing leaves loopback, and no usage report goes out.
-        os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-        common = dict(include_dashboard=False, log_to_driver=False, configure_logging=False)
-        keep_loopback()
-        if self.address:
-            ray.init(address=self.address, **common)
-        else:
-            # "local": a Ray of its own; without it ray.init joins any cluster it finds running on this machine
-            # (a test's, the bench's, another grid's).
-            ray.init(address="local", num_cpus=self.jobs, _node_ip_address="127.0.0.1", **common)
+        connect(ray, self.address, self.jobs)
         os.makedirs(self.runs, exist_ok=True)
         self.head = ray.get_runtime_context().get_node_id()
         on_head = ray.util.scheduling_strategies.NodeAffinitySchedulingStrategy(self.head, soft=False)
@@ -267,9 +258,6 @@ class Cluster:
     def capacity(self):
         """Tasks the cluster can run at once: its CPUs now (a node that died no longer counts)."""
         return max(1, int(self.ray.cluster_resources().get("CPU", 0)))
-
-    def nodes(self):
-        return [n for n in self.ray.nodes() if n.get("Alive")]
 
     def _submit(self, kind, name, job, **resources):
         ref = self.stage.options(num_cpus=1, max_retries=self.retries, retry_exceptions=False, **resources).remote(
@@ -298,12 +286,24 @@ class Cluster:
         self.store.progress.remote(line, eta_s)
 
 
+def connect(ray, address, jobs=1):
+    """The driver joins the cluster at address, or starts a local Ray of `jobs` CPUs on loopback. No usage report
+    goes out, and the tasks' output stays in their logs."""
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    common = dict(include_dashboard=False, log_to_driver=False, configure_logging=False)
+    keep_loopback()
+    if address:
+        ray.init(address=address, **common)
+    else:
+        # "local": a Ray of its own; without it ray.init joins any cluster it finds running on this machine (a
+        # test's, the bench's, another grid's).
+        ray.init(address="local", num_cpus=jobs, _node_ip_address="127.0.0.1", **common)
+
+
 def cluster_view(address):
     """`experiments status`'s lines on the cluster at address: each node, alive or not, and its CPUs in use."""
     ray = import_ray(sys.argv)
-    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-    keep_loopback()
-    ray.init(address=address, include_dashboard=False, log_to_driver=False, configure_logging=False)
+    connect(ray, address)
     try:
         total, free = ray.cluster_resources(), ray.available_resources()
         lines = ["Ray at %s: %d of %d CPUs in use" % (address, total.get("CPU", 0) - free.get("CPU", 0),

@@ -4,7 +4,7 @@ import os
 import time
 
 from drl_nav.common.names import BASELINE, WORLDS, run_name
-from drl_nav.common.rundir import RunDir
+from drl_nav.common.rundir import CHECKPOINT, RunDir
 from drl_nav.experiments.console import duration, log
 from drl_nav.experiments.status import evaluated, goals
 from drl_nav.ros.launch import stop
@@ -98,7 +98,7 @@ def train(runs, algorithms, rewards, seeds, steps, launch_training, launch_evalu
                 run = RunDir(os.path.join(runs, name))
                 reached_at_launch[name] = ((a, r, s), run.steps_so_far())
                 log("train %s (%s)" % (name, "resume from %d steps" % run.trained_steps()
-                                       if run.exists("checkpoint.pt") else "new"))
+                                       if run.exists(CHECKPOINT) else "new"))
                 running.append((launch_training(name, a, r, s, steps, world, guidance, rewards_file, config_file),
                                 name))
             time.sleep(5)

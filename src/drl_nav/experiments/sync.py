@@ -41,7 +41,8 @@ def listing(root, name):
     return out
 
 
-def _stamp(root, name):
+def checkpoint_stamp(root, name):
+    """What changes when the trainer writes a checkpoint (its rename gives a new inode); None before the first."""
     try:
         st = os.stat(os.path.join(root, name, CHECKPOINT))
         return st.st_ino, st.st_mtime_ns
@@ -55,7 +56,7 @@ def snapshot(root, name, sent):
     while the files are read would pair one step's checkpoint with another step's buffer: read again until the
     checkpoint stands still across the read."""
     for _ in range(SNAPSHOT_TRIES):
-        before = _stamp(root, name)
+        before = checkpoint_stamp(root, name)
         keep = listing(root, name)
         changed = {}
         try:
@@ -65,7 +66,7 @@ def snapshot(root, name, sent):
                         changed[rel] = f.read()
         except FileNotFoundError:
             continue
-        if _stamp(root, name) == before:
+        if checkpoint_stamp(root, name) == before:
             return changed, keep
         time.sleep(0.2)
     raise RuntimeError("%s: its checkpoint changed under each of %d reads; not sent" % (

@@ -136,10 +136,9 @@ def main():
                  initial_action=RunDir.of_policy(policy).initial_action() if policy != BASELINE else "zero",
                  state_source=state_source)
     driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)
-    perturb = rospy.get_param("/sim/perturb", {})
+    perturbed = params.perturbation(rospy.get_param("/sim/perturb", {}))
     rospy.loginfo("evaluator: %s on %s, guidance %s, state from the %s%s", policy, world, guidance, state_source,
-                  ", every episode perturbed within %s" % {k: v for k, v in perturb.items() if k != "enabled"}
-                  if perturb.get("enabled") else "")
+                  ", " + perturbed if perturbed else "")
     bag = rospy.get_param("~bag", "")
     try:
         recorder = BagRecorder(params.path("bag", bag), BAG_TOPICS) if bag else None

@@ -35,6 +35,7 @@ from drl_nav.ros.guide import check_guidance
 from drl_nav.ros.mapper_client import MapReader
 from drl_nav.ros.sensors import TF_ERRORS, SectorInput
 
+
 class Navigator:
     def __init__(self, agent, run, config, input_kind, guidance, base_frame="base_link", odom_frame="odom",
                  map_frame="map", control_period=0.1, baseline_config=None):

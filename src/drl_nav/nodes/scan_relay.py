@@ -2,9 +2,9 @@
 robot's LiDAR driver over a loaded network delivers it, to test that the navigator never drives on a stale scan.
 Each message keeps its stamp (the time it was taken) and leaves after a delay drawn from [~latency_min,
 ~latency_max] seconds, or with probability ~drop not at all; ~blackout: [start, length] pairs of seconds,
-counted from the stamp of the first message it relays, during which nothing leaves. Delays are of ROS time, slept on the wall clock divided by ~time_scale (the
-simulator's real-time factor): the simulator's clock only advances once per control period. Draws are seeded
-by ~seed."""
+counted from the stamp of the first message it relays, during which nothing leaves. Delays are of ROS time,
+slept on the wall clock divided by ~time_scale (the simulator's real-time factor): the simulator's clock only
+advances once per control period. Draws are seeded by ~seed."""
 import heapq
 import random
 import threading

@@ -93,9 +93,9 @@ def main(algorithm=None):
 
     # The domain randomisation the simulator applies (train.launch perturb:=), recorded with the run.
     resolved["perturb"] = rospy.get_param("/sim/perturb", {})
-    if resolved["perturb"].get("enabled"):
-        rospy.loginfo("trainer: every episode perturbed within %s", {k: v for k, v in resolved["perturb"].items()
-                                                                     if k != "enabled"})
+    perturbed = params.perturbation(resolved["perturb"])
+    if perturbed:
+        rospy.loginfo("trainer: %s", perturbed)
     world = resolved["world"]
     sim = SimClient("/sim")
     guided = resolved["guidance"] == "path"

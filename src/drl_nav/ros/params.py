@@ -10,6 +10,14 @@ def whole(name, value, minimum=0, note=""):
     return value
 
 
+def perturbation(perturb):
+    """The simulator's domain randomisation (its /sim/perturb parameters, from perturb:=) in words for a log
+    line; "" where it perturbs nothing."""
+    if not perturb.get("enabled"):
+        return ""
+    return "every episode perturbed within %s" % {k: v for k, v in perturb.items() if k != "enabled"}
+
+
 def path(name, value):
     """value, a path (a string; "" for none); else ConfigError naming name:=value."""
     if not isinstance(value, str):
