@@ -31,6 +31,8 @@ find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED ode)
 pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
+# Mesh collisions (.dae, .stl, .obj): Debian's libassimp-dev, rosdep key assimp.
+pkg_check_modules(ASSIMP REQUIRED assimp)
 
 catkin_python_setup()
 
@@ -44,10 +46,10 @@ catkin_package(
   LIBRARIES drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core drl_nav_planner_core
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs nav_msgs message_runtime)
 
-include_directories(include ${catkin_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${YAMLCPP_INCLUDE_DIRS})
+include_directories(include ${catkin_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${YAMLCPP_INCLUDE_DIRS} ${ASSIMP_INCLUDE_DIRS})
 
 # ROS-free geometry shared by the simulator and the mapper.
-add_library(drl_nav_geometry src/sim_core/geometry.cpp)
+add_library(drl_nav_geometry src/sim_core/geometry.cpp src/sim_core/trimesh.cpp)
 
 # ROS-free simulator core: worlds, physics, ray casting.
 add_library(drl_nav_sim_core
@@ -56,8 +58,10 @@ add_library(drl_nav_sim_core
   src/sim_core/episodes.cpp
   src/sim_core/movers.cpp
   src/sim_core/lidar.cpp
+  src/sim_core/mesh_io.cpp
   src/sim_core/simulator.cpp)
-target_link_libraries(drl_nav_sim_core drl_nav_geometry sdformat12::sdformat12 ${ODE_LIBRARIES} ${YAMLCPP_LIBRARIES})
+target_link_libraries(drl_nav_sim_core drl_nav_geometry sdformat12::sdformat12 ${ODE_LIBRARIES} ${YAMLCPP_LIBRARIES}
+  ${ASSIMP_LIBRARIES})
 target_compile_definitions(drl_nav_sim_core PRIVATE DRL_NAV_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # ROS-free mapper core: log-odds grid, scan matcher, gain counting, OctoMap, map files.
@@ -115,6 +119,7 @@ if(CATKIN_ENABLE_TESTING)
     tests/gtest/test_world.cpp
     tests/gtest/test_simulator.cpp
     tests/gtest/test_movers.cpp
+    tests/gtest/test_meshes.cpp
     tests/gtest/main.cpp
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   target_link_libraries(test_sim_core drl_nav_sim_core)

@@ -18,7 +18,7 @@ APT_PACKAGES := \
   libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev liburdf-dev ros-robot-state-publisher \
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-srvs \
   python3-rospy python3-rostest python3-rosbag python3-roslaunch python3-rostopic python3-rosservice \
-  libode-dev libsdformat-dev libyaml-cpp-dev libgtest-dev liboctomap-dev octomap-tools \
+  libode-dev libsdformat-dev libassimp-dev libyaml-cpp-dev libgtest-dev liboctomap-dev octomap-tools \
   python3-numpy python3-scipy python3-yaml python3-pytest python3-matplotlib python3-torch \
   rviz xvfb xauth imagemagick libgl1-mesa-dri python3-visualization-msgs libvisualization-msgs-dev \
   python3-actionlib python3-move-base-msgs python3-venv

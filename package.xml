@@ -29,6 +29,7 @@
   <depend>opende</depend>
   <depend>sdformat</depend>
   <depend>yaml-cpp</depend>
+  <depend>assimp</depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>actionlib</exec_depend>

@@ -1,5 +1,7 @@
 #include "drl_nav/sim/geometry.h"
 
+#include "drl_nav/sim/trimesh.h"
+
 #include <algorithm>
 
 namespace drl_nav {
@@ -101,13 +103,37 @@ double intersectSphereLocal(double radius, const Vec3& o, const Vec3& d) {
   return t >= 0 ? t : kNoHit;
 }
 
+namespace {
+// The pose's yaw about the world's z (of its x axis), and the rest: pose = planar(x, y, yaw) * tilt.
+double poseYaw(const Transform& pose) { return std::atan2(pose.R.m[3], pose.R.m[0]); }
+Transform tiltOf(const Transform& pose) {
+  return {Vec3(0, 0, pose.p.z), Rot3::fromRPY(0, 0, -poseYaw(pose)) * pose.R};
+}
+}  // namespace
+
+const TriMesh& Obstacle::tilted() const {
+  const Transform tilt = tiltOf(pose);
+  bool same = tilted_ && std::abs(tilt.p.z - tilt_.p.z) < 1e-12;
+  for (int k = 0; same && k < 9; ++k) same = std::abs(tilt.R.m[k] - tilt_.R.m[k]) < 1e-12;
+  if (!same) {
+    static const auto empty = std::make_shared<const TriMesh>();
+    // A new object, not an update in place: a copy of this obstacle (the simulator keeps the file's poses) may
+    // share the old one.
+    tilted_ = mesh ? transformed(*mesh, tilt, kFloorLevel) : empty;
+    tilt_ = tilt;
+  }
+  return *tilted_;
+}
+
 double Obstacle::boundingRadius() const {
+  if (type == ShapeType::Mesh) return mesh ? mesh->radius() : 0.0;
   if (type == ShapeType::Box) return 0.5 * size.norm();
   if (type == ShapeType::Sphere) return size.x;
   return std::sqrt(size.x * size.x + 0.25 * size.z * size.z);
 }
 
 double Obstacle::footprintRadius() const {
+  if (type == ShapeType::Mesh) return boundingRadius();
   if (type == ShapeType::Box) return 0.5 * std::hypot(size.x, size.y);
   return size.x;
 }
@@ -117,10 +143,15 @@ double Obstacle::intersect(const Vec3& origin, const Vec3& dir) const {
   const Vec3 d = pose.R.transposed() * dir;
   if (type == ShapeType::Box) return intersectBoxLocal(size * 0.5, o, d);
   if (type == ShapeType::Sphere) return intersectSphereLocal(size.x, o, d);
+  if (type == ShapeType::Mesh) return mesh ? mesh->intersect(o, d) : kNoHit;
   return intersectCylinderLocal(size.x, 0.5 * size.z, o, d);
 }
 
 double Obstacle::planarDistance(double x, double y) const {
+  if (type == ShapeType::Mesh) {
+    const double yaw = poseYaw(pose), c = std::cos(yaw), s = std::sin(yaw), dx = x - pose.p.x, dy = y - pose.p.y;
+    return tilted().planarDistance(c * dx + s * dy, -s * dx + c * dy);
+  }
   const Vec3 local = pose.applyInverse(Vec3(x, y, pose.p.z));
   // A sphere's footprint, as a cylinder's, is the disc of its radius.
   if (type == ShapeType::Cylinder || type == ShapeType::Sphere) return std::hypot(local.x, local.y) - size.x;
@@ -131,6 +162,19 @@ double Obstacle::planarDistance(double x, double y) const {
 }
 
 std::array<double, 4> Obstacle::footprintBounds() const {
+  if (type == ShapeType::Mesh) {
+    // Nothing above the floor bounds nothing; else the footprint's vertices turned by the yaw.
+    std::array<double, 4> b{{kNoHit, kNoHit, -kNoHit, -kNoHit}};
+    const TriMesh& t = tilted();
+    const double yaw = poseYaw(pose), c = std::cos(yaw), s = std::sin(yaw);
+    for (const auto& tri : t.triangles())
+      for (auto i : tri) {
+        const Vec3& v = t.vertices()[i];
+        const double x = pose.p.x + c * v.x - s * v.y, y = pose.p.y + s * v.x + c * v.y;
+        b[0] = std::min(b[0], x), b[1] = std::min(b[1], y), b[2] = std::max(b[2], x), b[3] = std::max(b[3], y);
+      }
+    return b;
+  }
   if (type == ShapeType::Cylinder || type == ShapeType::Sphere)
     return {pose.p.x - size.x, pose.p.y - size.x, pose.p.x + size.x, pose.p.y + size.x};
   double ex = 0, ey = 0;

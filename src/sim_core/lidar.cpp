@@ -1,5 +1,7 @@
 #include "drl_nav/sim/lidar.h"
 
+#include "drl_nav/sim/trimesh.h"
+
 #include <algorithm>
 
 namespace drl_nav {
@@ -64,6 +66,7 @@ void RayCaster::castRing(const Transform& T, double elevation, double az_min, do
         const Vec3 d = M * dirs[i];
         const double t = ob.type == ShapeType::Box      ? intersectBoxLocal(half, o_local, d)
                          : ob.type == ShapeType::Sphere ? intersectSphereLocal(ob.size.x, o_local, d)
+                         : ob.type == ShapeType::Mesh   ? ob.mesh->intersect(o_local, d, std::min(out[i], max_range))
                                                         : intersectCylinderLocal(ob.size.x, half.z, o_local, d);
         if (t < out[i] && t <= max_range) out[i] = t;
       }

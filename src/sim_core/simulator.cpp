@@ -1,5 +1,7 @@
 #include "drl_nav/sim/simulator.h"
 
+#include "drl_nav/sim/trimesh.h"
+
 #include <ode/ode.h>
 
 #include <algorithm>
@@ -34,6 +36,19 @@ Transform bodyTransform(dBodyID body) {
   t.p = Vec3(p[0], p[1], p[2]);
   t.R.m = {R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};
   return t;
+}
+
+static_assert(sizeof(dTriIndex) == sizeof(std::uint32_t) && sizeof(Vec3) == 3 * sizeof(double),
+              "the mesh's arrays are handed to ODE as they are");
+
+// ODE keeps pointers into the mesh's arrays rather than copies: the World that owns the mesh outlives ODE.
+dGeomID createTriMesh(dSpaceID space, const TriMesh& mesh, std::vector<dTriMeshDataID>& keep) {
+  dTriMeshDataID data = dGeomTriMeshDataCreate();
+  dGeomTriMeshDataBuildDouble(data, mesh.vertices().data(), sizeof(Vec3), static_cast<int>(mesh.vertices().size()),
+                              mesh.triangles().data(), static_cast<int>(3 * mesh.size()),
+                              3 * sizeof(std::uint32_t));
+  keep.push_back(data);
+  return dCreateTriMesh(space, data, nullptr, nullptr, nullptr);
 }
 
 void setGeomPose(dGeomID g, const Transform& t) {
@@ -125,6 +140,7 @@ struct Simulator::Ode {
   dBodyID chassis = nullptr, wheel_left = nullptr, wheel_right = nullptr;
   dJointID hinge_left = nullptr, hinge_right = nullptr;
   std::vector<dGeomID> obstacle_geoms;
+  std::vector<dTriMeshDataID> mesh_data;  // ODE reads the mesh's own arrays through these: World owns them
   std::map<dGeomID, GeomInfo> info;
   double chassis_z = 0;  // chassis centre above base_link
   double wheel_mu = 1.0;  // the episode's wheel-ground friction
@@ -137,6 +153,7 @@ struct Simulator::Ode {
     if (robot_space) dSpaceDestroy(robot_space);
     if (mover_space) dSpaceDestroy(mover_space);
     if (static_space) dSpaceDestroy(static_space);
+    for (dTriMeshDataID d : mesh_data) dGeomTriMeshDataDestroy(d);  // after the geoms that use them
     if (world) dWorldDestroy(world);
   }
 
@@ -206,6 +223,7 @@ Simulator::Simulator(World world, const SimConfig& config) : world_(std::move(wo
     dSpaceID space = ob.moving ? ode_->mover_space : ode_->static_space;
     dGeomID g = ob.type == ShapeType::Box      ? dCreateBox(space, ob.size.x, ob.size.y, ob.size.z)
                 : ob.type == ShapeType::Sphere ? dCreateSphere(space, ob.size.x)
+                : ob.type == ShapeType::Mesh   ? createTriMesh(space, *ob.mesh, ode_->mesh_data)
                                                : dCreateCylinder(space, ob.size.x, ob.size.z);
     setGeomPose(g, ob.pose);
     ode_->obstacle_geoms.push_back(g);

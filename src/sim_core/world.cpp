@@ -1,5 +1,6 @@
 #include "drl_nav/sim/world.h"
 
+#include "drl_nav/sim/mesh_io.h"
 #include "sdf_util.h"
 
 #include <yaml-cpp/yaml.h>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sdf/sdf.hh>
 #include <set>
 #include <sstream>
@@ -50,8 +52,7 @@ std::string stem(const std::string& path) {
 // Gazebo and the model database look in these folders for model:// URIs (GAZEBO_MODEL_PATH, SDF_PATH, then
 // ~/.gazebo/models, then models/ beside the world); our own stand-ins for ground_plane and sun come last so a
 // user's copies win.
-sdf::ParserConfig parserConfig(const std::string& world_dir) {
-  sdf::ParserConfig config;
+std::vector<std::string> modelDirs(const std::string& world_dir) {
   std::vector<std::string> dirs;
   for (const char* var : {"GAZEBO_MODEL_PATH", "SDF_PATH"}) {
     const char* value = std::getenv(var);
@@ -66,24 +67,113 @@ sdf::ParserConfig parserConfig(const std::string& world_dir) {
   dirs.push_back(world_dir + "/models");
   dirs.push_back(world_dir + "/../models");
   if (std::string(DRL_NAV_MODELS_DIR).size()) dirs.push_back(DRL_NAV_MODELS_DIR);
+  std::vector<std::string> found;
   for (const auto& d : dirs)
-    if (fileExists(d)) config.AddURIPath("model://", d);
+    if (fileExists(d)) found.push_back(d);
+  return found;
+}
+
+sdf::ParserConfig parserConfig(const std::string& world_dir) {
+  sdf::ParserConfig config;
+  for (const auto& d : modelDirs(world_dir)) config.AddURIPath("model://", d);
   config.SetWarningsPolicy(sdf::EnforcementPolicy::LOG);
   // Without a callback libsdformat prints its own complaint before returning the error we report.
   config.SetFindCallback([](const std::string&) { return std::string(); });
   return config;
 }
 
+bool startsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+
+// Where a mesh's URI points, as Gazebo looks for it: model://name/... in the model folders, package://pkg/...
+// in ROS_PACKAGE_PATH, file:// and plain paths as given when absolute, else beside the file that names them
+// (an included model's own file) and then beside the world. Empty when none exists; `tried` lists where it
+// looked.
+std::string resolveMeshUri(const std::string& uri, const std::string& defining_file, const std::string& world_dir,
+                           std::vector<std::string>& tried) {
+  std::vector<std::string> candidates;
+  if (startsWith(uri, "model://")) {
+    for (const auto& d : modelDirs(world_dir)) candidates.push_back(d + "/" + uri.substr(8));
+  } else if (startsWith(uri, "package://")) {
+    const std::string rest = uri.substr(10), pkg = rest.substr(0, rest.find('/'));
+    const std::string inside = rest.find('/') == std::string::npos ? "" : rest.substr(rest.find('/'));
+    if (const char* value = std::getenv("ROS_PACKAGE_PATH")) {
+      std::stringstream ss(value);
+      std::string d;
+      while (std::getline(ss, d, ':')) {
+        if (d.empty()) continue;
+        candidates.push_back(baseName(d) == pkg ? d + inside : d + "/" + pkg + inside);
+      }
+    }
+  } else {
+    const std::string path = startsWith(uri, "file://") ? uri.substr(7) : uri;
+    if (!path.empty() && path[0] == '/') {
+      candidates.push_back(path);
+    } else {
+      if (!defining_file.empty() && defining_file != "data-string") candidates.push_back(dirName(defining_file) + "/" + path);
+      candidates.push_back(world_dir + "/" + path);
+    }
+  }
+  for (const auto& c : candidates) {
+    tried.push_back(c);
+    if (fileExists(c)) return c;
+  }
+  return "";
+}
+
+// The rotation that takes the local z axis onto the unit vector n.
+Rot3 alignZ(const Vec3& n) {
+  const Vec3 z(0, 0, 1);
+  const double c = n.z;
+  if (c > 1 - 1e-12) return Rot3{};
+  if (c < -1 + 1e-12) return Rot3::fromRPY(M_PI, 0, 0);
+  Vec3 k(-n.y, n.x, 0.0);  // z x n
+  const double s = k.norm();
+  k = k * (1.0 / s);
+  const double angle = std::atan2(s, c);
+  return Rot3::fromQuaternion(std::cos(angle / 2), k.x * std::sin(angle / 2), k.y * std::sin(angle / 2), 0.0);
+}
+
+// A world saved from Gazebo holds, in <state>, where each model and link was when it was saved, in the world
+// frame; Gazebo puts them there when it loads the file, and so does this.
+struct SavedState {
+  std::map<std::string, Transform> poses;  // "model", "model::nested", "model::link"
+
+  void read(const sdf::ElementPtr& world_elem) {
+    if (!world_elem || !world_elem->HasElement("state")) return;
+    const sdf::ElementPtr state = world_elem->GetElement("state");
+    if (state->HasElement("model"))
+      for (auto m = state->GetElement("model"); m; m = m->GetNextElement("model")) readModel(m, "");
+  }
+
+  void readModel(const sdf::ElementPtr& m, const std::string& scope) {
+    const std::string name = scope + m->Get<std::string>("name");
+    if (m->HasElement("pose")) poses[name] = toTransform(m->Get<ignition::math::Pose3d>("pose"));
+    if (m->HasElement("link"))
+      for (auto l = m->GetElement("link"); l; l = l->GetNextElement("link"))
+        if (l->HasElement("pose"))
+          poses[name + "::" + l->Get<std::string>("name")] = toTransform(l->Get<ignition::math::Pose3d>("pose"));
+    if (m->HasElement("model"))
+      for (auto n = m->GetElement("model"); n; n = n->GetNextElement("model")) readModel(n, name + "::");
+  }
+
+  const Transform* find(const std::string& name) const {
+    const auto it = poses.find(name);
+    return it == poses.end() ? nullptr : &it->second;
+  }
+};
+
 class ModelCollector {
  public:
-  ModelCollector(World& world, const std::string& label) : world_(world), label_(label) {}
+  ModelCollector(World& world, const std::string& label, const std::string& world_dir, const SavedState& state)
+      : world_(world), label_(label), world_dir_(world_dir), state_(state) {}
 
   void collect(const sdf::Model& model, const Transform& parent_T_world, const std::string& scope) {
     ignition::math::Pose3d raw;
     auto errors = model.SemanticPose().Resolve(raw);
     if (!errors.empty()) throw WorldError(describeErrors(errors, label_ + " model '" + scope + model.Name() + "'"));
-    const Transform world_T_model = parent_T_world * toTransform(raw);
     const std::string name = scope + model.Name();
+    const Transform* saved = state_.find(name);
+    const Transform world_T_model = saved ? *saved : parent_T_world * toTransform(raw);
     // The simulator has no dynamics for the world's models: one that Gazebo would let fall or be pushed stays
     // where the file puts it (a nested model says it through its parent).
     if (scope.empty() && !model.Static() && model.LinkCount() + model.ModelCount() > 0)
@@ -94,7 +184,8 @@ class ModelCollector {
       ignition::math::Pose3d link_raw;
       errors = link.SemanticPose().Resolve(link_raw);
       if (!errors.empty()) throw WorldError(describeErrors(errors, label_ + " link '" + name + "::" + link.Name() + "'"));
-      const Transform world_T_link = world_T_model * toTransform(link_raw);
+      const Transform* saved_link = state_.find(name + "::" + link.Name());
+      const Transform world_T_link = saved_link ? *saved_link : world_T_model * toTransform(link_raw);
       for (uint64_t c = 0; c < link.CollisionCount(); ++c)
         addCollision(*link.CollisionByIndex(c), world_T_link, name, name + "::" + link.Name());
     }
@@ -129,24 +220,154 @@ class ModelCollector {
         ob.size = Vec3(geom->SphereShape()->Radius(), geom->SphereShape()->Radius(),
                        2 * geom->SphereShape()->Radius());
         break;
-      case sdf::GeometryType::PLANE:
-        return;  // the simulator has its own ground plane
+      case sdf::GeometryType::PLANE: {
+        // Gazebo's physics makes a plane infinite; here it is the rectangle of its <size> that Gazebo draws (a
+        // centimetre thick, its face on the plane), so that a plane standing as a wall bounds only what it
+        // shows. One lying flat at the floor is the ground, which the simulator has already.
+        const auto n = geom->PlaneShape()->Normal();
+        const auto size = geom->PlaneShape()->Size();
+        Vec3 normal(n.X(), n.Y(), n.Z());
+        if (!(normal.norm() > 0)) throw WorldError(label_ + ": plane '" + ob.name + "' has a zero normal");
+        normal = normal * (1.0 / normal.norm());
+        const Transform face{Vec3(), alignZ(normal)};
+        const Transform plane = ob.pose * face;
+        const double up = plane.R.m[8];
+        if (up > 0.999 && std::abs(plane.p.z) < 0.01) return;  // the ground
+        constexpr double kThickness = 0.01;
+        ob.type = ShapeType::Box;
+        ob.size = Vec3(size.X(), size.Y(), kThickness);
+        ob.pose = plane * Transform{Vec3(0, 0, -0.5 * kThickness), Rot3{}};
+        break;
+      }
       case sdf::GeometryType::MESH:
-        world_.warnings.push_back(label_ + ": model '" + model + "': mesh collision '" + ob.name +
-                                  "' skipped (only box, cylinder and sphere collisions are simulated)");
-        return;
+        if (!addMesh(*geom->MeshShape(), ob)) return;
+        break;
+      case sdf::GeometryType::CAPSULE:
+        ob.type = ShapeType::Mesh;
+        ob.mesh = std::make_shared<const TriMesh>(roundMesh(Vec3(geom->CapsuleShape()->Radius(),
+                                                                 geom->CapsuleShape()->Radius(),
+                                                                 geom->CapsuleShape()->Radius()),
+                                                            geom->CapsuleShape()->Length(), 32, 16));
+        break;
+      case sdf::GeometryType::ELLIPSOID: {
+        const auto r = geom->EllipsoidShape()->Radii();
+        ob.type = ShapeType::Mesh;
+        ob.mesh = std::make_shared<const TriMesh>(roundMesh(Vec3(r.X(), r.Y(), r.Z()), 0.0, 32, 16));
+        break;
+      }
       default:
-        world_.warnings.push_back(label_ + ": model '" + model + "': collision '" + ob.name +
-                                  "' has an unsupported geometry and is skipped");
+        if (geom->Element() && geom->Element()->HasElement("polyline")) {
+          if (!addPolylines(geom->Element(), ob)) return;
+          break;
+        }
+        skip("model '" + model + "': collision '" + ob.name + "' has an unsupported geometry (" +
+             geometryName(*geom) + ") and is skipped");
         return;
+    }
+    if (ob.type == ShapeType::Mesh) {
+      centre(ob);
+      world_.obstacles.push_back(ob);
+      return;
     }
     if (!(ob.size.x > 0 && ob.size.y > 0 && ob.size.z > 0))
       throw WorldError(label_ + ": collision '" + ob.name + "' has a non-positive size");
     world_.obstacles.push_back(ob);
   }
 
+  // A skipped element: a warning that names it (world_strict makes it an error, in the node).
+  void skip(const std::string& what) { world_.warnings.push_back(label_ + ": " + what); }
+
+  static std::string geometryName(const sdf::Geometry& geom) {
+    if (geom.Element())
+      for (auto c = geom.Element()->GetFirstElement(); c; c = c->GetNextElement()) return "<" + c->GetName() + ">";
+    return "empty";
+  }
+
+  bool addMesh(const sdf::Mesh& mesh, Obstacle& ob) {
+    const std::string where = "model '" + ob.model + "': mesh collision '" + ob.name + "' (" + mesh.Uri() + ")";
+    std::vector<std::string> tried;
+    const std::string path = resolveMeshUri(mesh.Uri(), mesh.FilePath(), world_dir_, tried);
+    if (path.empty()) {
+      std::string list;
+      for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
+      skip(where + " skipped: no such file (looked in: " + (list.empty() ? "nowhere: set ROS_PACKAGE_PATH" : list) +
+           ")");
+      return false;
+    }
+    MeshRequest request;
+    request.path = path;
+    request.scale = Vec3(mesh.Scale().X(), mesh.Scale().Y(), mesh.Scale().Z());
+    request.submesh = mesh.Submesh();
+    request.center = mesh.CenterSubmesh();
+    if (!(request.scale.x > 0 && request.scale.y > 0 && request.scale.z > 0))
+      throw WorldError(label_ + ": " + where + " has a non-positive <scale>");
+    const std::string key = path + "|" + request.submesh + "|" + (request.center ? "c" : "") + "|" +
+                            std::to_string(request.scale.x) + " " + std::to_string(request.scale.y) + " " +
+                            std::to_string(request.scale.z);
+    auto cached = meshes_.find(key);
+    if (cached == meshes_.end()) {
+      std::shared_ptr<const TriMesh> loaded;
+      try {
+        loaded = std::make_shared<const TriMesh>(loadMeshFile(request));
+      } catch (const MeshError& e) {
+        skip(where + " skipped: " + e.what());
+        return false;
+      }
+      cached = meshes_.emplace(key, loaded).first;
+    }
+    ob.type = ShapeType::Mesh;
+    ob.mesh = cached->second;
+    return true;
+  }
+
+  // <polyline>s are not in sdformat 12's DOM: read from the element, each extruded from the collision's z = 0.
+  bool addPolylines(const sdf::ElementPtr& elem, Obstacle& ob) {
+    std::vector<Vec3> vertices;
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    int index = 0;
+    for (auto pl = elem->GetElement("polyline"); pl; pl = pl->GetNextElement("polyline"), ++index) {
+      const std::string where = "model '" + ob.model + "': polyline " + std::to_string(index) + " of collision '" +
+                                ob.name + "'";
+      std::vector<std::array<double, 2>> points;
+      if (pl->HasElement("point"))
+        for (auto p = pl->GetElement("point"); p; p = p->GetNextElement("point")) {
+          const auto v = p->Get<ignition::math::Vector2d>();
+          points.push_back({v.X(), v.Y()});
+        }
+      const double height = pl->HasElement("height") ? pl->Get<double>("height") : 1.0;
+      TriMesh prism;
+      try {
+        prism = extrudePolygon(points, height);
+      } catch (const std::invalid_argument& e) {
+        throw WorldError(label_ + ": " + where + ": " + e.what());
+      }
+      const auto base = static_cast<std::uint32_t>(vertices.size());
+      vertices.insert(vertices.end(), prism.vertices().begin(), prism.vertices().end());
+      for (auto t : prism.triangles()) triangles.push_back({base + t[0], base + t[1], base + t[2]});
+    }
+    ob.type = ShapeType::Mesh;
+    ob.mesh = std::make_shared<const TriMesh>(std::move(vertices), std::move(triangles));
+    return true;
+  }
+
+  // The mesh moved so that its bounding box's centre is the obstacle's origin: the ray caster's bounding sphere
+  // about the origin is then as tight as the mesh allows. `size` holds the box.
+  static void centre(Obstacle& ob) {
+    const Vec3 c = (ob.mesh->lo() + ob.mesh->hi()) * 0.5;
+    ob.size = ob.mesh->hi() - ob.mesh->lo();
+    if (c.norm() > 1e-9) {
+      std::vector<Vec3> vertices = ob.mesh->vertices();
+      for (Vec3& v : vertices) v = v - c;
+      ob.mesh = std::make_shared<const TriMesh>(std::move(vertices), ob.mesh->triangles());
+      ob.pose = ob.pose * Transform{c, Rot3{}};
+    }
+  }
+
   World& world_;
   std::string label_;
+  std::string world_dir_;
+  const SavedState& state_;
+  std::map<std::string, std::shared_ptr<const TriMesh>> meshes_;  // a file used by many collisions is read once
 };
 
 Randomizer parseRandomizer(const sdf::World& sdf_world, const std::string& label) {
@@ -173,14 +394,16 @@ Randomizer parseRandomizer(const sdf::World& sdf_world, const std::string& label
   return r;
 }
 
-World buildWorld(sdf::Root& root, const sdf::Errors& errors, const std::string& label) {
+World buildWorld(sdf::Root& root, const sdf::Errors& errors, const std::string& label, const std::string& world_dir) {
   if (!errors.empty()) throw WorldError(describeErrors(errors, label));
   if (root.WorldCount() == 0) throw WorldError(label + ": no <world> element (a model file is not a world)");
   const sdf::World& sdf_world = *root.WorldByIndex(0);
   World world;
   world.file = label;
   world.name = sdf_world.Name();
-  ModelCollector collector(world, label);
+  SavedState state;
+  state.read(sdf_world.Element());
+  ModelCollector collector(world, label, world_dir, state);
   for (uint64_t i = 0; i < sdf_world.ModelCount(); ++i) collector.collect(*sdf_world.ModelByIndex(i), Transform{}, "");
   world.randomizer = parseRandomizer(sdf_world, label);
   if (world.randomizer.enabled) {
@@ -250,7 +473,7 @@ World loadWorld(const std::string& path, double robot_radius) {
   if (!fileExists(path)) throw WorldError("world file '" + path + "' does not exist");
   sdf::Root root;
   const sdf::Errors errors = root.Load(path, parserConfig(dirName(path)));
-  World world = buildWorld(root, errors, path);
+  World world = buildWorld(root, errors, path, dirName(path));
   const std::string episodes = dirName(path) + "/" + stem(path) + ".episodes.yaml";
   if (fileExists(episodes)) {
     world.episodes_file = episodes;
@@ -263,7 +486,7 @@ World loadWorld(const std::string& path, double robot_radius) {
 World loadWorldFromString(const std::string& sdf_xml, const std::string& label) {
   sdf::Root root;
   const sdf::Errors errors = root.LoadSdfString(sdf_xml, parserConfig("."));
-  return buildWorld(root, errors, label);
+  return buildWorld(root, errors, label, ".");
 }
 
 std::vector<Episode> loadEpisodes(const std::string& path) {

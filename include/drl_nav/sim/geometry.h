@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -63,11 +64,14 @@ struct Pose2D {
   }
 };
 
-enum class ShapeType { Box, Cylinder, Sphere };
+enum class ShapeType { Box, Cylinder, Sphere, Mesh };
+
+class TriMesh;
 
 // A static collision shape placed in the world. `size` is the full box
-// extent, (radius, radius, length) for a cylinder whose axis is local z, or
-// (radius, radius, diameter) for a sphere.
+// extent, (radius, radius, length) for a cylinder whose axis is local z,
+// (radius, radius, diameter) for a sphere, or a mesh's bounding box about the
+// local origin (its centre).
 struct Obstacle {
   std::string name;  // "model::link::collision", as Gazebo scopes it
   std::string model;
@@ -76,6 +80,7 @@ struct Obstacle {
   Transform pose;
   bool movable = false;  // re-placed on reset (training world boxes)
   bool moving = false;   // a mover (movers.h): moved every physics step, never part of the static world
+  std::shared_ptr<const TriMesh> mesh;  // ShapeType::Mesh: the triangles in the obstacle's own frame
 
   // Radius of a sphere around pose.p that encloses the shape.
   double boundingRadius() const;
@@ -88,6 +93,18 @@ struct Obstacle {
   double planarDistance(double x, double y) const;
   // Axis-aligned footprint bounds: {xmin, ymin, xmax, ymax}.
   std::array<double, 4> footprintBounds() const;
+
+  // A mesh's planar queries run on its triangles turned by the pose's roll and pitch and raised by its height
+  // (exact for any orientation, which a mesh from a file often needs), with the query point brought into the
+  // pose's planar frame. That copy is kept until the tilt changes: moving a training box in the plane on a reset
+  // costs nothing. Triangles that lie at floor level (every vertex below kFloorLevel) are left out of the
+  // footprint: a floor or a mat in a mesh is driven over, not around. One thread at a time, as the simulator runs.
+  static constexpr double kFloorLevel = 0.02;
+
+ private:
+  const TriMesh& tilted() const;
+  mutable std::shared_ptr<const TriMesh> tilted_;
+  mutable Transform tilt_;
 };
 
 constexpr double kNoHit = std::numeric_limits<double>::infinity();

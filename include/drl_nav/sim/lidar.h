@@ -1,5 +1,5 @@
 // Velodyne-like multi-ring LiDAR by exact ray casting against the world's
-// boxes, cylinders and the ground plane.
+// boxes, cylinders, spheres, meshes (through their hierarchy) and the ground plane.
 #pragma once
 
 #include <cstdint>

@@ -20,6 +20,12 @@ lockstep_cloud_state_steps_per_s  lockstep_2core's run with the state's sectors 
 lockstep_movers20_steps_per_s  lockstep_2core's run in the same world with 20 movers of every behaviour added
                            (drl_nav_movers), just after it; movers20_share_of_static: the ratio of the two
                            (goal >= 0.8); core_movers20_steps_per_s: the core alone in that world
+lockstep_meshes_steps_per_s  lockstep_2core's run in the same world with each obstacle's box collision (not the
+                           walls: boxes longer than 4 m) a binary STL of about 2,000 triangles (mesh_triangles in
+                           all), beside lockstep_boxes_steps_per_s, the boxes timed just after both mesh runs;
+                           meshes_share_of_boxes: their ratio (goal >= 0.7); core_meshes_steps_per_s: the core
+                           alone in that world. lockstep_mesh_walls_steps_per_s / mesh_walls_share_of_boxes: the same
+                           with the walls meshes too (mesh_walls_triangles), every ray then walking a hierarchy
 step_latency_ms_mean/_p99  per-step round trip in the training configuration
 cloud_ms                   cast and publish of one full cloud, from the cloud run
 train_env_steps_per_s      NavEnv steps through ROS (sim + mapper + dense reward), random actions
@@ -129,6 +135,72 @@ def movers_world(world_file, folder, count=20):
     path = os.path.join(folder, "movers%d.sdf" % count)
     files.write_text(path, text.replace("</world>", plugin + "</world>"))
     return path
+
+
+def box_triangles(size, triangles=2000):
+    """A box of `size` centred on its origin as about `triangles` triangles ([T, 3, 3]): each face a grid of
+    near-square quads (a long wall's are not slivers, which no mesh exporter makes)."""
+    size = np.asarray(size, dtype=float)
+    area = 2 * (size[0] * size[1] + size[1] * size[2] + size[2] * size[0])
+    cell = np.sqrt(2 * area / triangles)
+    div = np.maximum(1, np.ceil(size / cell - 1e-9)).astype(int)
+    tris = []
+    for k in range(3):
+        a, b = (k + 1) % 3, (k + 2) % 3
+        for side in (-0.5, 0.5):
+            ua, ub = np.linspace(-0.5, 0.5, div[a] + 1) * size[a], np.linspace(-0.5, 0.5, div[b] + 1) * size[b]
+            grid = np.zeros((div[a] + 1, div[b] + 1, 3))
+            grid[..., k] = side * size[k]
+            grid[..., a], grid[..., b] = np.meshgrid(ua, ub, indexing="ij")
+            p00, p10, p11, p01 = grid[:-1, :-1], grid[1:, :-1], grid[1:, 1:], grid[:-1, 1:]
+            first, second = (p00, p10, p11), (p00, p11, p01)
+            if side < 0:  # outward winding on both sides
+                first, second = (p00, p11, p10), (p00, p01, p11)
+            tris.append(np.stack(first, axis=2).reshape(-1, 3, 3))
+            tris.append(np.stack(second, axis=2).reshape(-1, 3, 3))
+    return np.concatenate(tris)
+
+
+def write_binary_stl(path, triangles):
+    """Binary STL (80-byte header, count, then normal, three vertices and a 2-byte attribute per triangle)."""
+    e1, e2 = triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]
+    normals = np.cross(e1, e2)
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+    record = np.zeros(len(triangles), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+    record["n"], record["v"] = normals, triangles
+    with open(path, "wb") as f:
+        f.write(b"drl_nav bench box".ljust(80, b" "))
+        f.write(np.uint32(len(triangles)).tobytes())
+        f.write(record.tobytes())
+
+
+WALL_LENGTH = 4.0  # m: a box longer than this is a wall to mesh_world(walls=False)
+
+
+def mesh_world(world_file, folder, triangles=2000, walls=True):
+    """The world with each of its box collisions replaced by a binary STL of the same box, of about `triangles`
+    triangles, written into `folder`: the same layout, so that its lockstep rate beside the boxes' is the price
+    of the mesh path alone. Returns the path and the total of triangles."""
+    import xml.etree.ElementTree as ET
+    tree = ET.parse(world_file)
+    os.makedirs(os.path.join(folder, "meshes"), exist_ok=True)
+    total = 0
+    for i, geometry in enumerate(tree.getroot().iter("geometry")):
+        box = geometry.find("box")
+        if box is None or geometry not in {c.find("geometry") for c in tree.getroot().iter("collision")}:
+            continue
+        size = [float(v) for v in box.find("size").text.split()]
+        if not walls and max(size) > WALL_LENGTH:
+            continue
+        mesh = box_triangles(size, triangles)
+        name = "box_%d.stl" % i
+        write_binary_stl(os.path.join(folder, "meshes", name), mesh)
+        total += len(mesh)
+        geometry.remove(box)
+        ET.SubElement(ET.SubElement(geometry, "mesh"), "uri").text = "meshes/" + name
+    path = os.path.join(folder, os.path.basename(world_file))
+    tree.write(path)
+    return path, total
 
 
 def core_rate(libdir, world_file, steps):
@@ -258,6 +330,14 @@ def main():
             crowded = movers_world(world_file, folder)
             movers20 = lockstep_run(libdir, crowded, args.steps, False, None, args.log_dir)
             out["core_movers20_steps_per_s"] = round(core_rate(libdir, crowded, args.steps), 1)
+        with tempfile.TemporaryDirectory() as folder, tempfile.TemporaryDirectory() as walled:
+            meshed, triangles = mesh_world(world_file, folder, walls=False)
+            all_meshed, all_triangles = mesh_world(world_file, walled)
+            meshes = lockstep_run(libdir, meshed, args.steps, False, None, args.log_dir)
+            all_meshes = lockstep_run(libdir, all_meshed, args.steps, False, None, args.log_dir)
+            boxes = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir)
+            out["core_meshes_steps_per_s"] = round(core_rate(libdir, meshed, args.steps), 1)
+            out["mesh_triangles"], out["mesh_walls_triangles"] = triangles, all_triangles
         cloud_state = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir, state="cloud")
         core_between = core_rate(libdir, world_file, args.steps)
         service = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir, use_socket=False)
@@ -273,6 +353,11 @@ def main():
         "lockstep_cloud_state_steps_per_s": round(cloud_state["steps_per_s"], 1),
         "cloud_state_share_of_scan": round(cloud_state["steps_per_s"] / two["steps_per_s"], 3),
         "movers20_share_of_static": round(movers20["steps_per_s"] / two["steps_per_s"], 3),
+        "lockstep_meshes_steps_per_s": round(meshes["steps_per_s"], 1),
+        "lockstep_boxes_steps_per_s": round(boxes["steps_per_s"], 1),
+        "meshes_share_of_boxes": round(meshes["steps_per_s"] / boxes["steps_per_s"], 3),
+        "lockstep_mesh_walls_steps_per_s": round(all_meshes["steps_per_s"], 1),
+        "mesh_walls_share_of_boxes": round(all_meshes["steps_per_s"] / boxes["steps_per_s"], 3),
         "clouds_received": cloud["clouds"],
         "cloud_ms": round(1000.0 * (1.0 / cloud["steps_per_s"] - 1.0 / two["steps_per_s"]), 3),
         "step_latency_ms_mean": round(1000.0 * float(one["lat"].mean()), 4),
