@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "drl_nav/sim/episodes.h"
 #include "drl_nav/sim/lidar.h"
 #include "drl_nav/sim/mesh_io.h"
 #include "drl_nav/sim/simulator.h"
@@ -373,4 +374,37 @@ TEST(RayCaster, MeshRingsMatchTheirExactBoxes) {
     }
     EXPECT_GT(hits, 100) << el;
   }
+}
+
+TEST(MakeEpisodes, AMeshPartitionSplitsTheRoomsAsItsBoxesWould) {
+  // Two rooms split at x = 0 by a mesh partition; its door (when there is one) a 1.2 m gap in it.
+  auto rooms = [](bool door) {
+    World w = arena(false);
+    w.file = "mesh_rooms";
+    auto part = [&](const char* name, double y0, double y1) {
+      Obstacle o;
+      o.name = o.model = name;
+      o.size = Vec3(0.2, y1 - y0, 1.0);
+      o.pose = Transform::planar(0, 0.5 * (y0 + y1), 0, 0.5);
+      o.type = ShapeType::Mesh;
+      o.mesh = std::make_shared<const TriMesh>(boxMesh(o.size, 0.2));
+      w.obstacles.push_back(o);
+    };
+    if (door) part("part_s", -5, -0.6), part("part_n", 0.6, 5);
+    else part("part", -5, 5);
+    return w;
+  };
+  EpisodeDrawConfig c;
+  c.count = 30;
+  auto crossings = [](const std::vector<Episode>& eps) {
+    int n = 0;
+    for (const auto& e : eps) n += (e.start_x < 0) != (e.goal_x < 0);
+    return n;
+  };
+  const World shut = rooms(false), open = rooms(true);
+  const auto none = drawEpisodes(shut, c);
+  ASSERT_EQ(none.size(), 30u);
+  EXPECT_EQ(crossings(none), 0);
+  EXPECT_GT(crossings(drawEpisodes(open, c)), 3);
+  for (const auto& e : none) EXPECT_GE(shut.clearance(e.start_x, e.start_y), 0.3);
 }

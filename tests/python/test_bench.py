@@ -25,6 +25,10 @@ def test_bench_prints_one_json_line_with_the_contract_keys(tmp_path):
     # Among 20 movers, beside the static run (the >= 0.8 goal is the bench's to show, not this test's).
     assert figures["lockstep_movers20_steps_per_s"] > 0 and figures["core_movers20_steps_per_s"] > 0
     assert 0 < figures["movers20_share_of_static"] < 2
+    # Meshes beside the same boxes (the >= 0.7 goal, likewise, is the bench's).
+    assert figures["mesh_triangles"] > 10000 and figures["mesh_walls_triangles"] > figures["mesh_triangles"]
+    assert 0 < figures["meshes_share_of_boxes"] < 2 and 0 < figures["mesh_walls_share_of_boxes"] < 2
+    assert figures["core_meshes_steps_per_s"] > 0
     assert figures["lockstep_cloud_state_steps_per_s"] > 0 and figures["core_cloud_state_steps_per_s"] > 0
     assert 0 < figures["map_f1_movers10"] <= 1 and figures["map_precision_movers10"] <= figures["map_precision"]
     learner = figures["learner"]
