@@ -10,7 +10,7 @@
   <arg name="first" default="0" doc="index of the first episode run"/>
   <arg name="max_steps" default="500" doc="an episode's step limit (the thesis code's max_ep)"/>
   <arg name="bag" default="$(eval env('PWD') + '/evaluation_' + arg('world').rstrip('/').split('/')[-1].replace('.sdf', '') + '.bag')" doc="the bag recorded: evaluation_&lt;world&gt;.bag in the current folder (world:= a path: its file's name without .sdf); never replaced"/>
-  <arg name="reward" default="dense" doc="the reward summed per episode"/>
+  <arg name="reward" default="dense" doc="the yardstick reward summed per episode for every policy, by config/rewards.yaml's coefficients; each learned policy's own training reward (its run's reward and coefficients) is summed beside it"/>
   <arg name="guidance" default="" doc="direct | path: the goal along the plan on the map; empty: as the run trained"/>
   <arg name="state_source" default="" doc="scan | cloud: the state's sectors (and /scan, which the mapper and so A*+DWA read) from the planar scan or the projected cloud; empty: as the run trained (the baseline: scan)"/>
   <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml" doc="astar_dwa, guidance:=path"/>

@@ -16,3 +16,7 @@ uint32 steps                # at "end": control steps taken
 float64 reward              # at "end": cumulative reward
 string[] term_names         # at "end": the reward's terms ...
 float64[] term_values       # ... and their sums over the episode
+string own_reward_name      # at "end": the reward the policy was trained with (its run's reward and coefficients),
+                            # empty for the baseline or a checkpoint without its run
+float64 own_reward          # at "end": the cumulative reward under it (`reward` is the evaluator's ~reward, the
+                            # same yardstick for every policy)

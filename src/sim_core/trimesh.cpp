@@ -94,8 +94,11 @@ TriMesh::TriMesh(std::vector<Vec3> vertices, std::vector<std::array<std::uint32_
   }
 }
 
-// Median split along the centroids' longest extent: not the tightest tree, but built in n log n and always
-// balanced, which is what a few thousand triangles need.
+// Binned surface-area heuristic (Wald 2007): of 16 candidate planes an axis, the one that minimises the
+// children's areas times their triangle counts, which is what a ray entering the node expects to pay. A thin
+// wall's two faces are parted at once (their boxes have next to no area), where a median split along its
+// length keeps them together to the leaves and a ray tests the far face too. Falls back to the median when
+// the centroids do not spread or no plane parts them.
 std::uint32_t TriMesh::build(std::uint32_t begin, std::uint32_t end, std::vector<Vec3>& centroids) {
   const std::uint32_t index = static_cast<std::uint32_t>(nodes_.size());
   nodes_.emplace_back();
@@ -109,11 +112,57 @@ std::uint32_t TriMesh::build(std::uint32_t begin, std::uint32_t end, std::vector
     nodes_[index].first = begin, nodes_[index].count = end - begin;
     return index;
   }
-  const Vec3 ext = chi - clo;
-  const int k = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
-  const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](std::uint32_t a, std::uint32_t b) { return axis(centroids[a], k) < axis(centroids[b], k); });
+  constexpr int kBins = 16;
+  auto area = [](const Vec3& a, const Vec3& b) {
+    const Vec3 e = b - a;
+    return e.x < 0 ? 0.0 : 2 * (e.x * e.y + e.y * e.z + e.z * e.x);
+  };
+  int best_axis = -1, best_plane = 0;
+  double best_cost = kNoHit;
+  for (int k = 0; k < 3; ++k) {
+    const double c0 = axis(clo, k), extent = axis(chi, k) - c0;
+    if (!(extent > 1e-12)) continue;
+    Vec3 blo[kBins], bhi[kBins];
+    int count[kBins] = {};
+    for (int b = 0; b < kBins; ++b) blo[b] = Vec3(kNoHit, kNoHit, kNoHit), bhi[b] = Vec3(-kNoHit, -kNoHit, -kNoHit);
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const int b = std::min(kBins - 1, static_cast<int>(kBins * (axis(centroids[order_[i]], k) - c0) / extent));
+      ++count[b];
+      for (std::uint32_t v : triangles_[order_[i]]) blo[b] = vmin(blo[b], vertices_[v]), bhi[b] = vmax(bhi[b], vertices_[v]);
+    }
+    // Sweeps from either end: the areas and counts left and right of each plane.
+    double right_area[kBins];
+    int right_count[kBins];
+    Vec3 rlo(kNoHit, kNoHit, kNoHit), rhi(-kNoHit, -kNoHit, -kNoHit);
+    int rc = 0;
+    for (int b = kBins - 1; b > 0; --b) {
+      rlo = vmin(rlo, blo[b]), rhi = vmax(rhi, bhi[b]), rc += count[b];
+      right_area[b] = area(rlo, rhi), right_count[b] = rc;
+    }
+    Vec3 llo(kNoHit, kNoHit, kNoHit), lhi(-kNoHit, -kNoHit, -kNoHit);
+    int lc = 0;
+    for (int b = 0; b < kBins - 1; ++b) {
+      llo = vmin(llo, blo[b]), lhi = vmax(lhi, bhi[b]), lc += count[b];
+      if (lc == 0 || right_count[b + 1] == 0) continue;
+      const double cost = area(llo, lhi) * lc + right_area[b + 1] * right_count[b + 1];
+      if (cost < best_cost) best_cost = cost, best_axis = k, best_plane = b + 1;
+    }
+  }
+  std::uint32_t mid = begin + (end - begin) / 2;
+  if (best_axis >= 0) {
+    const double c0 = axis(clo, best_axis), extent = axis(chi, best_axis) - c0;
+    const auto split = std::partition(order_.begin() + begin, order_.begin() + end, [&](std::uint32_t t) {
+      return std::min(kBins - 1, static_cast<int>(kBins * (axis(centroids[t], best_axis) - c0) / extent)) < best_plane;
+    });
+    mid = static_cast<std::uint32_t>(split - order_.begin());
+  }
+  if (best_axis < 0 || mid == begin || mid == end) {
+    const Vec3 ext = chi - clo;
+    const int k = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+    mid = begin + (end - begin) / 2;
+    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                     [&](std::uint32_t a, std::uint32_t b) { return axis(centroids[a], k) < axis(centroids[b], k); });
+  }
   build(begin, mid, centroids);
   const std::uint32_t right = build(mid, end, centroids);
   nodes_[index].first = right;

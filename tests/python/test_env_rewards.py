@@ -211,3 +211,31 @@ def test_the_state_source_goes_to_the_simulator_at_every_reset():
     assert sim.last_reset["state_source"] == "cloud"
     NavEnv(sim, Reward("dense", REWARDS), FakeMapper()).reset(seed=1)
     assert "state_source" not in sim.last_reset  # "": the simulator as it is
+
+
+def test_extra_rewards_are_summed_beside_the_reward_from_the_same_steps():
+    # A sparse run evaluated on the dense yardstick: the sparse reward, computed from the same inputs, beside it.
+    own = Reward("sparse", REWARDS)
+    env = NavEnv(FakeSim(), Reward("dense", REWARDS), FakeMapper(), extra_rewards={"own": own})
+    env.reset(seed=0)
+    seen = []
+    for _ in range(5):
+        _, r, _, _, info = env.step(np.array([0.5, 0.2], np.float32))
+        seen.append((r, info["extra_rewards"]["own"]))
+    v, w = to_velocity(np.array([0.5, 0.2]))
+    sparse = REWARDS["sparse"]
+    for r, o in seen:
+        assert o == pytest.approx(sparse["linear"] * v - sparse["angular"] * abs(w), rel=1e-5)
+        assert r != pytest.approx(o)
+    with pytest.raises(ValueError, match="the slam reward needs the mapper's gain"):
+        NavEnv(FakeSim(), Reward("sparse", REWARDS), None, extra_rewards={"own": Reward("slam", REWARDS)})
+
+
+def test_a_runs_own_reward_comes_from_its_config():
+    from drl_nav.rl.rewards import run_reward
+    config = {"reward": "dense", "rewards": dict(REWARDS, dense=dict(REWARDS["dense"], smooth=0.5))}
+    own = run_reward(config)
+    assert own.name == "dense" and own.c["smooth"] == 0.5
+    assert run_reward({}) is None and run_reward({"reward": "dense"}) is None
+    with pytest.raises(RewardError, match="the run's config.yaml"):
+        run_reward({"reward": "dense", "rewards": {"goal_radius": 0.3}})

@@ -14,9 +14,11 @@ from drl_nav.msg import EpisodeEvent, MovingObstacle, MovingObstacles
 DT = 0.1
 
 
-def event(index, kind, t, outcome="", steps=0, reward=0.0):
+def event(index, kind, t, outcome="", steps=0, reward=0.0, own=None):
+    """own: the policy's own training reward (sparse) at an end; None, as a bag from before it was recorded."""
     e = EpisodeEvent(index=index, event=kind, world="sparse", policy="policies/x/best.pt", outcome=outcome,
-                     steps=steps, reward=reward, term_names=["terminal"], term_values=[reward])
+                     steps=steps, reward=reward, term_names=["terminal"], term_values=[reward],
+                     own_reward_name="sparse" if own is not None else "", own_reward=own or 0.0)
     e.stamp = rospy.Time.from_sec(t)
     return e
 
@@ -38,7 +40,7 @@ def movers_at(t, xy):
     return m
 
 
-def write_bag(path, cut_third=False, complete=False, movers=False):
+def write_bag(path, cut_third=False, complete=False, movers=False, own=False):
     """movers: a world with one mover standing 0.9 m beside the first episode's path, which the second
     episode's collision is with."""
     with rosbag.Bag(str(path), "w") as bag:
@@ -49,7 +51,8 @@ def write_bag(path, cut_third=False, complete=False, movers=False):
             bag.write("/ground_truth/odom", odom(t, 0.8 * k * DT, 0.0, 0.8, 0.0), rospy.Time.from_sec(t))
             if movers:
                 bag.write("/obstacles", movers_at(t, (2.0, 0.9)), rospy.Time.from_sec(t))
-        bag.write("/evaluation/events", event(0, "end", 6.0, "goal", 50, 250.0), rospy.Time.from_sec(6.0))
+        bag.write("/evaluation/events", event(0, "end", 6.0, "goal", 50, 250.0, 230.0 if own else None),
+                  rospy.Time.from_sec(6.0))
         # Episode 1: a cubic speed ramp v = J t^2 / 2 with J = 2 until a collision.
         bag.write("/evaluation/events", event(1, "start", 10.0), rospy.Time.from_sec(10.0))
         for k in range(21):
@@ -57,7 +60,7 @@ def write_bag(path, cut_third=False, complete=False, movers=False):
             bag.write("/ground_truth/odom", odom(t, s ** 3 / 3, 0.0, s ** 2, 0.0), rospy.Time.from_sec(t))
             if movers:
                 bag.write("/obstacles", movers_at(t, (3.2, 0.0)), rospy.Time.from_sec(t))
-        end = event(1, "end", 12.0, "collision", 20, -100.0)
+        end = event(1, "end", 12.0, "collision", 20, -100.0, -90.0 if own else None)
         end.collision_with, end.collision_moving = ("mover_0::link::collision", True) if movers else ("wall", False)
         bag.write("/evaluation/events", end, rospy.Time.from_sec(12.0))
         if complete:  # the evaluator's last word after the last episode's end
@@ -144,3 +147,20 @@ def test_an_existing_summary_is_not_overwritten(tmp_path):
     (tmp_path / "plain").write_text("a file")
     code, _, err = run(tmp_path / "eval.bag", "--out", tmp_path / "plain")
     assert code == 2 and "--out %s: a file, not a folder" % (tmp_path / "plain") in err and "Traceback" not in err
+
+
+def test_the_policys_own_training_reward_is_scored_beside_the_yardstick(tmp_path):
+    write_bag(tmp_path / "own.bag", complete=True, own=True)
+    code, out, err = run(tmp_path / "own.bag", "--out", tmp_path / "own")
+    assert code == 0, err
+    s = json.load(open(tmp_path / "own" / "summary.json"))["bags"][0]
+    assert [e["own_reward"] for e in s["episodes"]] == [230.0, -90.0]
+    assert s["totals"]["mean_own_reward"] == 70.0 and s["totals"]["own_reward_name"] == "sparse"
+    assert s["totals"]["mean_reward"] == 75.0
+    assert "| 75.0 | 70.0 (sparse) |" in out
+    # A bag from before the evaluator summed it: none, and the table says so.
+    write_bag(tmp_path / "old.bag", complete=True)
+    code, out, err = run(tmp_path / "old.bag", "--out", tmp_path / "old")
+    s = json.load(open(tmp_path / "old" / "summary.json"))["bags"][0]
+    assert s["episodes"][0]["own_reward"] is None and "mean_own_reward" not in s["totals"]
+    assert "| 75.0 | — |" in out

@@ -9,6 +9,7 @@ import subprocess
 import time
 import xml.etree.ElementTree as ET
 
+import pytest
 import yaml
 
 from drl_nav.ros import launch as rosenv
@@ -37,6 +38,15 @@ def test_two_episodes_recorded_and_scored_from_the_bag(tmp_path):
         assert e["path_length"] > 0.5 and e["t_end"] > e["t_start"] and e["steps"] > 0
     default = ET.parse(os.path.join(LAUNCH, "evaluate.launch")).find("arg[@name='policy']").get("default")
     assert os.path.basename(default) in p.stdout
+    # Beside the yardstick (the dense reward by config/rewards.yaml), the run's own: the shipped run's dense
+    # reward differs from it only in the smoothness weight, so the two differ by the smoothness term scaled.
+    run = default.replace("$(find drl_nav)", os.path.join(LAUNCH, ".."))
+    own = yaml.safe_load(open(os.path.join(run, "config.yaml")))["rewards"]["dense"]["smooth"]
+    yard = yaml.safe_load(open(os.path.join(LAUNCH, "..", "config", "rewards.yaml")))["dense"]["smooth"]
+    assert own != yard
+    for e in s["episodes"]:
+        assert e["own_reward_name"] == "dense"
+        assert e["own_reward"] == pytest.approx(e["reward"] + (own / yard - 1) * e["terms"]["smooth"], abs=1e-6)
     # states:= traces every step: the state each action was taken in, whose last two numbers are the action before.
     with open(states) as f:
         rows = list(csv.DictReader(f))

@@ -80,6 +80,10 @@ def test_report_tables_hold_means_intervals_thesis_figures_and_findings(tmp_path
     assert "at or above it in 1 of 2 (SAC-Dense 57.0 vs 56); below in 1 (TD3-Sparse 20.0 vs 40)." in cluttered_findings
     assert text.rstrip().endswith("hand-written")
     for key, _, _ in METRICS:
+        if key == "mean_own_reward":  # these summaries are from before the evaluator summed it: no figure
+            assert not (tmp_path / "docs" / "results" / ("results_%s.png" % key)).exists()
+            assert "results_%s.png" % key not in text
+            continue
         assert (tmp_path / "docs" / "results" / ("results_%s.png" % key)).stat().st_size > 1000
         assert "(results/results_%s.png)" % key in text
 

@@ -118,8 +118,11 @@ def score_bag(path, dt=0.1):
         near, tracks = mover_metrics(rows, obstacles, dt)
         # A bag of an evaluator from before movers existed has no collision_moving: every collision is static.
         moving = end.outcome == "collision" and bool(getattr(end, "collision_moving", False))
+        # The policy's own training reward: in bags of evaluators since it existed, and for a learned policy.
+        own = getattr(end, "own_reward_name", "")
         episodes.append(dict(m, index=int(index), t_start=t0, t_end=t1, outcome=end.outcome, steps=int(end.steps),
                              reward=float(end.reward), terms=dict(zip(end.term_names, end.term_values)),
+                             own_reward_name=own, own_reward=float(end.own_reward) if own else None,
                              world=start.world, policy=start.policy, start_yaw=start.start.theta,
                              collision_with=getattr(end, "collision_with", ""), collision_moving=moving, **near))
         trajectories.append(Trajectory(a[:, 1:3], end.outcome, (start.start.x, start.start.y),
@@ -146,6 +149,10 @@ def totals(episodes):
         out["mean_" + k] = float(np.mean(vals)) if vals else math.nan
         good = [e[k] for e in episodes if e["outcome"] == "goal"]
         out["mean_" + k + "_success"] = float(np.mean(good)) if good else math.nan
+    owns = [e for e in episodes if e.get("own_reward") is not None]
+    if owns and len(owns) == n:
+        out["own_reward_name"] = owns[0]["own_reward_name"]
+        out["mean_own_reward"] = float(np.mean([e["own_reward"] for e in owns]))
     # Among movers: collisions with them and with the static world apart, the closest approach (the mean of the
     # episodes' minima, and the smallest), and the mean time within NEAR_MOVER of one.
     among = [e for e in episodes if e.get("min_mover_distance") is not None]
@@ -180,16 +187,17 @@ def write_reports(summaries, out_dir, force=False):
                 w.writerow([s["bag"], e["index"], e["outcome"], e["t_start"], e["t_end"]] + [e[k] for k in METRICS])
     movers = any("mean_min_mover_distance" in s["totals"] for s in summaries)
     lines = ["| Algorithm | Successful Episode | Success Rate (%) | Steps | Path length (m) | Time (s) | "
-             "Linear jerk (m/s³) | Angular jerk (rad/s³) | Cumulative reward |" +
+             "Linear jerk (m/s³) | Angular jerk (rad/s³) | Cumulative reward | Own training reward |" +
              (" Collisions: moving / static | Closest to a mover (m): mean / min | Time within %.1f m of one (s) |"
               % NEAR_MOVER if movers else ""),
-             "|---|---|---|---|---|---|---|---|---|" + ("---|---|---|" if movers else "")]
+             "|---|---|---|---|---|---|---|---|---|---|" + ("---|---|---|" if movers else "")]
     for s in summaries:
         t = s["totals"]
         row = "| %s | %d/%d | %.2f | %.1f | %.2f | %.1f | %.2f | %.2f | %.1f |" % (
             label(s) + ("" if s.get("complete", True) else " (incomplete: cut short)"), t["goal"], t["episodes"],
             100 * t["success_rate"], t["mean_steps"], t["mean_path_length"], t["mean_time"], t["mean_linear_jerk"],
             t["mean_angular_jerk"], t["mean_reward"])
+        row += (" %.1f (%s) |" % (t["mean_own_reward"], t["own_reward_name"]) if "mean_own_reward" in t else " — |")
         if movers:
             row += (" %d / %d | %.2f / %.2f | %.1f |" % (t["collision_moving"], t["collision_static"],
                                                           t["mean_min_mover_distance"], t["min_mover_distance"],

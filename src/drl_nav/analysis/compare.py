@@ -15,7 +15,7 @@ from drl_nav.common.rundir import CONFIG, RunDir
 METRICS = [("success_rate", "Success rate (%)", 100.0), ("mean_steps", "Steps", 1.0),
            ("mean_path_length", "Path length (m)", 1.0), ("mean_time", "Time (s)", 1.0),
            ("mean_linear_jerk", "Linear jerk (m/s³)", 1.0), ("mean_angular_jerk", "Angular jerk (rad/s³)", 1.0),
-           ("mean_reward", "Cumulative reward", 1.0)]
+           ("mean_reward", "Cumulative reward", 1.0), ("mean_own_reward", "Own training reward", 1.0)]
 
 
 def run_identity(bag_summary):
@@ -47,11 +47,16 @@ def seed_statistics(runs):
     """{seed: totals} -> seeds and (mean, 95 % CI half-width) of each metric across them."""
     row = {"seeds": len(runs)}
     for key, _, scale in METRICS:
-        row[key] = mean_ci95([scale * t[key] for t in runs.values()])
+        # A run evaluated before the evaluator summed its own training reward has none: nan (shown as —) unless
+        # every seed has it, so that no mean is of some seeds only.
+        values = [scale * t[key] for t in runs.values() if key in t]
+        row[key] = mean_ci95(values) if len(values) == len(runs) else (math.nan, math.nan)
     return row
 
 
 def fmt(mean, half):
+    if math.isnan(mean):
+        return "—"
     return "%.2f" % mean if math.isnan(half) else "%.2f ± %.2f" % (mean, half)
 
 
@@ -68,6 +73,8 @@ def write(rows, out_dir):
     files.write_text(os.path.join(out_dir, "comparison.md"), table)
     files.write_json(os.path.join(out_dir, "comparison.json"), rows)
     for key, title, _ in METRICS:
+        if all(math.isnan(r[key][0]) for r in rows):
+            continue  # the own training reward, of bags from before the evaluator summed it
         fig, ax = plt.subplots(figsize=(7, 3.8))
         names = ["%s\n%s" % (r["label"], r["world"]) for r in rows]
         means = [r[key][0] for r in rows]

@@ -27,6 +27,8 @@ def figures(cells, out_dir, worlds=WORLDS):
     os.makedirs(out_dir, exist_ok=True)
     written = []
     for key, title, scale in METRICS:
+        if not any(key in t for runs in cells.values() for t in runs.values()):
+            continue  # the own training reward, in a grid evaluated before the evaluator summed it
         fig, ax = plt.subplots(figsize=(9, 3.8))
         width = 0.8 / len(worlds)
         labels = list(dict.fromkeys(r["label"] for world in worlds for r in rows_for(cells, world)))
@@ -39,8 +41,8 @@ def figures(cells, out_dir, worlds=WORLDS):
             ax.bar(x + offset, means, width, yerr=errs, capsize=3, label=world)
             for lab_i, lab in enumerate(labels):  # each seed as a dot over its bar
                 if lab in by:
-                    seeds = cells[(lab, world)]
-                    ax.plot([x[lab_i] + offset] * len(seeds), [scale * t[key] for t in seeds.values()], "k.", ms=3)
+                    dots = [scale * t[key] for t in cells[(lab, world)].values() if key in t]
+                    ax.plot([x[lab_i] + offset] * len(dots), dots, "k.", ms=3)
         ax.set_xticks(x)
         ax.set_xticklabels(labels, fontsize=7, rotation=20)
         ax.set(title=title + ": mean over seeds, 95 % CI, dots per seed")

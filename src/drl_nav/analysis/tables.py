@@ -10,8 +10,8 @@ from drl_nav.common.names import LABEL_ORDER, WORLDS
 
 def world_table(rows, world):
     head = ("| Algorithm | Seeds | Successful episodes (of 64) | Success rate (%) | Thesis | Steps | Path length (m) "
-            "| Time (s) | Linear jerk (m/s³) | Angular jerk (rad/s³) | Cumulative reward |")
-    lines = [head, "|" + "---|" * 11]
+            "| Time (s) | Linear jerk (m/s³) | Angular jerk (rad/s³) | Cumulative reward | Own training reward |")
+    lines = [head, "|" + "---|" * 12]
     for r in rows:
         thesis = THESIS.get(world, {}).get(r["label"])
         lines.append("| %s | %d | %s (%s) | %s | %s | %s |" % (

@@ -18,7 +18,7 @@ from drl_nav.planning.params import load_planner_params
 from drl_nav.rl.actions import from_velocity
 from drl_nav.rl.config import STATE_SOURCES
 from drl_nav.rl.env import ACT_DIM, OBS_DIM, STATE_NAMES, NavEnv, load_episodes
-from drl_nav.rl.rewards import Reward, load_config
+from drl_nav.rl.rewards import Reward, RewardError, load_config, run_reward
 from drl_nav.ros import params
 from drl_nav.ros.guide import check_guidance, make_guide
 from drl_nav.ros.mapper_client import MapperClient, MapReader, wait_connected
@@ -122,6 +122,13 @@ def main():
         return 2
     count = min(wanted, available - first)
     reward = Reward(rospy.get_param("~reward", "dense"), load_config())
+    # Beside the yardstick, the reward the policy was trained with, by its own coefficients: what its learning
+    # maximised, which the yardstick does not score for a sparse or a SLAM run.
+    try:
+        own = run_reward(RunDir.of_policy(policy).config()) if policy != BASELINE else None
+    except RewardError as e:
+        rospy.logfatal("evaluator: %s: %s", policy, e)
+        return 2
     events = rospy.Publisher(EVENTS_TOPIC, EpisodeEvent, queue_size=1000)
     cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=1000)
     # The baseline's planner does not read the state's previous action. ~state_source: as the run was trained
@@ -134,7 +141,7 @@ def main():
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=max_steps,
                  eval_episodes_file=episodes_file, guide=guide,
                  initial_action=RunDir.of_policy(policy).initial_action() if policy != BASELINE else "zero",
-                 state_source=state_source)
+                 state_source=state_source, extra_rewards={"own": own} if own else None)
     driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)
     perturbed = params.perturbation(rospy.get_param("/sim/perturb", {}))
     rospy.loginfo("evaluator: %s on %s, guidance %s, state from the %s%s", policy, world, guidance, state_source,
@@ -177,7 +184,7 @@ def run_episodes(env, driver, events, cmd, world, policy, episodes_file, first, 
         (sx, sy, syaw), (gx, gy) = starts[i]
         events.publish(EpisodeEvent(stamp=o.stamp, index=i, event="start", world=world, policy=policy,
                                     start=Pose2D(sx, sy, syaw), goal_x=gx, goal_y=gy))
-        done, total, steps, sums, info = False, 0.0, 0, {}, {}
+        done, total, own, steps, sums, info = False, 0.0, 0.0, 0, {}, {}
         while not done:
             action = driver.action(env, obs)
             state = obs
@@ -189,6 +196,7 @@ def run_episodes(env, driver, events, cmd, world, policy, episodes_file, first, 
             t.linear.x, t.angular.z = o.command_linear, o.command_angular
             cmd.publish(t)
             total, steps, done = total + r, steps + 1, terminated or truncated
+            own += info["extra_rewards"].get("own", 0.0)
             for k, v in info["terms"].items():
                 sums[k] = sums.get(k, 0.0) + v
         events.publish(EpisodeEvent(stamp=o.stamp, index=i, event="end", world=world, policy=policy,
@@ -196,7 +204,9 @@ def run_episodes(env, driver, events, cmd, world, policy, episodes_file, first, 
                                     collision_with=info["collision_with"] if info["outcome"] == "collision" else "",
                                     collision_moving=info["outcome"] == "collision" and info["collision_moving"],
                                     steps=steps, reward=total, term_names=list(sums),
-                                    term_values=list(sums.values())))
+                                    term_values=list(sums.values()),
+                                    own_reward_name=env.extra_rewards["own"].name if "own" in env.extra_rewards
+                                    else "", own_reward=own))
         outcomes.append(info["outcome"])
         rospy.loginfo("episode %d: %s in %d steps, reward %.1f", i, info["outcome"], steps, total)
     if trace:

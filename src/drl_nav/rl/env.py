@@ -39,9 +39,13 @@ def load_episodes(path):
 class NavEnv:
     def __init__(self, sim, reward, mapper=None, max_steps=300, eval_episodes_file=None, eval_seed=10 ** 6,
                  curriculum_start=0.0, curriculum_steps=0, cell_area=0.0025, guide=None, initial_action="zero",
-                 state_source="", drawn_eval_episodes=0):
-        if reward.needs_gain and mapper is None:
-            raise ValueError("the %s reward needs the mapper's gain" % reward.name)
+                 state_source="", drawn_eval_episodes=0, extra_rewards=None):
+        # extra_rewards {label: Reward}: also computed at every step, from the same inputs, into info's
+        # "extra_rewards" (the evaluator's yardstick beside a policy's own training reward).
+        self.extra_rewards = dict(extra_rewards or {})
+        for r in [reward] + list(self.extra_rewards.values()):
+            if r.needs_gain and mapper is None:
+                raise ValueError("the %s reward needs the mapper's gain" % r.name)
         if guide is not None and mapper is None:
             raise ValueError("the path guide needs the mapper's pose estimate")
         if initial_action not in INITIAL_ACTIONS:
@@ -124,12 +128,14 @@ class NavEnv:
         if not self._evaluating:
             self.total_steps += 1
         outcome = "goal" if obs.goal_distance < self.reward.goal_radius else ("collision" if obs.collision else "")
-        reward, terms = self.reward(outcome, obs.command_linear, obs.command_angular, self.prev_v, self.prev_w,
-                                    self.d_prev, obs.goal_distance, self.d_total, obs.min_range,
-                                    gain * self.cell_area)
+        inputs = (outcome, obs.command_linear, obs.command_angular, self.prev_v, self.prev_w, self.d_prev,
+                  obs.goal_distance, self.d_total, obs.min_range, gain * self.cell_area)
+        reward, terms = self.reward(*inputs)
+        extra = {label: r(*inputs)[0] for label, r in self.extra_rewards.items()}
         self.d_prev, self.prev_v, self.prev_w = obs.goal_distance, obs.command_linear, obs.command_angular
         self.prev_action = action
         truncated = not outcome and self.steps >= self.max_steps
-        info = {"terms": terms, "outcome": outcome or ("timeout" if truncated else ""), "gain": gain,
+        info = {"terms": terms, "extra_rewards": extra, "outcome": outcome or ("timeout" if truncated else ""),
+                "gain": gain,
                 "collision_with": obs.collision_with, "collision_moving": bool(obs.collision_moving)}
         return self._state(obs), reward, bool(outcome), truncated, info

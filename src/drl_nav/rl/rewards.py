@@ -116,3 +116,11 @@ class Reward:
             t["laser"] = laser
             t["map"] = c["map"] * gain_area / max(d, self.min_d)
         return sum(t.values()), t
+
+
+def run_reward(config):
+    """The reward a run was trained with, from its resolved config.yaml (its `reward` and `rewards`); None for a
+    config without them (a bare checkpoint's folder, the baseline)."""
+    if not config or "reward" not in config or "rewards" not in config:
+        return None
+    return Reward(config["reward"], config["rewards"], "the run's config.yaml")
