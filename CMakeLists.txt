@@ -111,6 +111,8 @@ add_executable(sim_core_bench src/sim_core/bench_main.cpp)
 target_link_libraries(sim_core_bench drl_nav_sim_core)
 add_executable(make_episodes src/sim_core/make_episodes_main.cpp)
 target_link_libraries(make_episodes drl_nav_sim_core)
+add_executable(world_footprint src/sim_core/world_footprint_main.cpp)
+target_link_libraries(world_footprint drl_nav_sim_core)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -143,7 +145,7 @@ endif()
 # installed from where the links point.
 get_filename_component(DRL_NAV_ROOT ${CMAKE_CURRENT_LIST_FILE} REALPATH)
 get_filename_component(DRL_NAV_ROOT ${DRL_NAV_ROOT} DIRECTORY)
-install(TARGETS sim_node mapper_node mapper_eval sim_core_bench make_episodes
+install(TARGETS sim_node mapper_node mapper_eval sim_core_bench make_episodes world_footprint
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS drl_nav_geometry drl_nav_sim_core drl_nav_mapper_core drl_nav_planner_core drl_nav_mapper_eval
                 drl_nav_ros_common drl_nav_sim_ros drl_nav_mapper_ros drl_nav_loopback

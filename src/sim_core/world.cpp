@@ -469,11 +469,15 @@ std::string resolveWorldPath(const std::string& name, const std::string& worlds_
   throw WorldError("unknown world '" + name + "': no " + path + " (worlds shipped: " + known + ")");
 }
 
-World loadWorld(const std::string& path, double robot_radius) {
+World loadWorldGeometry(const std::string& path) {
   if (!fileExists(path)) throw WorldError("world file '" + path + "' does not exist");
   sdf::Root root;
   const sdf::Errors errors = root.Load(path, parserConfig(dirName(path)));
-  World world = buildWorld(root, errors, path, dirName(path));
+  return buildWorld(root, errors, path, dirName(path));
+}
+
+World loadWorld(const std::string& path, double robot_radius) {
+  World world = loadWorldGeometry(path);
   const std::string episodes = dirName(path) + "/" + stem(path) + ".episodes.yaml";
   if (fileExists(episodes)) {
     world.episodes_file = episodes;

@@ -6,6 +6,7 @@ import os
 import shutil
 import xml.etree.ElementTree as ET
 
+import numpy as np
 import pytest
 import yaml
 
@@ -383,3 +384,35 @@ def test_the_top_view_draws_a_sphere_as_its_footprint(tmp_path):
                      "<collision name='c'><geometry><sphere><radius>0.5</radius></sphere></geometry></collision>"
                      "</link></model></world></sdf>")
     assert world_footprints(str(world)) == [("cylinder", 1.0, 2.0, 0.0, (0.5,))]
+
+
+def test_the_top_view_reads_the_world_as_the_simulator_does_meshes_and_nested_models_too(tmp_path):
+    from drl_nav.analysis.bags import Trajectory
+    from drl_nav.analysis.figures import world_footprints, write_figures
+
+    (tmp_path / "crate.obj").write_text("v 0 0 0\nv 1 0 0\nv 1 1 0.5\nv 0 1 0.5\nf 1 2 3\nf 1 3 4\n")
+    world = tmp_path / "w.sdf"
+    world.write_text(
+        "<sdf version='1.6'><world name='w'>"
+        "<model name='m'><static>true</static><pose>20 30 0 0 0 0</pose><link name='l'><collision name='c'>"
+        "<geometry><mesh><uri>crate.obj</uri></mesh></geometry></collision></link>"
+        "<model name='inner'><pose>1 0 0 0 0 1.5707963</pose><link name='l'><collision name='c'><geometry><box>"
+        "<size>2 1 1</size></box></geometry></collision></link></model></model></world></sdf>")
+    shapes = world_footprints(str(world))
+    kinds = sorted(s[0] for s in shapes)
+    assert kinds == ["box", "mesh"]
+    box = next(s for s in shapes if s[0] == "box")
+    assert box[1:4] == pytest.approx((21.0, 30.0, 1.5707963)) and box[4] == pytest.approx((2.0, 1.0))
+    triangles = next(s for s in shapes if s[0] == "mesh")[4]
+    assert len(triangles) == 2
+    xs, ys = [t[k] for t in triangles for k in (0, 2, 4)], [t[k] for t in triangles for k in (1, 3, 5)]
+    assert min(xs) == pytest.approx(20.0) and max(xs) == pytest.approx(21.0) and min(ys) == pytest.approx(30.0)
+    # The top view frames that world (20 m away from the origin), not a fixed 20 m square about the origin.
+    path = np.array([[19.0, 29.0], [22.0, 31.0]])
+    summary = {"bag": "b", "episodes": [], "totals": {"mean_reward": 0.0}}
+    written = write_figures([summary], str(tmp_path), [Trajectory(path, "goal", (19, 29), (22, 31), {})], str(world))
+    assert str(tmp_path / "trajectories.png") in written
+    bad = tmp_path / "bad.sdf"
+    bad.write_text("<sdf version='1.6'><world name='w'>")
+    with pytest.raises(OSError, match="bad.sdf"):
+        world_footprints(str(bad))

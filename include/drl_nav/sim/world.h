@@ -64,6 +64,8 @@ std::string resolveWorldPath(const std::string& name_or_path, const std::string&
 // Loads the SDF (and X.episodes.yaml beside X.sdf when present) and checks
 // every episode's start and goal against the obstacles with `robot_radius`.
 World loadWorld(const std::string& path, double robot_radius);
+// The SDF alone: no episodes read or checked (world_footprint draws a world whatever its episodes).
+World loadWorldGeometry(const std::string& path);
 World loadWorldFromString(const std::string& sdf_xml, const std::string& label);
 
 std::vector<Episode> loadEpisodes(const std::string& path);

@@ -1,48 +1,46 @@
 """PNG figures in the spirit of thesis Figs. 4.2–4.8, from evaluate_bag's summaries:
 per-episode steps, path length and time; linear and angular jerk; cumulative
 reward; and a top view of every trajectory over the world."""
-import math
+import json
 import os
-import xml.etree.ElementTree as ET
+import subprocess
 
 import numpy as np
+from matplotlib.collections import PolyCollection
 from matplotlib.patches import Circle, Rectangle
 from matplotlib.transforms import Affine2D
 
 from drl_nav.analysis.bags import label
 from drl_nav.common import files
+from drl_nav.common.paths import executable
 from drl_nav.common.plotting import pyplot
 
 
-def _pose(el):
-    text = el.findtext("pose") if el is not None else None
-    v = [float(x) for x in text.split()] if text else [0.0] * 6
-    return v + [0.0] * (6 - len(v))
+def world_obstacles(sdf_path):
+    """The world's obstacles in the plane as the simulator reads them (rosrun drl_nav world_footprint: includes,
+    nested models, meshes and all), and their bounds [xmin, ymin, xmax, ymax]; an OSError naming the world when
+    it cannot be read."""
+    p = subprocess.run([executable("world_footprint"), sdf_path], capture_output=True, text=True, timeout=120)
+    if p.returncode != 0:
+        raise OSError("%s: %s" % (sdf_path, p.stderr.strip()))
+    out = json.loads(p.stdout)
+    return out["obstacles"], out["bounds"]
 
 
 def world_footprints(sdf_path):
-    """(kind, x, y, yaw, size) of every box, cylinder and sphere collision, model and link poses composed in the
-    plane (upright worlds, as ours). Includes are not followed: ground planes and lights are skipped anyway."""
-    shapes = []
-    for model in ET.parse(sdf_path).getroot().iter("model"):
-        mx, my, _, _, _, myaw = _pose(model)
-        for link in model.findall("link"):
-            lx, ly, _, _, _, lyaw = _pose(link)
-            for col in link.findall("collision"):
-                cx, cy, _, _, _, cyaw = _pose(col)
-                ox, oy = lx + math.cos(lyaw) * cx - math.sin(lyaw) * cy, ly + math.sin(lyaw) * cx + math.cos(lyaw) * cy
-                x = mx + math.cos(myaw) * ox - math.sin(myaw) * oy
-                y = my + math.sin(myaw) * ox + math.cos(myaw) * oy
-                box = col.find("geometry/box/size")
-                cyl = col.find("geometry/cylinder/radius")
-                if cyl is None:
-                    cyl = col.find("geometry/sphere/radius")  # its footprint, as a cylinder's, is a disc
-                if box is not None:
-                    sx, sy, _ = (float(v) for v in box.text.split())
-                    shapes.append(("box", x, y, myaw + lyaw + cyaw, (sx, sy)))
-                elif cyl is not None:
-                    shapes.append(("cylinder", x, y, 0.0, (float(cyl.text),)))
-    return shapes
+    """(kind, x, y, yaw, size) of every obstacle: a box's (sx, sy), a cylinder's or a sphere's (radius,), a mesh's
+    triangles projected onto the floor, [[x1, y1, x2, y2, x3, y3], ...] (x, y and yaw 0)."""
+    obstacles, _ = world_obstacles(sdf_path)
+    return [(o["kind"], 0.0, 0.0, 0.0, o["triangles"]) if o["kind"] == "mesh" else
+            (o["kind"], o["x"], o["y"], o["yaw"], tuple(o["size"])) for o in obstacles]
+
+
+def view_limits(bounds, trajectories, margin=0.5):
+    """The top view's extent: the obstacles' bounds and every path, with a margin."""
+    xs = [p for t in trajectories for p in t.path[:, 0]] + [bounds[0], bounds[2]]
+    ys = [p for t in trajectories for p in t.path[:, 1]] + [bounds[1], bounds[3]]
+    xs, ys = [v for v in xs if np.isfinite(v)], [v for v in ys if np.isfinite(v)]
+    return {"xlim": (min(xs) - margin, max(xs) + margin), "ylim": (min(ys) - margin, max(ys) + margin)}
 
 
 def write_figures(summaries, out_dir, trajectories=None, world_sdf=None):
@@ -73,18 +71,30 @@ def write_figures(summaries, out_dir, trajectories=None, world_sdf=None):
                 "jerk.png")
     fig, ax = plt.subplots(figsize=(6, 3.6))
     names = [label(s) for s in summaries]
-    ax.bar(names, [s["totals"]["mean_reward"] for s in summaries])
+    x = np.arange(len(names))
+    own = [s["totals"].get("mean_own_reward", np.nan) for s in summaries]
+    if np.all(np.isnan(own)):
+        ax.bar(x, [s["totals"]["mean_reward"] for s in summaries])
+    else:  # beside the yardstick, each policy's own training reward
+        ax.bar(x - 0.2, [s["totals"]["mean_reward"] for s in summaries], 0.4, label="the evaluator's reward")
+        ax.bar(x + 0.2, own, 0.4, label="its own training reward")
+        ax.legend(fontsize=7)
+    ax.set_xticks(x)
+    ax.set_xticklabels(names)
     ax.set(title="average cumulative reward over the episodes")
     plt.setp(ax.get_xticklabels(), rotation=20, ha="right")
     save(fig, "reward.png")
 
     if trajectories and world_sdf and os.path.exists(world_sdf):
         fig, ax = plt.subplots(figsize=(7, 7))
+        _, bounds = world_obstacles(world_sdf)
         for kind, x, y, yaw, size in world_footprints(world_sdf):
             if kind == "box":
                 r = Rectangle((-size[0] / 2, -size[1] / 2), size[0], size[1], color="0.25")
                 r.set_transform(Affine2D().rotate(yaw).translate(x, y) + ax.transData)
                 ax.add_patch(r)
+            elif kind == "mesh":
+                ax.add_collection(PolyCollection([np.reshape(t, (3, 2)) for t in size], color="0.25", lw=0.2))
             else:
                 ax.add_patch(Circle((x, y), size[0], color="0.25"))
         colours = {"goal": "tab:green", "collision": "tab:red", "timeout": "tab:orange"}
@@ -98,6 +108,6 @@ def write_figures(summaries, out_dir, trajectories=None, world_sdf=None):
             ax.plot(*t.goal, "x", color="tab:purple", ms=4)
         ax.set_aspect("equal")
         ax.set(title="all trajectories (green: goal, red: collision, orange: timeout%s)" % (
-            "; brown: movers" if movers else ""), xlim=(-10.5, 10.5), ylim=(-10.5, 10.5))
+            "; brown: movers" if movers else ""), **view_limits(bounds, trajectories))
         save(fig, "trajectories.png")
     return written

@@ -29,3 +29,14 @@ def require_episodes(world):
         raise OSError("world:=%s has no fixed episodes (%s is missing): rosrun drl_nav make_episodes %s --count 64 "
                       "writes them" % (world, episodes, sdf))
     return episodes
+
+
+def executable(name):
+    """A program the package builds (sim_node, world_footprint, ...): in lib/drl_nav of the devel or the install
+    space, found through CMAKE_PREFIX_PATH as setup.bash sets it."""
+    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
+        candidate = os.path.join(prefix, "lib", "drl_nav", name)
+        if prefix and os.access(candidate, os.X_OK):
+            return candidate
+    raise OSError("%s not found in lib/drl_nav of CMAKE_PREFIX_PATH: build the workspace (make build) and source "
+                  "catkin_ws/devel/setup.bash" % name)

@@ -66,7 +66,7 @@ import yaml
 from sensor_msgs.msg import PointCloud2
 
 from drl_nav.common import files
-from drl_nav.common.paths import package_path
+from drl_nav.common.paths import executable, package_path
 from drl_nav.planning.costmap import CostMap
 from drl_nav.planning.params import PlannerParams
 from drl_nav.planning.potential import Potential
@@ -82,11 +82,7 @@ from drl_nav.tools.bench_learner import learner_figures
 
 def devel_lib():
     # catkin's devel space puts executables beside the package's libraries.
-    for path in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-        candidate = os.path.join(path, "lib", "drl_nav")
-        if os.path.exists(os.path.join(candidate, "sim_node")):
-            return candidate
-    raise RuntimeError("sim_node not found on CMAKE_PREFIX_PATH: source catkin_ws/devel/setup.bash")
+    return os.path.dirname(executable("sim_node"))
 
 
 def lockstep_run(libdir, world, steps, cloud, cpu, log_dir, use_socket=True, state="scan"):
