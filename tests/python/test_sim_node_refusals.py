@@ -48,4 +48,5 @@ def test_a_strict_world_refuses_what_the_loader_skips(master, tmp_path):
     code, out = run_sim("sim_strict", "_world:=%s" % world, "_world_strict:=true")
     assert code == 2, out
     assert "/sim_strict/world_strict is true, and the world has elements the simulator skips" in out
-    assert "mesh collision 'hydrant::l::c' skipped" in out and "model 'crate' is not <static>" in out
+    assert "mesh collision 'hydrant::l::c' (file:///nowhere/hydrant.dae) skipped: no such file" in out
+    assert "model 'crate' is not <static>" in out
