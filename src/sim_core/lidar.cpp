@@ -62,6 +62,14 @@ void RayCaster::castRing(const Transform& T, double elevation, double az_min, do
     auto hitRange = [&](int lo, int hi) {
       lo = std::max(lo, 0);
       hi = std::min(hi, count - 1);
+      // The planar scan over a mesh that spans many of its rays (a wall): the mesh cut by the scan's plane, whose
+      // cost grows with the triangles crossing it (about sqrt(N) a closed mesh's band); a small mesh's few rays
+      // walk its hierarchy instead (about log N nodes each).
+      if (ob.type == ShapeType::Mesh && elevation == 0.0 &&
+          hi - lo + 1 > 2.0 * std::sqrt(static_cast<double>(ob.mesh->size()))) {
+        ob.mesh->castLevelFan(o_local, M.transposed(), dirs, az_min, az_step, lo, hi, max_range, out);
+        return;
+      }
       for (int i = lo; i <= hi; ++i) {
         const Vec3 d = M * dirs[i];
         const double t = ob.type == ShapeType::Box      ? intersectBoxLocal(half, o_local, d)

@@ -218,6 +218,65 @@ double TriMesh::intersectFrom(std::uint32_t start, const Vec3& o, const Vec3& d,
   return hit ? best : kNoHit;
 }
 
+void TriMesh::castLevelFan(const Vec3& o, const Rot3& to_sensor, const std::vector<Vec3>& dirs, double az_min,
+                           double az_step, int lo, int hi, double max_range, std::vector<double>& out) const {
+  if (nodes_.empty() || lo > hi) return;
+  const Vec3 up(to_sensor.m[6], to_sensor.m[7], to_sensor.m[8]);  // a local vector's sensor z is up . v
+  const double range2 = max_range * max_range;
+  std::uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    // The plane z = 0 of the sensor must cut the box, and the box must come within range.
+    const Vec3 c = (n.lo + n.hi) * 0.5, h = (n.hi - n.lo) * 0.5;
+    const double zc = up.dot(c - o), zr = std::abs(up.x) * h.x + std::abs(up.y) * h.y + std::abs(up.z) * h.z;
+    if (zc - zr > 0 || zc + zr < 0) continue;
+    const double nx = std::max({n.lo.x - o.x, 0.0, o.x - n.hi.x}), ny = std::max({n.lo.y - o.y, 0.0, o.y - n.hi.y});
+    const double nz = std::max({n.lo.z - o.z, 0.0, o.z - n.hi.z});
+    if (nx * nx + ny * ny + nz * nz > range2) continue;
+    if (n.count == 0) {
+      stack[top++] = n.first;
+      stack[top++] = static_cast<std::uint32_t>(&n - nodes_.data()) + 1;
+      continue;
+    }
+    for (std::uint32_t k = n.first; k < n.first + n.count; ++k) {
+      const Edges& t = edges_[k];
+      const Vec3 v[3] = {to_sensor * (t.a - o), to_sensor * (t.a + t.e1 - o), to_sensor * (t.a + t.e2 - o)};
+      // Where the triangle's edges cross z = 0 (a corner on the plane counts as below it).
+      double px[2], py[2];
+      int found = 0;
+      for (int a = 0; a < 3 && found < 2; ++a) {
+        const Vec3 &A = v[a], &B = v[(a + 1) % 3];
+        if ((A.z > 0) == (B.z > 0)) continue;
+        const double f = A.z / (A.z - B.z);
+        px[found] = A.x + f * (B.x - A.x), py[found] = A.y + f * (B.y - A.y);
+        ++found;
+      }
+      if (found < 2) continue;
+      const double ex = px[1] - px[0], ey = py[1] - py[0];
+      if (ex == 0 && ey == 0) continue;  // the plane touches a corner only
+      // The rays whose azimuths the segment spans: the shorter arc between its ends (it does not pass through
+      // the origin, or every ray's distance to it is 0 and the test below finds it).
+      double a0 = std::atan2(py[0], px[0]), a1 = std::atan2(py[1], px[1]);
+      if (a0 > a1) std::swap(a0, a1);
+      if (a1 - a0 > M_PI) std::swap(a0, a1), a1 += 2 * M_PI;
+      const double p_cross_e = px[0] * ey - py[0] * ex;
+      for (double shift : {-2 * M_PI, 0.0, 2 * M_PI}) {
+        const int i0 = std::max(lo, static_cast<int>(std::ceil((a0 + shift - az_min) / az_step - 1e-9)));
+        const int i1 = std::min(hi, static_cast<int>(std::floor((a1 + shift - az_min) / az_step + 1e-9)));
+        for (int i = i0; i <= i1; ++i) {
+          const Vec3& d = dirs[i];
+          const double den = d.x * ey - d.y * ex;
+          if (std::abs(den) < 1e-15) continue;  // along the segment
+          const double r = p_cross_e / den, s = (px[0] * d.y - py[0] * d.x) / den;
+          if (r >= 0 && s >= -1e-12 && s <= 1 + 1e-12 && r < out[i] && r <= max_range) out[i] = r;
+        }
+      }
+    }
+  }
+}
+
 double TriMesh::planarDistance(double x, double y) const {
   double best = kNoHit;
   std::uint32_t stack[64];

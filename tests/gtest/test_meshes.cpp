@@ -126,6 +126,35 @@ TEST(TriMesh, CastsAndDistancesMatchTheExactBox) {
   EXPECT_THROW(TriMesh({Vec3()}, {{0, 0, 1}}), std::invalid_argument);
 }
 
+TEST(TriMesh, ALevelFanCutThroughThePlaneMatchesItsRaysOneByOne) {
+  // A wall and an L, seen by a tilted sensor's level fan from several places: the fan's ranges are the rays'.
+  std::vector<TriMesh> meshes;
+  meshes.push_back(boxMesh(Vec3(12, 0.3, 1.2), 0.2));
+  meshes.push_back(extrudePolygon({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 0.8));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-3, 3), a(-0.2, 0.2);
+  const double az_min = -M_PI / 2, step = M_PI / 359;
+  const auto dirs = RayCaster::ringDirections(0.0, az_min, step, 360);
+  int hits = 0;
+  for (const TriMesh& m : meshes)
+    for (int k = 0; k < 20; ++k) {
+      const Rot3 to_sensor = Rot3::fromRPY(a(rng), a(rng), 4 * a(rng) * M_PI);  // mesh frame -> sensor frame
+      const Vec3 o(u(rng), -2.5 + 0.5 * u(rng), 0.4 + 0.1 * u(rng));
+      std::vector<double> fan(360, kNoHit);
+      m.castLevelFan(o, to_sensor, dirs, az_min, step, 0, 359, 8.0, fan);
+      for (int i = 0; i < 360; ++i) {
+        const double ray = m.intersect(o, to_sensor.transposed() * dirs[i], 8.0);
+        if (std::isfinite(ray)) {
+          ++hits;
+          EXPECT_NEAR(fan[i], ray, 1e-9) << k << " " << i;
+        } else {
+          EXPECT_FALSE(std::isfinite(fan[i])) << k << " " << i;
+        }
+      }
+    }
+  EXPECT_GT(hits, 1000);
+}
+
 TEST(TriMesh, ExtrudedConcaveOutlineKeepsItsNotch) {
   // An L: the square [0, 2]^2 without its corner [1, 2]^2, 0.5 m high.
   const TriMesh l = extrudePolygon({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}, {0, 0}}, 0.5);

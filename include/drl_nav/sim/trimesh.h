@@ -26,6 +26,14 @@ class TriMesh {
 
   // Distance along the unit ray (o, d) to the nearest triangle, either side, at most t_max; kNoHit for none.
   double intersect(const Vec3& o, const Vec3& d, double t_max = kNoHit) const;
+  // A level fan, as the planar scan casts it: unit rays dirs[i] (i in [lo, hi]) in the sensor frame, all in its
+  // z = 0 plane, from its origin, which lies at o in the mesh's frame (to_sensor: mesh frame -> sensor frame).
+  // out[i] is lowered to each hit no farther than max_range. The triangles that cross the plane are found
+  // through the hierarchy and cut by it into segments, and each segment is met only by the rays whose azimuths
+  // it spans: no ray walks the tree. The same answers as intersect() ray by ray (an edge-on triangle, which a
+  // ray in the plane grazes, aside).
+  void castLevelFan(const Vec3& o, const Rot3& to_sensor, const std::vector<Vec3>& dirs, double az_min,
+                    double az_step, int lo, int hi, double max_range, std::vector<double>& out) const;
   // Distance in the xy plane from (x, y) to the nearest triangle's projection onto that plane (0 on or inside
   // one). Meant for a mesh whose vertices are in the world frame: see Obstacle::planarDistance.
   double planarDistance(double x, double y) const;
