@@ -67,6 +67,10 @@ def test_short_run_writes_the_run_directory_and_resumes(tmp_path, tiny_config):
     first_wall = float(rows(run / "evals.csv")[-1]["wall_s"])
     out = launch(tmp_path, algorithm="td3", reward="dense", resume=run, steps=450, world="sparse")
     assert "was trained in world train, not sparse (pass world:=train)" in out
+    # Nor with a domain randomisation it was not trained with (nor, the other way, without its own).
+    perturb = os.path.join(os.path.dirname(__file__), "..", "..", "config", "perturb.yaml")
+    out = launch(tmp_path, algorithm="td3", reward="dense", resume=run, steps=450, perturb=perturb)
+    assert "was trained with the domain randomisation none, not {" in out and "none, for this run" in out
     launch(tmp_path, algorithm="td3", reward="dense", resume=run, steps=450)
     episodes = rows(run / "episodes.csv")
     assert int(episodes[-1]["total_steps"]) == 450

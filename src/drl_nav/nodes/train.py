@@ -28,9 +28,12 @@ from drl_nav.ros.sim_client import SimClient
 DRAWN_EVAL_EPISODES = 32
 
 
-def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rewards_file, world, guidance="direct"):
+def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rewards_file, world, guidance="direct",
+          perturb=None):
     """Everything checked before any run directory is touched: names, types, ranges. Returns the TrainConfig, the
-    Reward, the run directory and the resolved configuration its config.yaml records."""
+    Reward, the run directory and the resolved configuration its config.yaml records. perturb: the simulator's
+    domain randomisation (its /sim/perturb parameters, {} for none)."""
+    perturb = perturb or {}
     if algorithm not in ALGORITHMS:
         raise ConfigError("algorithm: unknown '%s' (choose from %s)" % (algorithm, ", ".join(sorted(ALGORITHMS))))
     if reward_name not in REWARDS:
@@ -63,6 +66,13 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
             if trained != given:
                 raise ConfigError("resume: %s was trained %s %s, not %s (pass %s:=%s)" % (
                     resume, how, trained, given, arg, trained))
+        # The simulator was started with the launch's perturb:= (or none): a randomised run resumed without it
+        # would go on unrandomised, and record that it always had been.
+        trained = resolved.get("perturb") or {}
+        if trained != perturb:
+            raise ConfigError("resume: %s was trained with the domain randomisation %s, not %s (pass perturb:= the "
+                              "file it was trained with%s)" % (resume, trained or "none", perturb or "none",
+                                                               "" if trained else ": none, for this run"))
         rewards_source = source
     else:
         overrides = dict(seed=int(seed), **({"steps": int(steps)} if steps else {}))
@@ -73,7 +83,7 @@ def build(algorithm, reward_name, seed, steps, run_dir, resume, config_file, rew
         run_dir = os.path.join(os.getcwd(), "runs", "%s_%s_s%d_%s" % (algorithm, reward_name, cfg.seed,
                                                                       time.strftime("%Y%m%d-%H%M%S")))
     resolved = dict(cfg.without_env(), algorithm=algorithm, reward=reward_name, world=world, env=as_dict(cfg.env),
-                    rewards=rewards_cfg, guidance=guidance)
+                    rewards=rewards_cfg, guidance=guidance, perturb=perturb)
     return cfg, reward, run_dir, resolved
 
 
@@ -86,13 +96,12 @@ def main(algorithm=None):
         cfg, reward, run_dir, resolved = build(
             algorithm, p("reward", "dense"), p("seed", 0), p("steps", 0), p("run_dir", ""), p("resume", ""),
             p("config", package_path("config", "train.yaml")), p("rewards", package_path("config", "rewards.yaml")),
-            p("world", "train"), p("guidance", "direct"))
+            p("world", "train"), p("guidance", "direct"), rospy.get_param("/sim/perturb", {}))
     except (ConfigError, RewardError, OSError, KeyError, yaml.YAMLError) as e:
         rospy.logfatal("trainer: %s", e)
         return 2
 
     # The domain randomisation the simulator applies (train.launch perturb:=), recorded with the run.
-    resolved["perturb"] = rospy.get_param("/sim/perturb", {})
     perturbed = params.perturbation(resolved["perturb"])
     if perturbed:
         rospy.loginfo("trainer: %s", perturbed)
