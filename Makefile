@@ -29,7 +29,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic clean
+  retrain-dynamic retrain-randomised clean
 
 all: build
 
@@ -93,6 +93,12 @@ retrain-thesis-method: build venv
 # (and on the static worlds) beside A*+DWA.
 retrain-dynamic: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/dynamic.yaml
+# Domain randomisation: SAC-Dense x 3 seeds trained under config/perturb.yaml, tested as they are and perturbed,
+# and the shipped runs evaluated perturbed beside them.
+retrain-randomised: build venv
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/randomised.yaml
+	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest --only sac_dense_s0 \
+	  sac_dense_s1 sac_dense_s2 --test-worlds sparse+perturb cluttered+perturb
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel $(WS)/install

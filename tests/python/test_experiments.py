@@ -50,6 +50,43 @@ def test_a_guided_grid_passes_its_guidance_always_and_its_rewards_and_config_to_
     assert not any(a.startswith(("rewards:=", "config:=")) for a in args)
 
 
+def test_a_randomised_grid_gives_its_perturbation_to_new_runs_and_resumes_alike(tmp_path):
+    perturb = os.path.join(REPO, "config", "perturb.yaml")
+    args = pipeline.train_command(str(tmp_path / "sac_dense_s0"), "sac", "dense", 0, 110000, "train", "path",
+                                  perturb_file=perturb)
+    assert "perturb:=" + os.path.abspath(perturb) in args and "run_dir:=" + str(tmp_path / "sac_dense_s0") in args
+    half = make_run(tmp_path, "td3", "dense", 0, (60, 40), steps=50000)
+    (half / "checkpoint.pt").write_bytes(b"x")
+    # The simulator takes it at every start: a resume without it would train on unperturbed (the trainer refuses).
+    args = pipeline.train_command(str(half), "td3", "dense", 0, 110000, "train", perturb_file=perturb)
+    assert "perturb:=" + os.path.abspath(perturb) in args and "resume:=" + str(half) in args
+    assert not any(a.startswith("perturb:=") for a in pipeline.train_command(str(half), "td3", "dense", 0, 110000,
+                                                                            "train"))
+    recipe = load_recipe(os.path.join(REPO, "config", "grids", "randomised.yaml"))
+    assert recipe.validate() is None and recipe.perturb == os.path.join(os.path.abspath(REPO), "config", "perturb.yaml")
+    assert "sparse+perturb" in recipe.test_worlds
+
+
+def test_a_test_world_variant_is_its_world_under_the_variants_randomisation(tmp_path, monkeypatch):
+    from drl_nav.common.paths import package_path, world_files, world_variant
+    assert world_variant("cluttered+perturb") == ("cluttered", "perturb")
+    assert world_variant("cluttered") == ("cluttered", "")
+    assert world_variant("cluttered+no_such_config") == ("cluttered+no_such_config", "")
+    assert world_files("sparse+perturb") == world_files("sparse")
+    launched = []
+
+    class Done(Exception):
+        pass
+
+    def start_launch(args, out):
+        launched.append(args)
+        raise Done()
+    monkeypatch.setattr(pipeline, "start_launch", start_launch)
+    with pytest.raises(Done):
+        pipeline.evaluate(str(tmp_path / "sac_dense_s0"), "sparse+perturb")
+    assert "world:=sparse" in launched[0] and "perturb:=" + package_path("config", "perturb.yaml") in launched[0]
+
+
 class FakeProcess:
     """Ends at its `polls`-th poll, when `finish` leaves on disk what the real process would have."""
 
@@ -70,7 +107,8 @@ def test_a_grid_keeps_jobs_processes_busy_evaluating_each_finished_run_first(tmp
     make_run(runs, "sac", "dense", 0, (64, 56), evaluations=False)  # trained before, never evaluated
     events, polls = [], {"sac_dense_s1": 2, "td3_dense_s0": 6, "td3_dense_s1": 9}
 
-    def launch_training(name, algorithm, reward, seed, steps, world, guidance, rewards_file, config_file):
+    def launch_training(name, algorithm, reward, seed, steps, world, guidance, rewards_file, config_file,
+                        perturb_file):
         assert (steps, world, guidance) == (110000, "train", "direct")
         events.append(("train", name))
 

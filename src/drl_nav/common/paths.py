@@ -15,8 +15,23 @@ def package_path(*parts):
     return os.path.join(package_root(), *parts)
 
 
+def world_variant(world):
+    """A test world and its variant: "sparse+perturb" is sparse's episodes under config/perturb.yaml's domain
+    randomisation (evaluate.launch perturb:=), ("sparse", "perturb"); a plain world is (world, "")."""
+    name, sep, variant = world.rpartition("+")
+    if sep and name and variant and os.path.exists(package_path("config", variant + ".yaml")):
+        return name, variant
+    return world, ""
+
+
+def variant_file(variant):
+    return package_path("config", variant + ".yaml")
+
+
 def world_files(world):
-    """(world.sdf, world.episodes.yaml) of a world name in worlds/ or of a path to an SDF file."""
+    """(world.sdf, world.episodes.yaml) of a world name in worlds/ or of a path to an SDF file (of a variant's
+    world, its own)."""
+    world = world_variant(world)[0]
     if world.endswith(".sdf") or "/" in world:
         return world, os.path.splitext(world)[0] + ".episodes.yaml"
     return package_path("worlds", world + ".sdf"), package_path("worlds", world + ".episodes.yaml")

@@ -49,7 +49,7 @@ def recipe_defaults(path):
             "combinations": r.grid() if r.combinations else None, "test_worlds": r.test_worlds,
             "validation_worlds": r.validation_worlds,
             "jobs": r.jobs, "world": r.world, "guidance": r.guidance, "rewards_file": r.rewards_config,
-            "config_file": r.train_config, "publish": r.publish, "to": r.publish, "policies": r.publish,
+            "config_file": r.train_config, "perturb_file": r.perturb, "publish": r.publish, "to": r.publish, "policies": r.publish,
             "out": r.report.out, "notes": r.report.notes, "title": r.report.title, "compare": r.report.compare,
             "root": grid_root(path)}
 
@@ -108,6 +108,8 @@ def parser():
                        "config/rewards.yaml's")
         p.add_argument("--config-file", default="", help="training configuration for new runs, over "
                        "config/train.yaml's (train.launch's config; --steps still sets the budget)")
+        p.add_argument("--perturb-file", default="", help="domain randomisation while training (train.launch's "
+                       "perturb:=, config/perturb.yaml's form), for every run, new or resumed")
         if name == "all":
             p.add_argument("--publish", default="")
             p.add_argument("--out", default="")
@@ -177,6 +179,7 @@ def main(argv=None):
                                                                  args.validation_worlds),
                            c.capacity, args.world, args.guidance, args.rewards_file,
                            evaluate_finished=args.command == "all", config_file=args.config_file,
+                           perturb_file=args.perturb_file,
                            combinations=args.combinations, test_worlds=args.test_worlds, on_progress=c.progress)
         if failed:
             log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))

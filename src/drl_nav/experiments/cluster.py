@@ -130,7 +130,8 @@ def scratch_folder(runs, node_id):
 
 
 def _write_inputs(folder, inputs):
-    """The reward and training configurations a new run starts from, as files on this node."""
+    """The reward and training configurations a new run starts from and the domain randomisation every start
+    gives the simulator, as files on this node."""
     paths = {}
     for key, text in inputs.items():
         if text is not None:
@@ -159,7 +160,7 @@ def run_stage(store, head_node, kind, name, job, shared):
         inputs = _write_inputs(scratch_inputs, job["inputs"])
         args = train_command(os.path.join(root, name), job["algorithm"], job["reward"], job["seed"], job["steps"],
                              job["world"], job["guidance"], inputs.get("rewards", ""), inputs.get("config", ""),
-                             job["device"])
+                             job["device"], inputs.get("perturb", ""))
         buffers = sorted(n for n in os.listdir(os.path.join(root, name)) if n.startswith("buffer_")) \
             if any(a.startswith("resume:=") for a in args) else []
         # On a line of its own: the last attempt's progress bar ended without one.
@@ -264,7 +265,8 @@ class Cluster:
             self.store, self.head, kind, name, dict(job, runs=self.runs), self.shared)
         return Task(self.ray, ref, name)
 
-    def train(self, name, algorithm, reward, seed, steps, world, guidance, rewards_file="", config_file=""):
+    def train(self, name, algorithm, reward, seed, steps, world, guidance, rewards_file="", config_file="",
+              perturb_file=""):
         def text(path):
             if not path:
                 return None
@@ -272,7 +274,7 @@ class Cluster:
                 return f.read()
         # Ray gives a task that asked for GPUs its own in CUDA_VISIBLE_DEVICES: the learner's cuda is one of them.
         job = dict(algorithm=algorithm, reward=reward, seed=seed, steps=steps, world=world, guidance=guidance,
-                   inputs={"rewards": text(rewards_file), "config": text(config_file)},
+                   inputs={"rewards": text(rewards_file), "config": text(config_file), "perturb": text(perturb_file)},
                    device="cuda" if self.gpus_per_run else "cpu")
         extra = {"num_gpus": self.gpus_per_run} if self.gpus_per_run else {}
         return self._submit("train", name, job, memory=TRAIN_MEMORY, **extra)

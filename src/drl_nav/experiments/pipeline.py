@@ -8,6 +8,7 @@ import tempfile
 
 from drl_nav.common import files
 from drl_nav.common.names import BASELINE, TEST_EPISODES, WORLDS
+from drl_nav.common.paths import variant_file, world_variant
 from drl_nav.common.rundir import BEST, CHECKPOINT, PUBLISHED, SELECTED, VALIDATE_LOG, RunDir, cut_short
 from drl_nav.experiments.console import log
 from drl_nav.experiments.status import is_trained, pick_is_due
@@ -16,13 +17,15 @@ from drl_nav.ros.launch import start_launch, wait_launch
 
 
 def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="direct", rewards_file="", config_file="",
-                  device="cpu"):
+                  device="cpu", perturb_file=""):
     """train.launch's arguments for a new run or for the resume of an unfinished one. A resumed run keeps the
-    reward coefficients and the training configuration it began with (its config.yaml); world and guidance must
-    match it, or the trainer refuses. device: the learner's, for this start only (a run may resume elsewhere)."""
+    reward coefficients and the training configuration it began with (its config.yaml); world, guidance and the
+    domain randomisation (perturb_file, the simulator's, so given again at every start) must match it, or the
+    trainer refuses. device: the learner's, for this start only (a run may resume elsewhere)."""
     args = ["train.launch", "algorithm:=" + algorithm, "reward:=" + reward, "seed:=%d" % seed,
             "steps:=%d" % steps, "world:=" + world, "guidance:=" + guidance] + \
-        (["device:=" + device] if device != "cpu" else [])
+        (["device:=" + device] if device != "cpu" else []) + \
+        (["perturb:=" + os.path.abspath(perturb_file)] if perturb_file else [])
     if RunDir(run_dir).exists(CHECKPOINT):
         return args + ["resume:=" + run_dir]
     if os.path.isdir(run_dir) and os.listdir(run_dir):
@@ -42,7 +45,9 @@ def start_evaluation(runs, name, steps, out, test_worlds=WORLDS, validation_worl
 
 def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance=""):
     """Evaluates one run (or the baseline, run_dir=<dir>/astar_dwa) on a world; writes eval_<world>.json.
-    guidance: evaluate.launch's (direct, path; "": as the run was trained)."""
+    guidance: evaluate.launch's (direct, path; "": as the run was trained). A world "<world>+<variant>" is that
+    world's episodes under config/<variant>.yaml's domain randomisation (evaluate.launch perturb:=)."""
+    base, variant = world_variant(world)
     name = os.path.basename(run_dir.rstrip("/"))
     policy = BASELINE if name == BASELINE else run_dir
     os.makedirs(run_dir, exist_ok=True)
@@ -50,9 +55,10 @@ def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance=""):
     try:
         bag = os.path.join(tmp, "evaluation_%s.bag" % world)
         with open(os.path.join(tmp, "launch.log"), "w") as out:
-            wait_launch(start_launch(["evaluate.launch", "policy:=" + policy, "world:=" + world,
+            wait_launch(start_launch(["evaluate.launch", "policy:=" + policy, "world:=" + base,
                                       "episodes:=%d" % episodes, "bag:=" + bag]
-                                     + (["guidance:=" + guidance] if guidance else []), out))
+                                     + (["guidance:=" + guidance] if guidance else [])
+                                     + (["perturb:=" + variant_file(variant)] if variant else []), out))
         scored = os.path.join(tmp, "report")
         p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", bag, "--out", scored], capture_output=True, text=True)
         if p.returncode != 0 or not os.path.exists(os.path.join(scored, "summary.json")):

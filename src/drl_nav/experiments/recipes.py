@@ -33,6 +33,7 @@ class GridRecipe:
     validation_worlds: List[str] = dataclasses.field(default_factory=lambda: list(DEFAULT_WORLDS))  # the pick
     train_config: str = ""          # over config/train.yaml, for new runs
     rewards_config: str = ""        # over config/rewards.yaml, for new runs
+    perturb: str = ""               # domain randomisation while training (train.launch perturb:=), every run
     runs: str = ""                  # where the runs train; default runs/<grid>
     publish: str = ""               # where finished runs are copied; default results/grids/<grid>
     report: ReportRecipe = dataclasses.field(default_factory=ReportRecipe)
@@ -53,6 +54,8 @@ class GridRecipe:
             missing = [w for w in worlds if not os.path.exists(world_files(w)[1])]
             if missing or not worlds:
                 return "%s: %s (no worlds/<world>.episodes.yaml)" % (name, ", ".join(missing) or "none given")
+        if self.perturb and not os.path.exists(self.perturb):
+            return "perturb: %s does not exist" % self.perturb
         if set(self.test_worlds) & set(self.validation_worlds):
             return "test_worlds and validation_worlds share %s: a world that picks a policy cannot test it" % (
                 ", ".join(sorted(set(self.test_worlds) & set(self.validation_worlds))))
@@ -89,6 +92,6 @@ def load_recipe(path):
                                           for other in recipe.report.compare])
     return dataclasses.replace(
         recipe, train_config=_absolute(root, recipe.train_config),
-        rewards_config=_absolute(root, recipe.rewards_config),
+        rewards_config=_absolute(root, recipe.rewards_config), perturb=_absolute(root, recipe.perturb),
         runs=_absolute(root, recipe.runs or os.path.join("runs", name)),
         publish=_absolute(root, recipe.publish or os.path.join("results", "grids", name)), report=report)
