@@ -163,14 +163,16 @@ double Obstacle::planarDistance(double x, double y) const {
 
 std::array<double, 4> Obstacle::footprintBounds() const {
   if (type == ShapeType::Mesh) {
-    // Nothing above the floor bounds nothing; else the footprint's vertices turned by the yaw.
-    std::array<double, 4> b{{kNoHit, kNoHit, -kNoHit, -kNoHit}};
+    // Nothing above the floor bounds nothing; else the footprint's box in the pose's planar frame, turned by the
+    // yaw: exact at a yaw of a quarter turn's multiple, a little wider between, in constant time (a reset asks
+    // for the world's bounds).
     const TriMesh& t = tilted();
+    if (t.size() == 0) return {kNoHit, kNoHit, -kNoHit, -kNoHit};
     const double yaw = poseYaw(pose), c = std::cos(yaw), s = std::sin(yaw);
-    for (const auto& tri : t.triangles())
-      for (auto i : tri) {
-        const Vec3& v = t.vertices()[i];
-        const double x = pose.p.x + c * v.x - s * v.y, y = pose.p.y + s * v.x + c * v.y;
+    std::array<double, 4> b{{kNoHit, kNoHit, -kNoHit, -kNoHit}};
+    for (double vx : {t.lo().x, t.hi().x})
+      for (double vy : {t.lo().y, t.hi().y}) {
+        const double x = pose.p.x + c * vx - s * vy, y = pose.p.y + s * vx + c * vy;
         b[0] = std::min(b[0], x), b[1] = std::min(b[1], y), b[2] = std::max(b[2], x), b[3] = std::max(b[3], y);
       }
     return b;

@@ -223,6 +223,15 @@ void TriMesh::castLevelFan(const Vec3& o, const Rot3& to_sensor, const std::vect
   if (nodes_.empty() || lo > hi) return;
   const Vec3 up(to_sensor.m[6], to_sensor.m[7], to_sensor.m[8]);  // a local vector's sensor z is up . v
   const double range2 = max_range * max_range;
+  // The fan's two edge rays bound a cone (when it spans less than half a turn, as the front 180 degrees do):
+  // a box wholly on the outer side of either edge is missed by every ray, the walls behind the robot for one.
+  // In the mesh's frame, cross(d_lo, p) and cross(p, d_hi) are dot products with these vectors.
+  const Rot3 to_mesh = to_sensor.transposed();
+  const bool cone = (hi - lo) * az_step < M_PI - 1e-9;
+  const Vec3 left = to_mesh * Vec3(-dirs[lo].y, dirs[lo].x, 0.0), right = to_mesh * Vec3(dirs[hi].y, -dirs[hi].x, 0.0);
+  auto outside = [](const Vec3& w, const Vec3& c, const Vec3& h) {
+    return w.dot(c) + std::abs(w.x) * h.x + std::abs(w.y) * h.y + std::abs(w.z) * h.z < 0;
+  };
   std::uint32_t stack[64];
   int top = 0;
   stack[top++] = 0;
@@ -232,6 +241,7 @@ void TriMesh::castLevelFan(const Vec3& o, const Rot3& to_sensor, const std::vect
     const Vec3 c = (n.lo + n.hi) * 0.5, h = (n.hi - n.lo) * 0.5;
     const double zc = up.dot(c - o), zr = std::abs(up.x) * h.x + std::abs(up.y) * h.y + std::abs(up.z) * h.z;
     if (zc - zr > 0 || zc + zr < 0) continue;
+    if (cone && (outside(left, c - o, h) || outside(right, c - o, h))) continue;
     const double nx = std::max({n.lo.x - o.x, 0.0, o.x - n.hi.x}), ny = std::max({n.lo.y - o.y, 0.0, o.y - n.hi.y});
     const double nz = std::max({n.lo.z - o.z, 0.0, o.z - n.hi.z});
     if (nx * nx + ny * ny + nz * nz > range2) continue;
