@@ -17,7 +17,7 @@ Vec3 cross(const Vec3& a, const Vec3& b) { return {a.y * b.z - a.z * b.y, a.z * 
 double axis(const Vec3& v, int k) { return k == 0 ? v.x : (k == 1 ? v.y : v.z); }
 
 // Where the ray enters the box, or kNoHit when it misses it before t_max (slabs). `inv` is 1 / d with every
-// zero component of d made tiny first (see intersect), so no 0 * inf arises and the loop has no branch to take.
+// zero component of d made tiny first (see intersectFrom), so no 0 * inf arises and the test has no branch.
 inline double enterBox(const Vec3& lo, const Vec3& hi, const Vec3& o, const Vec3& inv, double t_max) {
   const double ax = (lo.x - o.x) * inv.x, bx = (hi.x - o.x) * inv.x;
   const double ay = (lo.y - o.y) * inv.y, by = (hi.y - o.y) * inv.y;
