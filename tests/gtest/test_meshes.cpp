@@ -437,3 +437,25 @@ TEST(MakeEpisodes, AMeshPartitionSplitsTheRoomsAsItsBoxesWould) {
   EXPECT_GT(crossings(drawEpisodes(open, c)), 3);
   for (const auto& e : none) EXPECT_GE(shut.clearance(e.start_x, e.start_y), 0.3);
 }
+
+TEST(World, AnIncludeNamesPlacesAndFreezesTheModelItBrings) {
+  // A model that is not static, brought in twice: once as it is (simulated as static, with a warning), once with
+  // <static>true</static> in the include (no warning), each under its own name and pose.
+  const std::string dir = tempDir("include");
+  ASSERT_EQ(std::system(("mkdir -p " + dir + "/models/cart").c_str()), 0);
+  write(dir + "/models/cart/model.config",
+        "<?xml version='1.0'?><model><name>cart</name><sdf version='1.6'>model.sdf</sdf></model>");
+  write(dir + "/models/cart/model.sdf",
+        "<?xml version='1.0'?><sdf version='1.6'><model name='cart'><link name='link'><collision name='c'>"
+        "<geometry><box><size>1 0.5 0.5</size></box></geometry></collision></link></model></sdf>");
+  write(dir + "/w.sdf", world("<include><uri>model://cart</uri><name>loose</name><pose>1 2 0 0 0 0</pose></include>"
+                              "<include><uri>model://cart</uri><name>fixed</name><pose>-3 0 0 0 0 1.5707963</pose>"
+                              "<static>true</static></include>"));
+  const World w = loadWorld(dir + "/w.sdf", 0.3);
+  ASSERT_EQ(w.obstacles.size(), 2u);
+  EXPECT_NEAR(named(w, "loose").pose.p.y, 2.0, 1e-9);
+  EXPECT_NEAR(named(w, "fixed").pose.p.x, -3.0, 1e-9);
+  EXPECT_NEAR(named(w, "fixed").pose.R.yaw(), M_PI / 2, 1e-6);
+  ASSERT_EQ(w.warnings.size(), 1u);
+  EXPECT_NE(w.warnings[0].find("model 'loose' is not <static>"), std::string::npos) << w.warnings[0];
+}
