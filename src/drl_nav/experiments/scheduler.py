@@ -59,9 +59,11 @@ def train(runs, algorithms, rewards, seeds, steps, launch_training, launch_evalu
           guidance="direct", rewards_file="", evaluate_finished=False, config_file="", combinations=None,
           test_worlds=WORLDS, on_progress=None, perturb_file=""):
     """Trains every missing or unfinished run. guidance, rewards_file and config_file (train.launch's guidance,
-    rewards and config) apply to every run alike, and perturb_file (its perturb:=) to their resumes too. evaluate_finished: each run trained to the budget is validated
-    and tested as soon as its training ends, and the baseline too.
-    launch_training(name, algorithm, reward, seed, steps, world, guidance, rewards_file, config_file, perturb_file) and
+    rewards and config) apply to every run alike, and perturb_file (its perturb:=) to their resumes too.
+    evaluate_finished: each run trained to the budget is validated and tested as soon as its training ends, and
+    the baseline too.
+    launch_training(name, algorithm, reward, seed, steps, world, guidance, rewards_file, config_file,
+    perturb_file) and
     launch_evaluation(name, steps) start a task and return its handle (poll(), and stop() or a process group);
     capacity() says how many may run at once, trainings and evaluations together: each steps a simulator in
     lockstep and keeps about one core busy, and more of them than cores cost the grid 2.5 times the wall time per
