@@ -87,6 +87,29 @@ def test_a_test_world_variant_is_its_world_under_the_variants_randomisation(tmp_
     assert "world:=sparse" in launched[0] and "perturb:=" + package_path("config", "perturb.yaml") in launched[0]
 
 
+def test_a_cloud_grids_baseline_plans_on_the_projected_clouds_costmap(tmp_path, monkeypatch):
+    launched = []
+
+    class Done(Exception):
+        pass
+
+    def start_launch(args, out):
+        launched.append(args)
+        raise Done()
+    monkeypatch.setattr(pipeline, "start_launch", start_launch)
+    for name in ("astar_dwa", "sac_dense_s0"):
+        with pytest.raises(Done):
+            pipeline.evaluate_all(str(tmp_path), worlds=["sparse"], only=[name], baseline_state_source="cloud",
+                                  min_steps=0) if name == "astar_dwa" else \
+                pipeline.evaluate(str(tmp_path / name), "sparse")
+    assert "state_source:=cloud" in launched[0] and "policy:=astar_dwa" in launched[0]
+    assert not any(a.startswith("state_source:=") for a in launched[1])  # a run: as it was trained
+    recipe = load_recipe(os.path.join(REPO, "config", "grids", "cloud.yaml"))
+    assert recipe.validate() is None and recipe.baseline_state_source == "cloud"
+    args = cli.parse(["evaluate", "--grid", os.path.join(REPO, "config", "grids", "cloud.yaml")])
+    assert args.baseline_state_source == "cloud"
+
+
 class FakeProcess:
     """Ends at its `polls`-th poll, when `finish` leaves on disk what the real process would have."""
 
@@ -253,8 +276,8 @@ def test_an_evaluation_cut_short_is_not_counted_published_or_reported(tmp_path, 
         collect.collect(str(runs))
     # The grid evaluates that world again, and leaves the whole one be.
     calls = []
-    monkeypatch.setattr(pipeline, "evaluate", lambda run_dir, world, episodes=64, guidance="": calls.append(world) or
-                        {"goal": 29, "episodes": 64})
+    monkeypatch.setattr(pipeline, "evaluate", lambda run_dir, world, episodes=64, guidance="", state_source="":
+                        calls.append(world) or {"goal": 29, "episodes": 64})
     pipeline.evaluate_all(str(runs), baseline=False, min_steps=110000)
     assert calls == ["sparse"]
     assert "td3_sparse_s2: eval_sparse.json holds 40 of the 64 episodes: an evaluation cut short; evaluating it " \
@@ -412,7 +435,7 @@ def test_a_run_trained_past_its_pick_is_validated_again_before_its_tests(tmp_pat
         calls.append(("validate", fresh, sorted(os.listdir(run_dir))))
         return {"total_steps": "120000", "eval/success_rate": "0.97"}
 
-    def evaluate(run_dir, world, episodes=64, guidance=""):
+    def evaluate(run_dir, world, episodes=64, guidance="", state_source=""):
         calls.append(("evaluate", world))
         return {"goal": 64, "episodes": 64}
     monkeypatch.setattr(pipeline, "validate", validate)

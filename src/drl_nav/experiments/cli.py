@@ -49,9 +49,15 @@ def recipe_defaults(path):
             "combinations": r.grid() if r.combinations else None, "test_worlds": r.test_worlds,
             "validation_worlds": r.validation_worlds,
             "jobs": r.jobs, "world": r.world, "guidance": r.guidance, "rewards_file": r.rewards_config,
-            "config_file": r.train_config, "perturb_file": r.perturb, "publish": r.publish, "to": r.publish, "policies": r.publish,
+            "config_file": r.train_config, "perturb_file": r.perturb, "baseline_state_source": r.baseline_state_source,
+            "publish": r.publish, "to": r.publish, "policies": r.publish,
             "out": r.report.out, "notes": r.report.notes, "title": r.report.title, "compare": r.report.compare,
             "root": grid_root(path)}
+
+
+def baseline_options(p):
+    p.add_argument("--baseline-state-source", choices=("scan", "cloud"), default="scan",
+                   help="the costmap A*+DWA plans on: from the planar scan, or from the projected cloud")
 
 
 def parser():
@@ -110,6 +116,7 @@ def parser():
                        "config/train.yaml's (train.launch's config; --steps still sets the budget)")
         p.add_argument("--perturb-file", default="", help="domain randomisation while training (train.launch's "
                        "perturb:=, config/perturb.yaml's form), for every run, new or resumed")
+        baseline_options(p)
         if name == "all":
             p.add_argument("--publish", default="")
             p.add_argument("--out", default="")
@@ -123,6 +130,7 @@ def parser():
     p.add_argument("--guidance", choices=GUIDANCE, default="",
                    help="path: each policy's goal moved onto the global plan on the mapper's grid; "
                    "default: as each run was trained")
+    baseline_options(p)
     p = sub.add_parser("status", help="where each run of a grid stands: training, validation, test worlds")
     common(p)
     grid(p)
@@ -176,7 +184,8 @@ def main(argv=None):
         with Cluster(args.runs, args.address, args.jobs, args.shared_runs, args.retries, args.gpus_per_run) as c:
             failed = train(args.runs, args.algorithms, args.rewards, args.seeds, steps, c.train,
                            lambda name, budget_steps: c.evaluate(name, budget_steps, args.test_worlds,
-                                                                 args.validation_worlds),
+                                                                 args.validation_worlds,
+                                                                 args.baseline_state_source),
                            c.capacity, args.world, args.guidance, args.rewards_file,
                            evaluate_finished=args.command == "all", config_file=args.config_file,
                            perturb_file=args.perturb_file,
@@ -185,14 +194,15 @@ def main(argv=None):
             log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))
             return 1
         if args.command == "all":
-            evaluate_all(args.runs, worlds=args.test_worlds, min_steps=steps, validation_worlds=args.validation_worlds)
+            evaluate_all(args.runs, worlds=args.test_worlds, min_steps=steps, validation_worlds=args.validation_worlds,
+                         baseline_state_source=args.baseline_state_source)
             if args.publish:
                 publish(args.runs, args.publish, steps, args.test_worlds)
             write_report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"))
     elif args.command == "evaluate":
         evaluate_all(args.runs, worlds=args.test_worlds, baseline=not args.no_baseline, force=args.force,
                      min_steps=budget(args.steps), only=args.only, guidance=args.guidance,
-                     validation_worlds=args.validation_worlds)
+                     validation_worlds=args.validation_worlds, baseline_state_source=args.baseline_state_source)
     elif args.command == "status":
         if args.address:
             from drl_nav.experiments.cluster import cluster_view

@@ -170,7 +170,8 @@ def run_stage(store, head_node, kind, name, job, shared):
         proc = start_launch(args, log, preexec_fn=_child_setup)
     else:
         proc = start_evaluation(root, name, job["steps"], log, job["test_worlds"], job["validation_worlds"],
-                                preexec_fn=_child_setup)
+                                preexec_fn=_child_setup,
+                                baseline_state_source=job.get("baseline_state_source", "scan"))
 
     def push():
         nonlocal sent
@@ -279,9 +280,10 @@ class Cluster:
         extra = {"num_gpus": self.gpus_per_run} if self.gpus_per_run else {}
         return self._submit("train", name, job, memory=TRAIN_MEMORY, **extra)
 
-    def evaluate(self, name, steps, test_worlds, validation_worlds):
+    def evaluate(self, name, steps, test_worlds, validation_worlds, baseline_state_source="scan"):
         return self._submit("evaluate", name, dict(steps=steps, test_worlds=list(test_worlds),
-                                                   validation_worlds=list(validation_worlds)),
+                                                   validation_worlds=list(validation_worlds),
+                                                   baseline_state_source=baseline_state_source),
                             memory=EVALUATE_MEMORY)
 
     def progress(self, line, eta_s):

@@ -35,18 +35,20 @@ def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="dire
         + (["config:=" + os.path.abspath(config_file)] if config_file else [])
 
 
-def start_evaluation(runs, name, steps, out, test_worlds=WORLDS, validation_worlds=DEFAULT_WORLDS, preexec_fn=None):
+def start_evaluation(runs, name, steps, out, test_worlds=WORLDS, validation_worlds=DEFAULT_WORLDS, preexec_fn=None,
+                     baseline_state_source="scan"):
     """`experiments evaluate` of one run (or the baseline) in a process of its own, output to `out`."""
     return subprocess.Popen(["rosrun", "drl_nav", "experiments", "evaluate", "--runs", runs, "--only", name,
                              "--steps", str(steps), "--test-worlds"] + list(test_worlds) + ["--validation-worlds"]
-                            + list(validation_worlds), stdout=out, stderr=subprocess.STDOUT, start_new_session=True,
-                            preexec_fn=preexec_fn)
+                            + list(validation_worlds) + ["--baseline-state-source", baseline_state_source],
+                            stdout=out, stderr=subprocess.STDOUT, start_new_session=True, preexec_fn=preexec_fn)
 
 
-def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance=""):
+def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance="", state_source=""):
     """Evaluates one run (or the baseline, run_dir=<dir>/astar_dwa) on a world; writes eval_<world>.json.
     guidance: evaluate.launch's (direct, path; "": as the run was trained). A world "<world>+<variant>" is that
-    world's episodes under config/<variant>.yaml's domain randomisation (evaluate.launch perturb:=)."""
+    world's episodes under config/<variant>.yaml's domain randomisation (evaluate.launch perturb:=).
+    state_source: evaluate.launch's (scan, cloud; "": as the run was trained, the baseline's scan)."""
     base, variant = world_variant(world)
     name = os.path.basename(run_dir.rstrip("/"))
     policy = BASELINE if name == BASELINE else run_dir
@@ -58,7 +60,8 @@ def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance=""):
             wait_launch(start_launch(["evaluate.launch", "policy:=" + policy, "world:=" + base,
                                       "episodes:=%d" % episodes, "bag:=" + bag]
                                      + (["guidance:=" + guidance] if guidance else [])
-                                     + (["perturb:=" + variant_file(variant)] if variant else []), out))
+                                     + (["perturb:=" + variant_file(variant)] if variant else [])
+                                     + (["state_source:=" + state_source] if state_source else []), out))
         scored = os.path.join(tmp, "report")
         p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", bag, "--out", scored], capture_output=True, text=True)
         if p.returncode != 0 or not os.path.exists(os.path.join(scored, "summary.json")):
@@ -75,6 +78,7 @@ def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance=""):
                                                                 launch_tail(tmp)))
         # Paths on this machine mean nothing in a clone: keep the run's name.
         summary["guidance"] = guidance or (RunDir(run_dir).guidance() if policy != BASELINE else "direct")
+        summary["state_source"] = state_source or (RunDir(run_dir).state_source() if policy != BASELINE else "scan")
         for bag_summary in summary["bags"]:
             bag_summary["bag"] = os.path.basename(bag_summary["bag"])
             for e in bag_summary["episodes"]:
@@ -108,7 +112,7 @@ def validate(run_dir, fresh=False, worlds=DEFAULT_WORLDS):
 
 
 def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None, guidance="",
-                 validation_worlds=DEFAULT_WORLDS):
+                 validation_worlds=DEFAULT_WORLDS, baseline_state_source="scan"):
     names = sorted(n for n in os.listdir(runs) if os.path.isdir(os.path.join(runs, n))) if os.path.isdir(runs) else []
     if baseline and BASELINE not in names:
         names.append(BASELINE)
@@ -139,7 +143,8 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
             if shortfall:
                 log("%s: %s; evaluating it again" % (name, shortfall))
             log("evaluate %s on %s" % (name, world))
-            t = evaluate(run_dir, world, guidance=guidance if name != BASELINE else "")
+            t = evaluate(run_dir, world, guidance=guidance if name != BASELINE else "",
+                         state_source=baseline_state_source if name == BASELINE else "")
             log("%s on %s: %d/%d goals" % (name, world, t["goal"], t["episodes"]))
 
 

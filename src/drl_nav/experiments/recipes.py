@@ -34,6 +34,9 @@ class GridRecipe:
     train_config: str = ""          # over config/train.yaml, for new runs
     rewards_config: str = ""        # over config/rewards.yaml, for new runs
     perturb: str = ""               # domain randomisation while training (train.launch perturb:=), every run
+    # The baseline's costmap: from the planar scan (its own default), or from the projected cloud, which a grid of
+    # cloud-state runs sets so that A*+DWA sees what they see (beside the scan grid's baseline: both costmaps).
+    baseline_state_source: str = choice("scan", ("scan", "cloud"))
     runs: str = ""                  # where the runs train; default runs/<grid>
     publish: str = ""               # where finished runs are copied; default results/grids/<grid>
     report: ReportRecipe = dataclasses.field(default_factory=ReportRecipe)
