@@ -29,7 +29,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised clean
+  retrain-dynamic retrain-randomised retrain-cloud clean
 
 all: build
 
@@ -95,6 +95,9 @@ retrain-dynamic: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/dynamic.yaml
 # Domain randomisation: SAC-Dense x 3 seeds trained under config/perturb.yaml, tested as they are and perturbed,
 # and the shipped runs evaluated perturbed beside them.
+# The state from the 3D cloud: SAC, TD3 and DDPG dense x 3 seeds in train_low, A*+DWA on the cloud's costmap.
+retrain-cloud: build venv
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/cloud.yaml
 retrain-randomised: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/randomised.yaml
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest --only sac_dense_s0 \
