@@ -67,38 +67,36 @@ def test_a_randomised_grid_gives_its_perturbation_to_new_runs_and_resumes_alike(
     assert "sparse+perturb" in recipe.test_worlds
 
 
-def test_a_test_world_variant_is_its_world_under_the_variants_randomisation(tmp_path, monkeypatch):
+class Launched(Exception):
+    """What a patched start_launch raises once it has kept the launch's arguments."""
+
+
+@pytest.fixture
+def launched(monkeypatch):
+    """The arguments of every launch pipeline starts; each start raises Launched instead of launching."""
+    calls = []
+
+    def start_launch(args, out):
+        calls.append(args)
+        raise Launched()
+    monkeypatch.setattr(pipeline, "start_launch", start_launch)
+    return calls
+
+
+def test_a_test_world_variant_is_its_world_under_the_variants_randomisation(tmp_path, launched):
     from drl_nav.common.paths import package_path, world_files, world_variant
     assert world_variant("cluttered+perturb") == ("cluttered", "perturb")
     assert world_variant("cluttered") == ("cluttered", "")
     assert world_variant("cluttered+no_such_config") == ("cluttered+no_such_config", "")
     assert world_files("sparse+perturb") == world_files("sparse")
-    launched = []
-
-    class Done(Exception):
-        pass
-
-    def start_launch(args, out):
-        launched.append(args)
-        raise Done()
-    monkeypatch.setattr(pipeline, "start_launch", start_launch)
-    with pytest.raises(Done):
+    with pytest.raises(Launched):
         pipeline.evaluate(str(tmp_path / "sac_dense_s0"), "sparse+perturb")
     assert "world:=sparse" in launched[0] and "perturb:=" + package_path("config", "perturb.yaml") in launched[0]
 
 
-def test_a_cloud_grids_baseline_plans_on_the_projected_clouds_costmap(tmp_path, monkeypatch):
-    launched = []
-
-    class Done(Exception):
-        pass
-
-    def start_launch(args, out):
-        launched.append(args)
-        raise Done()
-    monkeypatch.setattr(pipeline, "start_launch", start_launch)
+def test_a_cloud_grids_baseline_plans_on_the_projected_clouds_costmap(tmp_path, launched):
     for name in ("astar_dwa", "sac_dense_s0"):
-        with pytest.raises(Done):
+        with pytest.raises(Launched):
             pipeline.evaluate_all(str(tmp_path), worlds=["sparse"], only=[name], baseline_state_source="cloud",
                                   min_steps=0) if name == "astar_dwa" else \
                 pipeline.evaluate(str(tmp_path / name), "sparse")

@@ -30,7 +30,10 @@ def world_obstacles(sdf_path):
 def world_footprints(sdf_path):
     """(kind, x, y, yaw, size) of every obstacle: a box's (sx, sy), a cylinder's or a sphere's (radius,), a mesh's
     triangles projected onto the floor, [[x1, y1, x2, y2, x3, y3], ...] (x, y and yaw 0)."""
-    obstacles, _ = world_obstacles(sdf_path)
+    return footprints(world_obstacles(sdf_path)[0])
+
+
+def footprints(obstacles):
     return [(o["kind"], 0.0, 0.0, 0.0, o["triangles"]) if o["kind"] == "mesh" else
             (o["kind"], o["x"], o["y"], o["yaw"], tuple(o["size"])) for o in obstacles]
 
@@ -87,8 +90,8 @@ def write_figures(summaries, out_dir, trajectories=None, world_sdf=None):
 
     if trajectories and world_sdf and os.path.exists(world_sdf):
         fig, ax = plt.subplots(figsize=(7, 7))
-        _, bounds = world_obstacles(world_sdf)
-        for kind, x, y, yaw, size in world_footprints(world_sdf):
+        obstacles, bounds = world_obstacles(world_sdf)  # one run of the tool for the shapes and the view
+        for kind, x, y, yaw, size in footprints(obstacles):
             if kind == "box":
                 r = Rectangle((-size[0] / 2, -size[1] / 2), size[0], size[1], color="0.25")
                 r.set_transform(Affine2D().rotate(yaw).translate(x, y) + ax.transData)

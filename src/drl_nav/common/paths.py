@@ -19,7 +19,7 @@ def world_variant(world):
     """A test world and its variant: "sparse+perturb" is sparse's episodes under config/perturb.yaml's domain
     randomisation (evaluate.launch perturb:=), ("sparse", "perturb"); a plain world is (world, "")."""
     name, sep, variant = world.rpartition("+")
-    if sep and name and variant and os.path.exists(package_path("config", variant + ".yaml")):
+    if sep and name and variant and os.path.exists(variant_file(variant)):
         return name, variant
     return world, ""
 

@@ -181,9 +181,10 @@ def mesh_world(world_file, folder, triangles=2000, walls=True):
     tree = ET.parse(world_file)
     os.makedirs(os.path.join(folder, "meshes"), exist_ok=True)
     total = 0
+    collided = {c.find("geometry") for c in tree.getroot().iter("collision")}  # not the visuals' geometries
     for i, geometry in enumerate(tree.getroot().iter("geometry")):
         box = geometry.find("box")
-        if box is None or geometry not in {c.find("geometry") for c in tree.getroot().iter("collision")}:
+        if box is None or geometry not in collided:
             continue
         size = [float(v) for v in box.find("size").text.split()]
         if not walls and max(size) > WALL_LENGTH:
