@@ -493,7 +493,7 @@ def test_bad_arguments_are_refused_with_their_value(argv, said, capsys):
     assert e.value.code == 2 and said in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("name", ["train", "evaluate", "status", "publish", "report", "all"])
+@pytest.mark.parametrize("name", ["train", "evaluate", "status", "publish", "carry", "report", "all"])
 def test_every_subcommand_has_help(name, capsys):
     with pytest.raises(SystemExit) as e:
         cli.main([name, "--help"])
@@ -535,3 +535,62 @@ def test_each_test_world_has_the_episodes_a_whole_evaluation_holds():
 
     for world in names.WORLDS:
         assert len(load_episodes(os.path.join(REPO, "worlds", world + ".episodes.yaml"))) == names.TEST_EPISODES
+
+
+def git(repo, *args):
+    return subprocess.run(["git", "-C", str(repo)] + list(args), check=True, capture_output=True, text=True).stdout
+
+
+def test_carry_stages_what_a_clone_needs_to_resume_and_unstages_what_it_no_longer_needs(tmp_path):
+    repo = tmp_path / "repo"
+    runs = repo / "runs" / "g"
+    runs.mkdir(parents=True)
+    git(repo, "init", "-q")
+    (repo / ".gitignore").write_text("/runs/\n")
+    done = make_run(runs, "sac", "dense", 0, [60, 50], steps=110000, picked=(110000, 0.9))
+    going = make_run(runs, "td3", "dense", 0, [0, 0], steps=50000, evaluations=False)
+    for d in (done, going):
+        (d / "checkpoint.pt").write_bytes(b"ckpt")
+        (d / "evals").mkdir()
+        (d / "evals" / "0050000.pt").write_bytes(b"agent")
+    (going / "buffer_0110000.npz").rename(going / "buffer_0050000.npz")
+    (going / "checkpoint.pt.tmp123").write_bytes(b"half")
+    (runs / "td3_dense_s0.train.log").write_text("training\n")
+    (runs / "cluster.json").write_text("{}")
+
+    staged, unstaged, size = carry_grid(runs)
+    names_ = set(git(repo, "diff", "--cached", "--name-only").split())
+    assert names_ == set(staged) and not unstaged and size > 0
+    assert {"runs/g/td3_dense_s0/buffer_0050000.npz", "runs/g/td3_dense_s0/evals/0050000.pt",
+            "runs/g/td3_dense_s0/checkpoint.pt", "runs/g/td3_dense_s0.train.log",
+            "runs/g/sac_dense_s0/selected.pt", "runs/g/sac_dense_s0/eval_sparse.json"} <= names_
+    # A trained run's buffer and a picked run's candidates stay here; temporaries and the grid's state too.
+    assert not {"runs/g/sac_dense_s0/buffer_0110000.npz", "runs/g/sac_dense_s0/evals/0050000.pt",
+                "runs/g/td3_dense_s0/checkpoint.pt.tmp123", "runs/g/cluster.json"} & names_
+    git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "half way")
+
+    # The run goes on to its budget and is picked: its buffer and candidates leave the repository, not the disk.
+    with open(going / "evals.csv", "a") as f:
+        f.write("110000,900.0,0.9\n")
+    (going / "selected.pt").write_bytes(b"x")
+    (going / "validation.csv").write_text("total_steps,eval/success_rate,selected\n110000,0.9,1\n")
+    staged, unstaged, _ = carry_grid(runs)
+    assert set(unstaged) == {"runs/g/td3_dense_s0/buffer_0050000.npz", "runs/g/td3_dense_s0/evals/0050000.pt"}
+    assert (going / "buffer_0050000.npz").exists()
+    git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "trained")
+    clone = tmp_path / "clone"
+    subprocess.run(["git", "clone", "-q", str(repo), str(clone)], check=True)
+    copy = RunDir(clone / "runs" / "g" / "td3_dense_s0")
+    assert copy.trained_steps() == 110000 and copy.exists("selected.pt") and not copy.exists("evals")
+
+
+def carry_grid(runs):
+    from drl_nav.experiments.carry import carry
+    return carry(str(runs), 110000)
+
+
+def test_carry_refuses_a_runs_folder_outside_a_work_tree(tmp_path):
+    from drl_nav.experiments.carry import carry
+    (tmp_path / "runs").mkdir()
+    with pytest.raises(RuntimeError, match="not inside a git work tree"):
+        carry(str(tmp_path / "runs"), 1000)

@@ -140,6 +140,24 @@ class RunDir:
     def keeps_candidates(self):
         return os.path.isdir(self.file("evals"))
 
+    def carried_files(self, steps):
+        """The files a copy of this run needs to go on from where it stands, relative to the run directory: all of
+        them but temporaries, the replay buffers once it has trained `steps` (nothing resumes it then), and the
+        evaluations' agents once the validation worlds have picked one (selected.pt is its copy). What moves a
+        grid between machines through git, where the rest would be hundreds of MB per grid."""
+        dropped = set(self.old_buffers(keep=None)) if self.trained_steps() >= steps else set()
+        picked = self.exists(SELECTED) and self.exists(VALIDATION)
+        out = []
+        for folder, _, names in os.walk(self.path):
+            rel = os.path.relpath(folder, self.path)
+            for name in names:
+                path = os.path.normpath(os.path.join(rel, name))
+                if ".tmp" in name or self.file(path) in dropped or (
+                        picked and rel == "evals" and name.endswith(".pt")):
+                    continue
+                out.append(path)
+        return sorted(out)
+
     # Training logs ---------------------------------------------------------------------------------------------
     def evals(self):
         """evals.csv, one row per evaluation. A run killed after the evaluation that followed a checkpoint redoes

@@ -139,6 +139,10 @@ def parser():
     common(p)
     p.add_argument("--to", required=False, default="")
     p.add_argument("--steps", type=at_least(0), default=0)
+    p = sub.add_parser("carry", help="stage in git what a fresh clone needs to resume the grid where it stands "
+                       "(then commit it)")
+    common(p)
+    p.add_argument("--steps", type=at_least(0), default=0, help="a run is trained at this many steps; 0: config's")
     p = sub.add_parser("report", help="write results.md from a grid's folder")
     common(p)
     p.add_argument("--policies", default="")
@@ -211,6 +215,11 @@ def main(argv=None):
                      args.test_worlds, args.validation_worlds, read_state(args.runs)))
     elif args.command == "publish":
         publish(args.runs, args.to, budget(args.steps), args.test_worlds)
+    elif args.command == "carry":
+        from drl_nav.experiments.carry import carry
+        staged, unstaged, size = carry(args.runs, budget(args.steps))
+        log("carry: %d files (%.1f MB) staged from %s, %d no longer carried unstaged; commit them to resume the "
+            "grid from a clone" % (len(staged), size / 1e6, args.runs, len(unstaged)))
     elif args.command == "report":
         print(write_report(args.policies, args.out))
     return 0
