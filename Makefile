@@ -93,11 +93,11 @@ retrain-thesis-method: build venv
 # (and on the static worlds) beside A*+DWA.
 retrain-dynamic: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/dynamic.yaml
-# Domain randomisation: SAC-Dense x 3 seeds trained under config/perturb.yaml, tested as they are and perturbed,
-# and the shipped runs evaluated perturbed beside them.
 # The state from the 3D cloud: SAC, TD3 and DDPG dense x 3 seeds in train_low, A*+DWA on the cloud's costmap.
 retrain-cloud: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/cloud.yaml
+# Domain randomisation: SAC-Dense x 3 seeds trained under config/perturb.yaml, tested as they are and perturbed,
+# and the shipped runs evaluated perturbed beside them.
 retrain-randomised: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/randomised.yaml
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest --only sac_dense_s0 \

@@ -1,5 +1,6 @@
 // Steps the ROS-free core as fast as it goes and prints one JSON object:
-// steps/s with the state's planar scan only, and with the full cloud cast too.
+// steps/s with the state's planar scan only, and with the full cloud cast too. A third argument (scan, cloud or
+// cloud_state) times that one alone, for a profiler.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -12,10 +13,15 @@ using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: sim_core_bench WORLD.sdf [STEPS]\n");
+    std::fprintf(stderr, "usage: sim_core_bench WORLD.sdf [STEPS [scan|cloud|cloud_state]]\n");
     return 2;
   }
   const int steps = argc > 2 ? std::atoi(argv[2]) : 5000;
+  const std::string only = argc > 3 ? argv[3] : "";
+  if (!only.empty() && only != "scan" && only != "cloud" && only != "cloud_state") {
+    std::fprintf(stderr, "sim_core_bench: '%s' is not scan, cloud or cloud_state\n", only.c_str());
+    return 2;
+  }
   try {
     drl_nav::SimConfig config, cloud_state;
     cloud_state.state.source = drl_nav::StateSource::Cloud;
@@ -34,6 +40,11 @@ int main(int argc, char** argv) {
       }
       return steps / std::chrono::duration<double>(Clock::now() - t0).count();
     };
+    if (!only.empty()) {
+      const double rate = only == "scan" ? run(false, sim) : only == "cloud" ? run(true, sim) : run(false, projected);
+      std::printf("{\"core_%s_steps_per_s\": %.1f}\n", only.c_str(), rate);
+      return 0;
+    }
     const double state_only = run(false, sim);
     const double with_cloud = run(true, sim);
     const double cloud_state_only = run(false, projected);  // the state's sectors from the projected cloud
