@@ -17,9 +17,9 @@ checkpoint_every: 5000
 log_every_updates: 100
 seed: 0
 
-memory:                   # drl_nav.agents.memory; SAC only
-  kind: none              # none: the thesis's memoryless state; gru: a recurrent SAC, trained on sequences of the
-                          # replay buffer; stack: SAC on the last `frames` states side by side
+memory:                   # drl_nav.agents.memory; SAC, TD3 and DDPG alike
+  kind: none              # none: the thesis's memoryless state; gru: a recurrent agent, trained on sequences of the
+                          # replay buffer; stack: the agent on the last `frames` states side by side
   units: 64               # gru: the GRU's width in the actor and in the critics
   length: 16              # gru: steps per sequence the losses see, after ...
   burn_in: 8              # ... steps that only warm the hidden state up (R2D2's zero start and burn-in)

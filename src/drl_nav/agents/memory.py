@@ -1,22 +1,26 @@
-"""SAC with memory, on the thesis's inputs alone (thesis §5.2 names GRU/LSTM memory as future work):
+"""SAC, TD3 and DDPG with memory, on the thesis's inputs alone (thesis §5.2 names GRU/LSTM memory as future work):
 
-- RecurrentSAC: a GRU in the actor and one in the critics, trained on sequences from the replay buffer with a
-  zero initial state and a burn-in (R2D2, Kapturowski et al. 2019): each sequence's first `burn_in` steps only
-  warm the hidden state up, and the losses are taken on the `length` steps after them. A sequence may run on
-  into the next episode: the state is zeroed at that episode's first step, as reset() zeroes it when acting.
-- StackedSAC: the cheap baseline, SAC on the last `frames` states side by side (zeros before an episode began).
+- Recurrent (RecurrentSAC, RecurrentTD3, RecurrentDDPG): a GRU in the actor and one in the critics, trained on
+  sequences from the replay buffer with a zero initial state and a burn-in (R2D2, Kapturowski et al. 2019): each
+  sequence's first `burn_in` steps only warm the hidden state up, and the losses are taken on the `length` steps
+  after them. A sequence may run on into the next episode: the state is zeroed at that episode's first step, as
+  reset() zeroes it when acting. DDPG is again TD3's special case (one critic, no smoothing, no delay).
+- Stacked (StackedSAC, StackedTD3, StackedDDPG): the cheap baseline, the memoryless agent on the last `frames`
+  states side by side (zeros before an episode began).
 
-Both keep the Agent interface: act() carries the memory from step to step, reset() clears it at an episode's
+All keep the Agent interface: act() carries the memory from step to step, reset() clears it at an episode's
 start, sample() draws the sequences update() needs, and checkpoints are the base class's.
 """
 import collections
+import copy
 
 import numpy as np
 import torch
 from torch import nn
 
-from drl_nav.agents.networks import GaussianActor, adam, frozen, mlp
+from drl_nav.agents.networks import GaussianActor, adam, frozen, mlp, soft_update
 from drl_nav.agents.sac import SAC
+from drl_nav.agents.td3 import DDPG, TD3
 
 
 def unroll(gru, obs, starts=None, h=None):
@@ -53,40 +57,50 @@ class RecurrentActor(nn.Module):
         return act, logp, h
 
 
-class RecurrentCritic(nn.Module):
-    """Twin Q heads on one GRU's output over the observations, the observation and the action."""
+class RecurrentDeterministicActor(nn.Module):
+    """A GRU over the observations; a tanh head reads its output beside the current observation (TD3, DDPG)."""
 
     def __init__(self, obs_dim, act_dim, hidden, memory):
         super().__init__()
         self.gru = nn.GRU(obs_dim, memory, batch_first=True)
+        self.head = mlp(memory + obs_dim, act_dim, hidden)
+
+    def forward(self, obs, starts=None, h=None):
+        out, h = unroll(self.gru, obs, starts, h)
+        return torch.tanh(self.head(torch.cat([out, obs], dim=-1))), h
+
+
+class RecurrentCritic(nn.Module):
+    """Q heads (two with `twin`, for clipped double Q) on one GRU's output over the observations, the
+    observation and the action."""
+
+    def __init__(self, obs_dim, act_dim, hidden, memory, twin=True):
+        super().__init__()
+        self.gru = nn.GRU(obs_dim, memory, batch_first=True)
         self.q1 = mlp(memory + obs_dim + act_dim, 1, hidden)
-        self.q2 = mlp(memory + obs_dim + act_dim, 1, hidden)
+        self.q2 = mlp(memory + obs_dim + act_dim, 1, hidden) if twin else None
 
     def features(self, obs, starts=None):
         return unroll(self.gru, obs, starts)[0]
 
     def heads(self, features, obs, act):
         x = torch.cat([features, obs, act], dim=-1)
-        return self.q1(x).squeeze(-1), self.q2(x).squeeze(-1)
+        q1 = self.q1(x).squeeze(-1)
+        return (q1, self.q2(x).squeeze(-1)) if self.q2 is not None else (q1,)
 
     def forward(self, obs, act, starts=None):
         return self.heads(self.features(obs, starts), obs, act)
 
 
-class RecurrentSAC(SAC):
-    name = "sac_gru"
+TD3_ONLY = ("policy_delay", "target_noise", "noise_clip")  # what DDPG's hyperparameters leave out
 
-    def __init__(self, obs_dim, act_dim, hidden=(256, 256), gamma=0.99, tau=0.005, lr=3e-4, seed=0,
-                 init_alpha=0.2, target_entropy=None, memory=64, length=16, burn_in=8):
-        super().__init__(obs_dim, act_dim, hidden, gamma, tau, lr, seed, init_alpha, target_entropy)
+
+class Recurrent:
+    """What the recurrent agents share: the sequences' sizes, the acting state, the sequence batches and the
+    burn-in's mask."""
+
+    def init_memory(self, memory, length, burn_in):
         self.memory, self.length, self.burn_in = int(memory), int(length), int(burn_in)
-        # The memoryless networks SAC built are replaced before any optimiser step.
-        self.actor = RecurrentActor(obs_dim, act_dim, hidden, self.memory)
-        self.critic = RecurrentCritic(obs_dim, act_dim, hidden, self.memory)
-        self.critic_target = RecurrentCritic(obs_dim, act_dim, hidden, self.memory)
-        self.critic_target.load_state_dict(self.critic.state_dict())
-        self.modules.update(actor=self.actor, critic=self.critic, critic_target=self.critic_target)
-        self.optimizers.update(actor=adam(self.actor.parameters(), lr), critic=adam(self.critic.parameters(), lr))
         self.h = None
 
     def hyperparameters(self):
@@ -95,20 +109,40 @@ class RecurrentSAC(SAC):
     def reset(self):
         self.h = None
 
+    def sample(self, buffer, batch, rng):
+        return self.on_device(buffer.sample_sequences(batch, self.burn_in + self.length, rng))
+
+    def loss_weights(self, b):
+        """Per-step weights of a batch of sequences, summing to 1: zero on the burn-in."""
+        mask = torch.ones_like(b["rew"])
+        mask[:, :self.burn_in] = 0.0
+        return mask / mask.sum()
+
+
+class RecurrentSAC(Recurrent, SAC):
+    name = "sac_gru"
+
+    def __init__(self, obs_dim, act_dim, hidden=(256, 256), gamma=0.99, tau=0.005, lr=3e-4, seed=0,
+                 init_alpha=0.2, target_entropy=None, memory=64, length=16, burn_in=8):
+        super().__init__(obs_dim, act_dim, hidden, gamma, tau, lr, seed, init_alpha, target_entropy)
+        self.init_memory(memory, length, burn_in)
+        # The memoryless networks SAC built are replaced before any optimiser step.
+        self.actor = RecurrentActor(obs_dim, act_dim, hidden, self.memory)
+        self.critic = RecurrentCritic(obs_dim, act_dim, hidden, self.memory)
+        self.critic_target = RecurrentCritic(obs_dim, act_dim, hidden, self.memory)
+        self.critic_target.load_state_dict(self.critic.state_dict())
+        self.modules.update(actor=self.actor, critic=self.critic, critic_target=self.critic_target)
+        self.optimizers.update(actor=adam(self.actor.parameters(), lr), critic=adam(self.critic.parameters(), lr))
+
     def act(self, obs, deterministic=False):
         with torch.no_grad():
             a, _, self.h = self.actor(self.tensor(obs).unsqueeze(0), h=self.h, deterministic=deterministic,
                                       with_log_prob=False)
         return a[0, 0].cpu().numpy().astype(np.float32)
 
-    def sample(self, buffer, batch, rng):
-        return self.on_device(buffer.sample_sequences(batch, self.burn_in + self.length, rng))
-
     def update(self, b):
         starts = b["starts"]
-        mask = torch.ones_like(b["rew"])
-        mask[:, :self.burn_in] = 0.0
-        weight = mask / mask.sum()
+        weight = self.loss_weights(b)
         alpha = self.temperature.log_alpha.exp().detach()
         with torch.no_grad():
             # next_obs[t] continues obs[t]'s episode: the same starts zero the state.
@@ -135,13 +169,84 @@ class RecurrentSAC(SAC):
         return self.finish_update(critic_loss, actor_loss, q1, logp, weight)
 
 
-class StackedSAC(SAC):
-    name = "sac_stack"
+class RecurrentTD3(Recurrent, TD3):
+    name = "td3_gru"
 
     def __init__(self, obs_dim, act_dim, hidden=(256, 256), gamma=0.99, tau=0.005, lr=3e-4, seed=0,
-                 init_alpha=0.2, target_entropy=None, frames=4):
+                 policy_delay=2, target_noise=0.2, noise_clip=0.5, exploration_noise=0.1, memory=64, length=16,
+                 burn_in=8):
+        super().__init__(obs_dim, act_dim, hidden, gamma, tau, lr, seed, policy_delay, target_noise, noise_clip,
+                         exploration_noise)
+        self.init_memory(memory, length, burn_in)
+        self.actor = RecurrentDeterministicActor(obs_dim, act_dim, hidden, self.memory)
+        self.critic = RecurrentCritic(obs_dim, act_dim, hidden, self.memory, twin=self.twin)
+        self.actor_target, self.critic_target = copy.deepcopy(self.actor), copy.deepcopy(self.critic)
+        self.modules = {"actor": self.actor, "critic": self.critic, "actor_target": self.actor_target,
+                        "critic_target": self.critic_target}
+        self.optimizers = {"actor": adam(self.actor.parameters(), lr), "critic": adam(self.critic.parameters(), lr)}
+
+    def act(self, obs, deterministic=False):
+        with torch.no_grad():
+            a, self.h = self.actor(self.tensor(obs).unsqueeze(0), h=self.h)
+        a = a[0, 0].cpu().numpy()
+        if not deterministic:
+            a = a + self.rng.normal(0.0, self.exploration_noise, size=a.shape)
+        return np.clip(a, -1.0, 1.0).astype(np.float32)
+
+    def update(self, b):
+        starts = b["starts"]
+        weight = self.loss_weights(b)
+        with torch.no_grad():
+            next_act, _ = self.actor_target(b["next_obs"], starts)
+            if self.target_noise > 0:  # target policy smoothing
+                noise = (torch.randn_like(next_act) * self.target_noise).clamp(-self.noise_clip, self.noise_clip)
+                next_act = (next_act + noise).clamp(-1.0, 1.0)
+            next_q = self.critic_target(b["next_obs"], next_act, starts)
+            next_q = torch.min(*next_q) if len(next_q) > 1 else next_q[0]
+            target = b["rew"] + self.gamma * (1.0 - b["terminal"]) * next_q
+        features = self.critic.features(b["obs"], starts)
+        qs = self.critic.heads(features, b["obs"], b["act"])
+        critic_loss = sum((weight * (q - target) ** 2).sum() for q in qs)
+        self.optimizers["critic"].zero_grad()
+        critic_loss.backward()
+        self.optimizers["critic"].step()
+        self.updates += 1
+        out = {"critic_loss": float(critic_loss), "q_mean": float((weight * qs[0]).sum())}
+        if self.updates % self.policy_delay == 0:
+            with frozen(self.critic):
+                # As in RecurrentSAC: the critic's memory from its unroll above, which the action does not enter.
+                act, _ = self.actor(b["obs"], starts)
+                actor_loss = -(weight * self.critic.heads(features.detach(), b["obs"], act)[0]).sum()
+                self.optimizers["actor"].zero_grad()
+                actor_loss.backward()
+                self.optimizers["actor"].step()
+            soft_update(self.actor_target, self.actor, self.tau)
+            soft_update(self.critic_target, self.critic, self.tau)
+            out["actor_loss"] = float(actor_loss)
+        return out
+
+
+class RecurrentDDPG(RecurrentTD3):
+    """DDPG is TD3 without its three changes, here as there."""
+    name = "ddpg_gru"
+    twin = False
+
+    def __init__(self, obs_dim, act_dim, hidden=(256, 256), gamma=0.99, tau=0.005, lr=3e-4, seed=0,
+                 exploration_noise=0.1, memory=64, length=16, burn_in=8, **ignored_td3_only):
+        super().__init__(obs_dim, act_dim, hidden, gamma, tau, lr, seed, policy_delay=1, target_noise=0.0,
+                         noise_clip=0.0, exploration_noise=exploration_noise, memory=memory, length=length,
+                         burn_in=burn_in)
+
+    def hyperparameters(self):
+        return {k: v for k, v in super().hyperparameters().items() if k not in TD3_ONLY}
+
+
+class Stacked:
+    """The memoryless agent on the last `frames` states side by side: the networks read obs_dim * frames."""
+
+    def __init__(self, obs_dim, act_dim, frames=4, **options):
         self.frames = int(frames)
-        super().__init__(obs_dim * self.frames, act_dim, hidden, gamma, tau, lr, seed, init_alpha, target_entropy)
+        super().__init__(obs_dim * self.frames, act_dim, **options)
         self.obs_dim = int(obs_dim)  # the environment's; the networks read `frames` of them
         self.stack = collections.deque(maxlen=self.frames)
 
@@ -171,3 +276,15 @@ class StackedSAC(SAC):
         next_obs = (next_frames * next_keep).flatten(1)
         return super().update({"obs": obs, "act": b["act"][:, -1], "rew": b["rew"][:, -1], "next_obs": next_obs,
                                "terminal": b["terminal"][:, -1]})
+
+
+class StackedSAC(Stacked, SAC):
+    name = "sac_stack"
+
+
+class StackedTD3(Stacked, TD3):
+    name = "td3_stack"
+
+
+class StackedDDPG(Stacked, DDPG):
+    name = "ddpg_stack"

@@ -27,9 +27,7 @@ def make_agent(algorithm, obs_dim, act_dim, cfg, agent_options=None):
         raise ConfigError("unknown algorithm '%s' (choose from %s)" % (algorithm, ", ".join(sorted(ALGORITHMS))))
     cls, options, memory = ALGORITHMS[algorithm], dict(agent_options or {}), cfg.memory
     if memory.kind != "none":
-        if algorithm != "sac":
-            raise ConfigError("memory.kind: %s is built for SAC; %s has no memory here" % (memory.kind, algorithm))
-        cls = MEMORY_AGENTS[memory.kind]
+        cls = MEMORY_AGENTS[(memory.kind, algorithm)]
         options.update(dict(memory=memory.units, length=memory.length, burn_in=memory.burn_in)
                        if memory.kind == "gru" else dict(frames=memory.frames))
     return cls(obs_dim, act_dim, hidden=cfg.hidden, gamma=cfg.gamma, tau=cfg.tau, lr=cfg.lr, seed=cfg.seed, **options)

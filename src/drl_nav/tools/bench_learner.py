@@ -27,7 +27,7 @@ def memory_agent(kind, hidden):
     """SAC with memory (TrainConfig.memory's defaults) at these layer widths."""
     m = MemoryConfig(kind=kind)
     options = dict(memory=m.units, length=m.length, burn_in=m.burn_in) if kind == "gru" else dict(frames=m.frames)
-    return MEMORY_AGENTS[kind](OBS_DIM, ACT_DIM, hidden=hidden, **options)
+    return MEMORY_AGENTS[(kind, "sac")](OBS_DIM, ACT_DIM, hidden=hidden, **options)
 
 
 def agent_updates(algorithm, hidden, batch, n):
