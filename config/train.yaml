@@ -4,6 +4,8 @@ steps: 110000             # SAC-dense passed 90 % on the fixed episodes at 60,00
 start_steps: 2000         # uniform random actions before the policy acts
 batch_size: 128
 updates_per_step: 1
+update_every: 1           # steps between rounds of updates_per_step updates: a recurrent agent's update costs about
+                          # eight of SAC's, and a round every few steps on a larger batch learns from as many samples
 buffer_size: 300000
 hidden: [128, 128]        # both hidden layers, actor and critics. With one BLAS thread SAC makes 60-100 updates/s
                           # here at 128 x 128 / batch 128 and 30-70 at the thesis code's 256 x 256 / 256 (bench's

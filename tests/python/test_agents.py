@@ -123,6 +123,16 @@ def test_resume_continues_the_run(tmp_path):
     assert yaml.safe_load(open(tmp_path / "run" / "config.yaml"))["steps"] == 1200  # the budget it now has
 
 
+def test_update_every_spaces_the_rounds_of_updates(tmp_path):
+    cfg = resolve_config(dict(SMALL, steps=400, start_steps=100, update_every=4, updates_per_step=3))
+    env = PointGoal(0)
+    agent = make_agent("sac", env.obs_dim, env.act_dim, cfg)
+    Trainer(env, agent, cfg, str(tmp_path / "run")).run(progress=False)
+    assert agent.updates == 3 * len(range(100, 401, 4))  # a round at steps 100, 104, ..., 400
+    with pytest.raises(ConfigError, match="'update_every' must be >= 1"):
+        resolve_config({"update_every": 0})
+
+
 def test_an_evaluation_cut_short_is_run_again_on_resume(tmp_path):
     class CutDuringEvaluation(PointGoal):
         def reset_eval(self, i):

@@ -58,6 +58,7 @@ class TrainConfig:
     start_steps: int = 2000         # uniform random actions first, to fill the buffer
     batch_size: int = 128
     updates_per_step: int = 1
+    update_every: int = 1           # env steps between rounds of updates_per_step updates (1: every step)
     buffer_size: int = 300000
     hidden: List[int] = dataclasses.field(default_factory=lambda: [128, 128])
     lr: float = 3.0e-4
@@ -71,7 +72,7 @@ class TrainConfig:
     env: EnvConfig = dataclasses.field(default_factory=EnvConfig)
 
     def validate(self):
-        for key in ("steps", "batch_size", "updates_per_step", "buffer_size", "log_every_updates"):
+        for key in ("steps", "batch_size", "updates_per_step", "update_every", "buffer_size", "log_every_updates"):
             if getattr(self, key) < 1:
                 return "'%s' must be >= 1, got %r" % (key, getattr(self, key))
         for key in ("start_steps", "eval_every", "checkpoint_every", "seed"):

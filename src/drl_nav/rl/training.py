@@ -159,7 +159,8 @@ class Trainer:
                         terms[t] = terms.get(t, 0.0) + v
                     self.total_steps += 1
                     done = terminated or truncated
-                    if self.total_steps >= cfg.start_steps and len(self.buffer) >= cfg.batch_size:
+                    if (self.total_steps >= cfg.start_steps and len(self.buffer) >= cfg.batch_size
+                            and self.total_steps % cfg.update_every == 0):
                         for _ in range(cfg.updates_per_step):
                             out = agent.update(agent.sample(self.buffer, cfg.batch_size, self.rng))
                             n_updates += 1
