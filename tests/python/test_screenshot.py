@@ -2,6 +2,7 @@
 import subprocess
 
 import numpy as np
+import pytest
 from test_evaluate_bag import write_bag
 
 
@@ -49,3 +50,32 @@ def test_the_screenshot_shows_the_movers(tmp_path):
     rgb = matplotlib.image.imread(str(png))[70:860, 370:1080, :3].reshape(-1, 3)
     orange = (rgb[:, 0] > 0.7) & (rgb[:, 1] > 0.2) & (rgb[:, 1] < 0.65) & (rgb[:, 2] < 0.25)
     assert orange.sum() > 1000, orange.sum()  # a disc of 1.5 m at 34 px/m; without it, under 100
+
+
+def red_names(img):
+    """Pixels of a display's name written in red in the Displays panel: rviz's mark of a display in error."""
+    names = img[85:240, 45:170, :3].reshape(-1, 3)
+    return int(((names[:, 0] > 0.55) & (names[:, 1] < 0.3) & (names[:, 2] < 0.3)).sum())
+
+
+@pytest.mark.parametrize("launch", [["sim.launch", "world:=cluttered"],
+                                    ["navigate.launch", "sim:=true", "mapper:=true", "world:=sparse"]])
+def test_the_live_rviz_views_show_the_robot_without_an_error(launch, tmp_path):
+    """sim.launch and navigate.launch with rviz:=true, as a user starts them: every display, the robot model
+    among them, free of errors once the launch has run a while; navigate.rviz has the 2D Nav Goal tool."""
+    png = tmp_path / "live.png"
+    p = subprocess.run(["rosrun", "drl_nav", "screenshot", "--launch"] + launch + [
+        "--out", str(png), "--seconds", "25", "--log", str(tmp_path / "launch.log")],
+        capture_output=True, text=True, timeout=180)
+    assert p.returncode == 0, p.stderr + (tmp_path / "launch.log").read_text()[-3000:]
+    import matplotlib.image
+
+    img = matplotlib.image.imread(str(png))
+    colours = len(np.unique(img[70:760, 370:1080, :3].reshape(-1, 3), axis=0))
+    assert colours > 20, colours  # the view drew something
+    assert red_names(img) == 0, red_names(img)  # 290 with navigate.launch alone, no robot to show
+    if launch[0] == "navigate.launch":
+        # The toolbar's 2D Nav Goal: its magenta arrow, right of Select.
+        icon = img[28:56, 200:240, :3].reshape(-1, 3)
+        magenta = ((icon[:, 0] > 0.7) & (icon[:, 1] < 0.35) & (icon[:, 2] > 0.5)).sum()
+        assert magenta > 10, magenta

@@ -112,12 +112,12 @@ def wait_for_service(name, proc=None, timeout=30.0):
     raise RuntimeError("service %s did not appear within %.0f s" % (name, timeout))
 
 
-def start_launch(args, out, preexec_fn=None):
+def start_launch(args, out, preexec_fn=None, extra_env=None):
     """roslaunch drl_nav <args> on a master of its own (loopback, a free port), output to `out`, in a process
     group of its own, which stop() ends: a Ctrl-C meant for the caller reaches each child once, through it.
-    preexec_fn: run in the child before roslaunch starts."""
+    preexec_fn: run in the child before roslaunch starts; extra_env: variables its nodes get (a DISPLAY)."""
     port = free_port()
-    return subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav"] + args, env=loopback_env(port),
+    return subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav"] + args, env=loopback_env(port, extra_env),
                             stdout=out, stderr=subprocess.STDOUT, start_new_session=True, preexec_fn=preexec_fn)
 
 

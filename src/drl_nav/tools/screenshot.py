@@ -1,7 +1,9 @@
-"""A PNG of an evaluation rendered by rviz under Xvfb with Mesa's software GL:
-the map, the robot model, the scan, the goals and all trajectories of a bag, and in a world with moving obstacles
-the movers where the bag last saw them and their paths through the last episode,
-from the shipped rviz/evaluation.rviz (which opens in an interactive rviz too)."""
+"""A PNG of rviz under Xvfb with Mesa's software GL:
+- render(): an evaluation bag: the map, the robot model, the scan, the goals and all trajectories of a bag, and in
+  a world with moving obstacles the movers where the bag last saw them and their paths through the last episode,
+  from the shipped rviz/evaluation.rviz (which opens in an interactive rviz too);
+- render_launch(): a launch running live with its own rviz (rviz:=true), as a user starts it: sim.launch with
+  rviz/sim.rviz, navigate.launch with rviz/navigate.rviz."""
 import os
 import shutil
 import subprocess
@@ -71,6 +73,59 @@ def markers(trajectories):
     return arr
 
 
+def _xvfb(display):
+    """(display, process) of an Xvfb that is ready for clients. Without `display` Xvfb picks a free one and says
+    which once it listens (-displayfd): a fixed number can be held by another X server, or by one still going
+    down, and rviz started before the server listens dies at once."""
+    for tool in ("Xvfb", "rviz", "import"):
+        if not shutil.which(tool):
+            raise RuntimeError("%s is not installed (apt-get install xvfb rviz imagemagick)" % tool)
+    screen = ["-screen", "0", "1100x900x24"]
+    if display:
+        return display, subprocess.Popen(["Xvfb", display] + screen, stdout=subprocess.DEVNULL,
+                                         stderr=subprocess.DEVNULL, start_new_session=True)
+    read, write = os.pipe()
+    proc = subprocess.Popen(["Xvfb", "-displayfd", str(write)] + screen, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True, pass_fds=(write,))
+    os.close(write)
+    with os.fdopen(read) as f:
+        number = f.readline().strip()  # written once the server accepts connections; empty if it died
+    if not number.isdigit():
+        rosenv.stop(proc)
+        raise RuntimeError("Xvfb did not start (exit %s)" % proc.poll())
+    return ":" + number, proc
+
+
+def _capture(display, png_path):
+    with files.atomic_path(png_path, suffix=".png") as tmp:
+        subprocess.run(["import", "-display", display, "-window", "root", tmp], check=True, timeout=60)
+
+
+def render_launch(launch_args, png_path, seconds=20.0, display=None, log_path=None):
+    """`roslaunch drl_nav <launch_args> rviz:=true` on a private master and an Xvfb display, captured after
+    `seconds`; the launch is stopped then. Raises when it ends before the capture (a node that died), naming its
+    log."""
+    display, xvfb = _xvfb(display)
+    log = open(log_path, "w") if log_path else subprocess.DEVNULL
+    launch = None
+    try:
+        launch = rosenv.start_launch(list(launch_args) + ["rviz:=true"], log,
+                                     extra_env={"DISPLAY": display, "LIBGL_ALWAYS_SOFTWARE": "1"})
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            if launch.poll() is not None:
+                raise RuntimeError("roslaunch %s ended (exit %d) before the capture%s" % (
+                    " ".join(launch_args), launch.returncode, "; see " + log_path if log_path else ""))
+            time.sleep(0.5)
+        _capture(display, png_path)
+    finally:
+        rosenv.stop(launch, grace=20.0)
+        rosenv.stop(xvfb)
+        if log_path:
+            log.close()
+    return png_path
+
+
 def render(bag_path, png_path, rviz_config, urdf, seconds=10.0, display=None):
     summary, trajectories = score_bag(bag_path)
     if not trajectories:
@@ -80,12 +135,7 @@ def render(bag_path, png_path, rviz_config, urdf, seconds=10.0, display=None):
     last_start = trajectories[-1].start
     # The map of the last episode is anchored at that episode's start (the odometry origin).
     start_yaw = summary["episodes"][-1].get("start_yaw", 0.0)
-    for tool in ("Xvfb", "rviz", "import"):
-        if not shutil.which(tool):
-            raise RuntimeError("%s is not installed (apt-get install xvfb rviz imagemagick)" % tool)
-    display = display or ":%d" % (90 + os.getpid() % 100)
-    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1100x900x24"], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
+    display, xvfb = _xvfb(display)
     procs = [xvfb]
     try:
         with rosenv.ros_master():
@@ -132,8 +182,7 @@ def render(bag_path, png_path, rviz_config, urdf, seconds=10.0, display=None):
             procs.append(subprocess.Popen(["rviz", "-d", rviz_config], env=env, stdout=subprocess.DEVNULL,
                                           stderr=subprocess.DEVNULL, start_new_session=True))
             time.sleep(seconds)
-            with files.atomic_path(png_path, suffix=".png") as tmp:
-                subprocess.run(["import", "-display", display, "-window", "root", tmp], check=True, timeout=60)
+            _capture(display, png_path)
             stop.set()
     finally:
         for p in reversed(procs):
