@@ -29,7 +29,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud clean
+  retrain-dynamic retrain-randomised retrain-cloud pilot-memory clean
 
 all: build
 
@@ -102,6 +102,18 @@ retrain-randomised: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/randomised.yaml
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest --only sac_dense_s0 \
 	  sac_dense_s1 sac_dense_s2 --test-worlds sparse+perturb cluttered+perturb
+
+# The memory pilot (issue 38), on validation worlds only: recurrent and stacked SAC-Dense, seeds 0 and 1, beside the
+# memoryless thesis-method runs, all scored on validation_corridors and validation_traps.
+pilot-memory: build venv
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_memory_gru.yaml
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_memory_stack.yaml
+	mkdir -p results/pilots/memory_none
+	for run in sac_dense_s0 sac_dense_s1; do mkdir -p results/pilots/memory_none/$$run && \
+	  cp -n results/grids/thesis_method/$$run/{config.yaml,evals.csv,episodes.csv,selected.pt,validation.csv} \
+	    results/pilots/memory_none/$$run/; done
+	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/pilots/memory_none --no-baseline \
+	  --only sac_dense_s0 sac_dense_s1 --test-worlds validation_corridors validation_traps
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel $(WS)/install
