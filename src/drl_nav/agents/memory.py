@@ -18,7 +18,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from drl_nav.agents.networks import GaussianActor, adam, frozen, mlp, soft_update
+from drl_nav.agents.networks import GaussianActor, adam, frozen, mlp
 from drl_nav.agents.sac import SAC
 from drl_nav.agents.td3 import DDPG, TD3
 
@@ -194,36 +194,27 @@ class RecurrentTD3(Recurrent, TD3):
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
     def update(self, b):
-        starts = b["starts"]
-        weight = self.loss_weights(b)
-        with torch.no_grad():
-            next_act, _ = self.actor_target(b["next_obs"], starts)
-            if self.target_noise > 0:  # target policy smoothing
-                noise = (torch.randn_like(next_act) * self.target_noise).clamp(-self.noise_clip, self.noise_clip)
-                next_act = (next_act + noise).clamp(-1.0, 1.0)
-            next_q = self.critic_target(b["next_obs"], next_act, starts)
-            next_q = torch.min(*next_q) if len(next_q) > 1 else next_q[0]
-            target = b["rew"] + self.gamma * (1.0 - b["terminal"]) * next_q
-        features = self.critic.features(b["obs"], starts)
-        qs = self.critic.heads(features, b["obs"], b["act"])
-        critic_loss = sum((weight * (q - target) ** 2).sum() for q in qs)
-        self.optimizers["critic"].zero_grad()
-        critic_loss.backward()
-        self.optimizers["critic"].step()
-        self.updates += 1
-        out = {"critic_loss": float(critic_loss), "q_mean": float((weight * qs[0]).sum())}
-        if self.updates % self.policy_delay == 0:
-            with frozen(self.critic):
-                # As in RecurrentSAC: the critic's memory from its unroll above, which the action does not enter.
-                act, _ = self.actor(b["obs"], starts)
-                actor_loss = -(weight * self.critic.heads(features.detach(), b["obs"], act)[0]).sum()
-                self.optimizers["actor"].zero_grad()
-                actor_loss.backward()
-                self.optimizers["actor"].step()
-            soft_update(self.actor_target, self.actor, self.tau)
-            soft_update(self.critic_target, self.critic, self.tau)
-            out["actor_loss"] = float(actor_loss)
-        return out
+        return super().update(dict(b, weight=self.loss_weights(b)))
+
+    def next_action(self, b):
+        return self.actor_target(b["next_obs"], b["starts"])[0]
+
+    def target_q(self, b, next_act):
+        return self.critic_target(b["next_obs"], next_act, b["starts"])
+
+    def q_values(self, b):
+        features = self.critic.features(b["obs"], b["starts"])
+        return self.critic.heads(features, b["obs"], b["act"]), features
+
+    def policy_q(self, b, features):
+        # As in RecurrentSAC: the critic's memory from its unroll in q_values, which the action does not enter.
+        return self.critic.heads(features.detach(), b["obs"], self.actor(b["obs"], b["starts"])[0])[0]
+
+    def squared_error(self, b, q, target):
+        return (b["weight"] * (q - target) ** 2).sum()
+
+    def batch_mean(self, b, x):
+        return (b["weight"] * x).sum()
 
 
 class RecurrentDDPG(RecurrentTD3):

@@ -43,22 +43,22 @@ class TD3(Agent):
 
     def update(self, b):
         with torch.no_grad():
-            next_act = self.actor_target(b["next_obs"])
+            next_act = self.next_action(b)
             if self.target_noise > 0:  # target policy smoothing
                 noise = (torch.randn_like(next_act) * self.target_noise).clamp(-self.noise_clip, self.noise_clip)
                 next_act = (next_act + noise).clamp(-1.0, 1.0)
-            next_q = torch.min(torch.stack(self.critic_target(b["next_obs"], next_act)), dim=0).values
+            next_q = torch.min(torch.stack(self.target_q(b, next_act)), dim=0).values
             target = b["rew"] + self.gamma * (1.0 - b["terminal"]) * next_q
-        qs = self.critic(b["obs"], b["act"])
-        critic_loss = sum(nn.functional.mse_loss(q, target) for q in qs)
+        qs, context = self.q_values(b)
+        critic_loss = sum(self.squared_error(b, q, target) for q in qs)
         self.optimizers["critic"].zero_grad()
         critic_loss.backward()
         self.optimizers["critic"].step()
         self.updates += 1
-        out = {"critic_loss": float(critic_loss), "q_mean": float(qs[0].mean())}
+        out = {"critic_loss": float(critic_loss), "q_mean": float(self.batch_mean(b, qs[0]))}
         if self.updates % self.policy_delay == 0:
             with frozen(self.critic):
-                actor_loss = -self.critic(b["obs"], self.actor(b["obs"]))[0].mean()
+                actor_loss = -self.batch_mean(b, self.policy_q(b, context))
                 self.optimizers["actor"].zero_grad()
                 actor_loss.backward()
                 self.optimizers["actor"].step()
@@ -66,6 +66,27 @@ class TD3(Agent):
             soft_update(self.critic_target, self.critic, self.tau)
             out["actor_loss"] = float(actor_loss)
         return out
+
+    # How the networks read a batch and how its losses average: what an agent with memory changes
+    # (drl_nav.agents.memory.RecurrentTD3), the update above staying TD3's.
+    def next_action(self, b):
+        return self.actor_target(b["next_obs"])
+
+    def target_q(self, b, next_act):
+        return self.critic_target(b["next_obs"], next_act)
+
+    def q_values(self, b):
+        """The critics' values of the batch's actions, and what policy_q may reuse of their computation."""
+        return self.critic(b["obs"], b["act"]), None
+
+    def policy_q(self, b, context):
+        return self.critic(b["obs"], self.actor(b["obs"]))[0]
+
+    def squared_error(self, b, q, target):
+        return nn.functional.mse_loss(q, target)
+
+    def batch_mean(self, b, x):
+        return x.mean()
 
 
 class DDPG(TD3):
