@@ -3,8 +3,8 @@ machine left it, and unstage what it no longer needs. A grid outlasts the machin
 is lent for a few hours at a time and only the repository is kept: the next one clones it and runs the same
 `experiments all`, which resumes every run from the checkpoint carried here.
 
-What is carried is RunDir.carried_files (a run's checkpoints, logs and, while it trains, its replay buffer), and
-the runs' logs beside their directories; the runs folder stays ignored by git, so that nothing else in it is
+What is carried is RunDir.carried_files (a run's checkpoints, records and, while it trains, its replay buffer),
+and the runs' logs beside their directories; the runs folder stays ignored by git, so that nothing else in it is
 committed by accident. Nothing is committed here: the user commits what is staged."""
 import os
 import subprocess
