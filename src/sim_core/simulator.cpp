@@ -146,6 +146,9 @@ struct Simulator::Ode {
   double wheel_mu = 1.0;  // the episode's wheel-ground friction
   // Filled by the near callback during one physics step.
   bool touched = false, touched_moving = false;
+  // The contact points made into joints this physics step: ODE reports one point twice where two triangles share
+  // an edge or a box stands in a mesh, and two identical rows make its LCP singular ("LCP internal error").
+  std::vector<dContactGeom> made;
   const Obstacle* touched_obstacle = nullptr;
 
   ~Ode() {
@@ -155,6 +158,28 @@ struct Simulator::Ode {
     if (static_space) dSpaceDestroy(static_space);
     for (dTriMeshDataID d : mesh_data) dGeomTriMeshDataDestroy(d);  // after the geoms that use them
     if (world) dWorldDestroy(world);
+  }
+
+  // Same bodies, same point, same normal: the same constraint row. Points a millimetre apart are not merged (a
+  // face's corners are), only what agrees to well under the solver's tolerance.
+  bool isDuplicate(const dContactGeom& g) const {
+    const dBodyID b1 = dGeomGetBody(g.g1), b2 = dGeomGetBody(g.g2);
+    for (const dContactGeom& m : made) {
+      const dBodyID m1 = dGeomGetBody(m.g1), m2 = dGeomGetBody(m.g2);
+      if (!((m1 == b1 && m2 == b2) || (m1 == b2 && m2 == b1))) continue;
+      const double d2 = (g.pos[0] - m.pos[0]) * (g.pos[0] - m.pos[0]) + (g.pos[1] - m.pos[1]) * (g.pos[1] - m.pos[1]) +
+                        (g.pos[2] - m.pos[2]) * (g.pos[2] - m.pos[2]);
+      const double dot = g.normal[0] * m.normal[0] + g.normal[1] * m.normal[1] + g.normal[2] * m.normal[2];
+      // A pair seen the other way round has its normal flipped.
+      const double same = (m1 == b1 && m2 == b2) ? dot : -dot;
+      if (d2 < 1e-12 && same > 1.0 - 1e-9) return true;
+    }
+    return false;
+  }
+
+  void emptyContacts() {
+    dJointGroupEmpty(contacts);
+    made.clear();
   }
 
   static void nearCallback(void* data, dGeomID a, dGeomID b) {
@@ -180,6 +205,8 @@ struct Simulator::Ode {
       if (!self->touched_obstacle) self->touched_obstacle = rb->obstacle;
     }
     for (int i = 0; i < n; ++i) {
+      if (self->isDuplicate(contact[i].geom)) continue;
+      self->made.push_back(contact[i].geom);
       dSurfaceParameters& s = contact[i].surface;
       s.mode = dContactSoftCFM | dContactSoftERP | dContactApprox1;
       s.mu = ra->kind == GeomKind::Wheel ? self->wheel_mu : (ra->kind == GeomKind::Caster ? 0.0 : 0.3);
@@ -474,7 +501,7 @@ const Observation& Simulator::reset(const ResetOptions& request) {
   checkFree("goal", goal[0], goal[1]);
 
   drawPerturbation();
-  dJointGroupEmpty(ode_->contacts);
+  ode_->emptyContacts();
   buildRobot(start);
   obs_ = Observation{};
   sector_history_.clear();
@@ -526,7 +553,7 @@ const Observation& Simulator::step(double linear, double angular) {
     dSpaceCollide2(reinterpret_cast<dGeomID>(ode_->robot_space), reinterpret_cast<dGeomID>(ode_->static_space),
                    ode_.get(), &Ode::nearCallback);
     dWorldStep(ode_->world, config_.physics_step);
-    dJointGroupEmpty(ode_->contacts);
+    ode_->emptyContacts();
     turned_left += dJointGetHingeAngleRate(ode_->hinge_left) * config_.physics_step;
     turned_right += dJointGetHingeAngleRate(ode_->hinge_right) * config_.physics_step;
   }

@@ -1,11 +1,14 @@
 // Meshes, polylines, planes and saved states in worlds: the hierarchy's casts against exact shapes, the files
 // assimp reads as Gazebo reads them, the URIs, the errors, and the physics and lidar on a mesh.
 #include <gtest/gtest.h>
+#include <ode/ode.h>
 
+#include <cstdarg>
 #include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "drl_nav/sim/episodes.h"
 #include "drl_nav/sim/lidar.h"
@@ -458,4 +461,50 @@ TEST(World, AnIncludeNamesPlacesAndFreezesTheModelItBrings) {
   EXPECT_NEAR(named(w, "fixed").pose.R.yaw(), M_PI / 2, 1e-6);
   ASSERT_EQ(w.warnings.size(), 1u);
   EXPECT_NE(w.warnings[0].find("model 'loose' is not <static>"), std::string::npos) << w.warnings[0];
+}
+
+namespace {
+int ode_messages = 0;
+void countOdeMessage(int, const char*, va_list) { ++ode_messages; }
+}  // namespace
+
+// Where two triangles share an edge, or two walls meet, ODE reports the same contact point twice; two identical rows
+// make its LCP singular ("LCP internal error, s <= 0") and the push of that contact is whatever the solver gave up
+// with. Each point is made into a joint once, so the solver stays quiet. The drive is the bench's: random commands
+// among boxes and walls meshed as finely as an exporter would, reset at each collision.
+TEST(Simulator, MeshContactsKeepODEsSolverQuiet) {
+  World w;
+  w.file = "meshed";
+  auto add = [&](const std::string& name, double x, double y, double yaw, const Vec3& size) {
+    Obstacle o;
+    o.name = o.model = name;
+    o.size = size;
+    o.pose = Transform::planar(x, y, yaw, 0.5 * size.z);
+    o.type = ShapeType::Mesh;
+    o.mesh = std::make_shared<const TriMesh>(boxMesh(size, 0.08));
+    w.obstacles.push_back(o);
+  };
+  for (const auto& [name, x, y, yaw] : {std::tuple<const char*, double, double, double>{"north", 0, 3.1, 0},
+                                        {"south", 0, -3.1, 0}, {"east", 3.1, 0, M_PI / 2}, {"west", -3.1, 0, M_PI / 2}})
+    add(name, x, y, yaw, Vec3(6.2, 0.2, 1.0));
+  add("box_a", 1.2, 1.0, 0.3, Vec3(0.8, 0.6, 0.8));
+  add("box_b", -1.3, -0.9, 0.0, Vec3(0.5, 1.2, 0.8));
+  add("box_c", 1.0, -1.4, 0.8, Vec3(0.6, 0.6, 0.8));
+  add("box_d", -1.0, 1.5, 0.0, Vec3(1.0, 0.4, 0.8));
+  SimConfig c;
+  Simulator sim(std::move(w), c);
+  std::mt19937 rng(0);
+  std::uniform_real_distribution<double> v(0.0, 1.0), turn(-1.5, 1.5);
+  ode_messages = 0;
+  dSetMessageHandler(&countOdeMessage);
+  int collisions = 0;
+  sim.reset({});
+  for (int i = 0; i < 20000; ++i) {
+    const Observation& obs = sim.step(v(rng), turn(rng));
+    collisions += obs.collision;
+    if (obs.collision || obs.step >= 300) sim.reset({});
+  }
+  dSetMessageHandler(nullptr);
+  EXPECT_GT(collisions, 50);  // the drive did press the robot into the meshes
+  EXPECT_EQ(ode_messages, 0);
 }
