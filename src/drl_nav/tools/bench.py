@@ -22,10 +22,12 @@ lockstep_movers20_steps_per_s  lockstep_2core's run in the same world with 20 mo
                            (goal >= 0.8); core_movers20_steps_per_s: the core alone in that world
 lockstep_meshes_steps_per_s  lockstep_2core's run in the same world with each obstacle's box collision (not the
                            walls: boxes longer than 4 m) a binary STL of about 2,000 triangles (mesh_triangles in
-                           all), beside lockstep_boxes_steps_per_s, the boxes timed just after both mesh runs;
-                           meshes_share_of_boxes: their ratio (goal >= 0.7); core_meshes_steps_per_s: the core
-                           alone in that world. lockstep_mesh_walls_steps_per_s / mesh_walls_share_of_boxes: the same
-                           with the walls meshes too (mesh_walls_triangles), every ray then walking a hierarchy
+                           all), beside lockstep_boxes_steps_per_s, the boxes timed between the mesh runs, in 3
+                           back-to-back rounds; meshes_share_of_boxes: the median of the rounds' ratios (goal >=
+                           0.7; each round's in meshes_shares), the rates their runs' medians;
+                           core_meshes_steps_per_s: the core alone in that world.
+                           lockstep_mesh_walls_steps_per_s / mesh_walls_share_of_boxes (_shares): the same with the
+                           walls meshes too (mesh_walls_triangles), every ray then walking a hierarchy
 step_latency_ms_mean/_p99  per-step round trip in the training configuration
 cloud_ms                   cast and publish of one full cloud, from the cloud run
 train_env_steps_per_s      NavEnv steps through ROS (sim + mapper + dense reward), random actions
@@ -200,6 +202,35 @@ def mesh_world(world_file, folder, triangles=2000, walls=True):
     return path, total
 
 
+MESH_ROUNDS = 3
+
+
+def mesh_figures(libdir, world, world_file, steps, log_dir, rounds=MESH_ROUNDS):
+    """The meshed layouts beside the boxes, in `rounds` back-to-back rounds of the three lockstep runs: one run's
+    rate wanders by a tenth from one to the next on this machine, so each share is the median of the rounds'
+    shares (each round's, in `*_shares`, shows the spread), and each rate the median of its runs."""
+    with tempfile.TemporaryDirectory() as folder, tempfile.TemporaryDirectory() as walled:
+        meshed, triangles = mesh_world(world_file, folder, walls=False)
+        all_meshed, all_triangles = mesh_world(world_file, walled)
+        rates = {"meshes": [], "mesh_walls": [], "boxes": []}
+        for _ in range(rounds):
+            for key, target in (("meshes", meshed), ("boxes", world), ("mesh_walls", all_meshed)):
+                rates[key].append(lockstep_run(libdir, target, steps, False, None, log_dir)["steps_per_s"])
+        core = core_rate(libdir, meshed, steps)
+    shares = {key: [a / b for a, b in zip(rates[key], rates["boxes"])] for key in ("meshes", "mesh_walls")}
+    return {
+        "lockstep_meshes_steps_per_s": round(float(np.median(rates["meshes"])), 1),
+        "lockstep_boxes_steps_per_s": round(float(np.median(rates["boxes"])), 1),
+        "lockstep_mesh_walls_steps_per_s": round(float(np.median(rates["mesh_walls"])), 1),
+        "meshes_share_of_boxes": round(float(np.median(shares["meshes"])), 3),
+        "mesh_walls_share_of_boxes": round(float(np.median(shares["mesh_walls"])), 3),
+        "meshes_shares": [round(x, 3) for x in shares["meshes"]],
+        "mesh_walls_shares": [round(x, 3) for x in shares["mesh_walls"]],
+        "core_meshes_steps_per_s": round(core, 1),
+        "mesh_triangles": triangles, "mesh_walls_triangles": all_triangles,
+    }
+
+
 def core_rate(libdir, world_file, steps):
     return json.loads(subprocess.check_output([os.path.join(libdir, "sim_core_bench"), world_file,
                                                str(steps)]).decode())["core_steps_per_s"]
@@ -327,14 +358,7 @@ def main():
             crowded = movers_world(world_file, folder)
             movers20 = lockstep_run(libdir, crowded, args.steps, False, None, args.log_dir)
             out["core_movers20_steps_per_s"] = round(core_rate(libdir, crowded, args.steps), 1)
-        with tempfile.TemporaryDirectory() as folder, tempfile.TemporaryDirectory() as walled:
-            meshed, triangles = mesh_world(world_file, folder, walls=False)
-            all_meshed, all_triangles = mesh_world(world_file, walled)
-            meshes = lockstep_run(libdir, meshed, args.steps, False, None, args.log_dir)
-            all_meshes = lockstep_run(libdir, all_meshed, args.steps, False, None, args.log_dir)
-            boxes = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir)
-            out["core_meshes_steps_per_s"] = round(core_rate(libdir, meshed, args.steps), 1)
-            out["mesh_triangles"], out["mesh_walls_triangles"] = triangles, all_triangles
+        out.update(mesh_figures(libdir, args.world, world_file, args.steps, args.log_dir))
         cloud_state = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir, state="cloud")
         core_between = core_rate(libdir, world_file, args.steps)
         service = lockstep_run(libdir, args.world, args.steps, False, None, args.log_dir, use_socket=False)
@@ -350,11 +374,6 @@ def main():
         "lockstep_cloud_state_steps_per_s": round(cloud_state["steps_per_s"], 1),
         "cloud_state_share_of_scan": round(cloud_state["steps_per_s"] / two["steps_per_s"], 3),
         "movers20_share_of_static": round(movers20["steps_per_s"] / two["steps_per_s"], 3),
-        "lockstep_meshes_steps_per_s": round(meshes["steps_per_s"], 1),
-        "lockstep_boxes_steps_per_s": round(boxes["steps_per_s"], 1),
-        "meshes_share_of_boxes": round(meshes["steps_per_s"] / boxes["steps_per_s"], 3),
-        "lockstep_mesh_walls_steps_per_s": round(all_meshes["steps_per_s"], 1),
-        "mesh_walls_share_of_boxes": round(all_meshes["steps_per_s"] / boxes["steps_per_s"], 3),
         "clouds_received": cloud["clouds"],
         "cloud_ms": round(1000.0 * (1.0 / cloud["steps_per_s"] - 1.0 / two["steps_per_s"]), 3),
         "step_latency_ms_mean": round(1000.0 * float(one["lat"].mean()), 4),
