@@ -29,3 +29,18 @@ path_weight: 1.0          # cost per m between a trajectory and the global plan 
 path_window: 3.0          # m of the plan ahead of the robot that count
 clearance_weight: 0.5     # cost per unit of inflation cost met along a trajectory
 speed_weight: 0.3         # cost per m/s below max_linear
+
+# The velocity-aware variant, policy:=astar_dwa_tracked (drl_nav/planning/tracker.py): the scan cut into segments,
+# those no wider than a mover tracked from scan to scan, and DWA's trajectories checked against each mover's
+# position predicted at constant velocity for the moment the robot would be there.
+track_gap: 0.25           # m between consecutive returns that ends a segment
+track_max_width: 1.0      # m: a wider segment is a wall, never a mover (the worlds' movers are 0.2-0.8 m across)
+track_min_radius: 0.15    # m: a mover's radius is at least this, however few beams it spans
+track_gate: 0.6           # m from a track's prediction within which a segment is that track (1.2 m/s for 0.5 s)
+track_alpha: 0.5          # alpha-beta filter: the share of the position's residual taken
+track_beta: 0.3           # ... and of the residual per second added to the velocity
+track_min_speed: 0.2      # m/s: a slower track is a static obstacle, left to the map
+track_max_speed: 2.5      # m/s: a faster one is a wrong match; its velocity starts afresh
+track_confirm: 3          # scans a track is seen before it counts as a mover
+track_forget: 5           # scans a track goes unseen before it is dropped (behind another, for half a second)
+track_margin: 0.05        # m added to a mover's radius

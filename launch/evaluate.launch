@@ -4,7 +4,7 @@
 <launch>
   <arg name="loopback" default="true" doc="every node's sockets on 127.0.0.1 only (README, Security)"/>
   <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
-  <arg name="policy" default="$(find drl_nav)/results/grids/rest/sac_dense_s1" doc="a run directory (its selected agent), a checkpoint, or astar_dwa: the classical baseline"/>
+  <arg name="policy" default="$(find drl_nav)/results/grids/rest/sac_dense_s1" doc="a run directory (its selected agent), a checkpoint, astar_dwa: the classical baseline, or astar_dwa_tracked: its velocity-aware variant (movers tracked in the scan)"/>
   <arg name="world" default="sparse" doc="a name in worlds/ or a path to an SDF file"/>
   <arg name="episodes" default="64" doc="how many fixed episodes, from first:="/>
   <arg name="first" default="0" doc="index of the first episode run"/>
@@ -13,7 +13,7 @@
   <arg name="reward" default="dense" doc="the yardstick reward summed per episode for every policy, by config/rewards.yaml's coefficients; each learned policy's own training reward (its run's reward and coefficients) is summed beside it"/>
   <arg name="guidance" default="" doc="direct | path: the goal along the plan on the map; empty: as the run trained"/>
   <arg name="state_source" default="" doc="scan | cloud: the state's sectors (and /scan, which the mapper and so A*+DWA read) from the planar scan or the projected cloud; empty: as the run trained (the baseline: scan)"/>
-  <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml" doc="astar_dwa, guidance:=path"/>
+  <arg name="baseline_config" default="$(find drl_nav)/config/baseline.yaml" doc="astar_dwa and astar_dwa_tracked, guidance:=path"/>
   <arg name="states" default="" doc="a CSV path: every step's state, action and command (empty: none)"/>
 
   <arg name="perturb" default="" doc="a domain randomisation file (config/perturb.yaml: ranges drawn per episode from its seed); empty: none"/>

@@ -108,6 +108,27 @@ def test_a_cloud_grids_baseline_plans_on_the_projected_clouds_costmap(tmp_path, 
     assert args.baseline_state_source == "cloud"
 
 
+def test_a_dynamic_grid_evaluates_the_velocity_aware_baseline_beside_the_plain_one(tmp_path, launched):
+    recipe = load_recipe(os.path.join(REPO, "config", "grids", "dynamic.yaml"))
+    assert recipe.validate() is None and recipe.baselines == ["astar_dwa", "astar_dwa_tracked"]
+    for command in ("evaluate", "status", "all"):
+        args = cli.parse([command, "--grid", os.path.join(REPO, "config", "grids", "dynamic.yaml")])
+        assert args.baselines == ["astar_dwa", "astar_dwa_tracked"], command
+    assert cli.parse(["evaluate"]).baselines == ["astar_dwa"]  # elsewhere the plain one alone, as before
+    # Asked for by name, the variant is evaluated as a baseline: its own policy, no run directory needed.
+    with pytest.raises(Launched):
+        pipeline.evaluate_all(str(tmp_path), worlds=["sparse"], only=["astar_dwa_tracked"], min_steps=0)
+    assert "policy:=astar_dwa_tracked" in launched[0]
+    text = st.status(str(tmp_path), ["sac"], ["dense"], [0], 1000, baselines=recipe.baselines)
+    assert "| astar_dwa_tracked | — | — |" in text and "0 of 1 runs trained" in text
+    assert "0 of 3 (baselines included)" in text
+    bad = tmp_path / "config" / "grids" / "bad.yaml"
+    bad.parent.mkdir(parents=True)
+    bad.write_text("baselines: [move_base]\n")
+    with pytest.raises(ValueError, match="bad.yaml: baselines: move_base"):
+        load_recipe(str(bad))
+
+
 class FakeProcess:
     """Ends at its `polls`-th poll, when `finish` leaves on disk what the real process would have."""
 

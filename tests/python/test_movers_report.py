@@ -8,7 +8,7 @@ import pytest
 from drl_nav.analysis.movers import against_baseline, verdict
 from drl_nav.analysis.report import report
 from drl_nav.common.config import ConfigError
-from drl_nav.common.names import BASELINE
+from drl_nav.common.names import BASELINE, TRACKED_BASELINE
 from drl_nav.experiments import status as st
 from drl_nav.experiments.recipes import load_recipe
 from grid_runs import make_run, write_evaluations
@@ -67,3 +67,14 @@ def test_one_seed_leaves_the_claim_untested():
     assert verdict(*against_baseline([60], 50)) == "untested (one seed: no interval)"
     diff, half = against_baseline([60, 62], 50)
     assert diff == 11 and half > 0
+
+
+def test_the_report_judges_the_claim_against_the_velocity_aware_baseline_too(tmp_path):
+    for seed, g in enumerate((55, 56, 57)):
+        make_run(tmp_path, "sac", "dense", seed, (g, g - 10, 64, 60), picked=(110000, 0.9), worlds=WORLDS)
+    write_evaluations(tmp_path / BASELINE, (40, 20, 64, 62), (1.0, 6.0), WORLDS)
+    write_evaluations(tmp_path / TRACKED_BASELINE, (60, 30, 64, 62), (1.0, 6.0), WORLDS)
+    text = report(str(tmp_path), str(tmp_path / "r.md"), title="Among movers", worlds=WORLDS)
+    assert "- Sparse_dynamic: SAC-Dense 56.0/64 against A*+DWA 40/64: +16.0" in text
+    assert "- Sparse_dynamic: SAC-Dense 56.0/64 against A*+DWA tracked 60/64: -4.0" in text
+    assert "| A*+DWA tracked |" in text  # a row of its own in the tables

@@ -7,14 +7,14 @@ import math
 from drl_nav.analysis.collect import rows_for
 from drl_nav.analysis.metrics import difference_ci95
 from drl_nav.analysis.movers import against_baseline, verdict
-from drl_nav.common.names import ALGORITHMS, BASELINE_LABEL, label
+from drl_nav.common.names import ALGORITHMS, BASELINE_LABEL, BASELINE_LABELS, label
 
 WORLDS = ("sparse", "cluttered")
 CLAIMED = "SAC-Dense"
 
 
 def _learned(cells, world, at_least=0.0):
-    return [r for r in rows_for(cells, world) if r["label"] != BASELINE_LABEL and r["success_rate"][0] >= at_least]
+    return [r for r in rows_for(cells, world) if r["label"] not in BASELINE_LABELS and r["success_rate"][0] >= at_least]
 
 
 def _goals(cells, lab, world):

@@ -5,7 +5,7 @@ import os
 
 from drl_nav.analysis.compare import seed_statistics
 from drl_nav.analysis.metrics import mean_ci95
-from drl_nav.common.names import BASELINE, BASELINE_LABEL, LABEL_ORDER, WORLDS, label
+from drl_nav.common.names import BASELINES, LABEL_ORDER, WORLDS, label
 from drl_nav.common.rundir import CONFIG, RunDir, cut_short
 
 
@@ -18,8 +18,8 @@ def collect(policies, worlds=WORLDS):
         run = RunDir(d)
         if not os.path.isdir(d):
             continue
-        if name == BASELINE:
-            lab, seed, cfg = BASELINE_LABEL, 0, None
+        if name in BASELINES:
+            lab, seed, cfg = BASELINES[name], 0, None
         elif run.exists(CONFIG):
             cfg = run.config()
             lab, seed = label(cfg["algorithm"], cfg["reward"]), int(cfg.get("seed", 0))

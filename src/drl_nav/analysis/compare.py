@@ -8,7 +8,7 @@ from collections import defaultdict
 
 from drl_nav.analysis.metrics import mean_ci95
 from drl_nav.common import files
-from drl_nav.common.names import BASELINE, BASELINE_LABEL, label
+from drl_nav.common.names import BASELINES, label
 from drl_nav.common.plotting import pyplot
 from drl_nav.common.rundir import CONFIG, RunDir
 
@@ -23,8 +23,8 @@ def run_identity(bag_summary):
     eps = bag_summary["episodes"]
     world = eps[0]["world"] if eps else "?"
     policy = eps[0]["policy"] if eps else ""
-    if policy == BASELINE:  # the classical baseline is deterministic: one "seed"
-        return BASELINE_LABEL, world, 0
+    if policy in BASELINES:  # the classical baseline is deterministic: one "seed"
+        return BASELINES[policy], world, 0
     run = RunDir.of_policy(policy)
     if policy and run.exists(CONFIG):
         c = run.config()

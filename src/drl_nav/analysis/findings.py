@@ -5,7 +5,7 @@ from drl_nav.analysis.collect import rows_for
 from drl_nav.analysis.metrics import mean_ci95
 from drl_nav.analysis.tables import grid_differences
 from drl_nav.analysis.thesis import THESIS
-from drl_nav.common.names import ALGORITHMS, BASELINE_LABEL, REWARDS, WORLDS, label
+from drl_nav.common.names import ALGORITHMS, BASELINE_LABEL, BASELINE_LABELS, REWARDS, WORLDS, label
 
 
 def findings(cells, compared=(), worlds=WORLDS):
@@ -19,7 +19,7 @@ def findings(cells, compared=(), worlds=WORLDS):
             out.append("- SAC-Dense, %s: %.1f/64 in the mean over %d seeds (thesis %d/64): the goal %s." % (
                 world, m, len(runs), goal, "is met" if m >= goal else "is **not** met"))
     for world in worlds:
-        rows = [r for r in rows_for(cells, world) if r["label"] != BASELINE_LABEL]
+        rows = [r for r in rows_for(cells, world) if r["label"] not in BASELINE_LABELS]
         if len(rows) < 2:
             out.append("- %s: %s learned combination evaluated so far; the comparison of success and jerk "
                        "across combinations waits for more." % (world.capitalize(), "one" if rows else "no"))
@@ -83,7 +83,7 @@ def against_grid(cells, folder, other, world):
     of that difference excludes 0: with three seeds a side, only large differences do."""
     higher, lower, same, apart = [], [], [], []
     for lab, here, there, diff, half in grid_differences(cells, other, world):
-        if lab == BASELINE_LABEL or not here or not there:
+        if lab in BASELINE_LABELS or not here or not there:
             continue
         (higher if diff > 0 else lower if diff < 0 else same).append("%s %+.1f" % (lab, diff))
         if not math.isnan(half) and abs(diff) > half:

@@ -10,7 +10,7 @@ from scipy.stats import t as student_t
 from drl_nav.analysis.collect import rows_for
 from drl_nav.analysis.compare import fmt
 from drl_nav.analysis.metrics import mean_ci95
-from drl_nav.common.names import BASELINE_LABEL
+from drl_nav.common.names import BASELINE_LABEL, BASELINE_LABELS, TRACKED_LABEL
 
 CLAIMED = "SAC-Dense"
 
@@ -64,33 +64,36 @@ def verdict(diff, half):
 
 
 def movers_findings(cells, worlds):
-    """Per world among movers: the claim for SAC-Dense against A*+DWA, and every combination's difference."""
+    """Per world among movers: the claim for SAC-Dense against A*+DWA (and against its velocity-aware variant
+    where that was run), and every combination's difference."""
     out = []
     for world in worlds:
         among = dict(_among(cells, world))
-        base = among.get(BASELINE_LABEL)
-        if not base:
+        bases = [(lab, next(iter(among[lab].values()))["goal"]) for lab in BASELINE_LABELS if among.get(lab)]
+        if not bases:
             continue
-        b = next(iter(base.values()))["goal"]
         if not out:
             out += ["", "### Among moving obstacles: learned policies against the classical planner", "",
                     "The thesis argues that DRL beats A*/Dijkstra planners because those \"cannot adapt to dynamic "
                     "changes in the environment\" (§1.4–1.5). Judged for %s, the thesis's method, named before "
-                    "any test world was run; the difference is its mean successes minus A*+DWA's (one "
-                    "deterministic run), with a 95 %% interval over the seeds." % CLAIMED, ""]
+                    "any test world was run; the difference is its mean successes minus the planner's (one "
+                    "deterministic run), with a 95 %% interval over the seeds. %s sees the movers only as cells "
+                    "of the map; %s tracks them in the scan and keeps DWA's trajectories clear of where each "
+                    "will be." % (CLAIMED, BASELINE_LABEL, TRACKED_LABEL), ""]
         runs = among.get(CLAIMED)
-        if runs:
-            goals = [t["goal"] for t in runs.values()]
-            diff, half = against_baseline(goals, b)
-            out.append("- %s: %s %.1f/64 against A*+DWA %d/64: %+.1f%s: the claim is **%s** here." % (
-                world.capitalize(), CLAIMED, np.mean(goals), b, diff, "" if math.isnan(half) else " ± %.1f" % half,
-                verdict(diff, half)))
-        others = []
-        for lab, runs in among.items():
-            if lab in (CLAIMED, BASELINE_LABEL):
-                continue
-            diff, half = against_baseline([t["goal"] for t in runs.values()], b)
-            others.append("%s %+.1f%s" % (lab, diff, "" if math.isnan(half) else " ± %.1f" % half))
-        if others:
-            out.append("  - The other combinations against A*+DWA there: %s." % ", ".join(others))
+        for base_label, b in bases:
+            if runs:
+                goals = [t["goal"] for t in runs.values()]
+                diff, half = against_baseline(goals, b)
+                out.append("- %s: %s %.1f/64 against %s %d/64: %+.1f%s: the claim is **%s** here." % (
+                    world.capitalize(), CLAIMED, np.mean(goals), base_label, b, diff,
+                    "" if math.isnan(half) else " ± %.1f" % half, verdict(diff, half)))
+            others = []
+            for lab, seeds in among.items():
+                if lab == CLAIMED or lab in BASELINE_LABELS:
+                    continue
+                diff, half = against_baseline([t["goal"] for t in seeds.values()], b)
+                others.append("%s %+.1f%s" % (lab, diff, "" if math.isnan(half) else " ± %.1f" % half))
+            if others:
+                out.append("  - The other combinations against %s there: %s." % (base_label, ", ".join(others)))
     return out

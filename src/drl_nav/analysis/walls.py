@@ -4,7 +4,7 @@ import math
 
 from drl_nav.analysis.collect import rows_for
 from drl_nav.analysis.figures import world_footprints
-from drl_nav.common.names import BASELINE_LABEL
+from drl_nav.common.names import BASELINE_LABELS
 from drl_nav.rl.env import load_episodes
 
 
@@ -73,7 +73,7 @@ def behind_walls_table(cells, blocked):
                 counts = [sum((i in blocked[w][0]) == behind for i in goals) for goals in seeds]
                 means.append(sum(counts) / len(counts))
                 parts.append("%.1f (%s)" % (means[-1], ", ".join(str(c) for c in counts)))
-            if lab != BASELINE_LABEL:
+            if lab not in BASELINE_LABELS:
                 learned[w] += 1
                 lower[w] += means[0] / sizes[w][0] < means[1] / max(sizes[w][1], 1)
         lines.append("| %s | %s |" % (lab, " | ".join(parts)))

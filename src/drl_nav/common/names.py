@@ -6,6 +6,12 @@ WORLDS = ("sparse", "cluttered")
 # The classical planner in the place of a policy (evaluate.launch policy:=astar_dwa, a grid's run of that name).
 BASELINE = "astar_dwa"
 BASELINE_LABEL = "A*+DWA"
+# Its velocity-aware variant (policy:=astar_dwa_tracked): the movers tracked in the scan, DWA's trajectories kept
+# clear of where each will be. A grid evaluates it where its recipe's baselines name it.
+TRACKED_BASELINE = "astar_dwa_tracked"
+TRACKED_LABEL = "A*+DWA tracked"
+BASELINES = {BASELINE: BASELINE_LABEL, TRACKED_BASELINE: TRACKED_LABEL}
+BASELINE_LABELS = tuple(BASELINES.values())
 # The goal in the state: as it is (the thesis's), or along the plan on the mapper's grid (NavEnv's guide).
 GUIDANCE = ("direct", "path")
 # Each test world's fixed episodes (worlds/<world>.episodes.yaml), all of which the grid evaluates: a summary of
@@ -24,4 +30,4 @@ def label(algorithm, reward):
 
 
 # The reports' rows: each algorithm with its rewards dense first, then the baseline.
-LABEL_ORDER = [label(a, r) for a in ALGORITHMS for r in reversed(REWARDS)] + [BASELINE_LABEL]
+LABEL_ORDER = [label(a, r) for a in ALGORITHMS for r in reversed(REWARDS)] + list(BASELINE_LABELS)

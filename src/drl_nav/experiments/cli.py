@@ -4,7 +4,7 @@ import argparse
 import os
 
 from drl_nav.analysis.report import report
-from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS, WORLDS
+from drl_nav.common.names import ALGORITHMS, BASELINE, BASELINES, GUIDANCE, REWARDS, WORLDS
 from drl_nav.common.paths import package_path
 from drl_nav.experiments import __doc__ as grid_doc
 from drl_nav.experiments.console import log
@@ -50,6 +50,7 @@ def recipe_defaults(path):
             "validation_worlds": r.validation_worlds,
             "jobs": r.jobs, "world": r.world, "guidance": r.guidance, "rewards_file": r.rewards_config,
             "config_file": r.train_config, "perturb_file": r.perturb, "baseline_state_source": r.baseline_state_source,
+            "baselines": r.baselines,
             "publish": r.publish, "to": r.publish, "policies": r.publish,
             "out": r.report.out, "notes": r.report.notes, "title": r.report.title, "compare": r.report.compare,
             "root": grid_root(path)}
@@ -58,6 +59,12 @@ def recipe_defaults(path):
 def baseline_options(p):
     p.add_argument("--baseline-state-source", choices=("scan", "cloud"), default="scan",
                    help="the costmap A*+DWA plans on: from the planar scan, or from the projected cloud")
+    baselines_option(p)
+
+
+def baselines_option(p):
+    p.add_argument("--baselines", nargs="+", choices=list(BASELINES), default=[BASELINE],
+                   help="the classical planners evaluated beside the runs")
 
 
 def parser():
@@ -134,6 +141,7 @@ def parser():
     p = sub.add_parser("status", help="where each run of a grid stands: training, validation, test worlds")
     common(p)
     grid(p)
+    baselines_option(p)
     p.add_argument("--address", default="", help="a Ray cluster's address: its nodes and CPUs too")
     p = sub.add_parser("publish", help="copy finished runs' small files into the grid's folder")
     common(p)
@@ -193,26 +201,28 @@ def main(argv=None):
                            c.capacity, args.world, args.guidance, args.rewards_file,
                            evaluate_finished=args.command == "all", config_file=args.config_file,
                            perturb_file=args.perturb_file,
-                           combinations=args.combinations, test_worlds=args.test_worlds, on_progress=c.progress)
+                           combinations=args.combinations, test_worlds=args.test_worlds, on_progress=c.progress,
+                           baselines=args.baselines)
         if failed:
             log("unfinished: %s (run the same command again to resume)" % ", ".join(failed))
             return 1
         if args.command == "all":
             evaluate_all(args.runs, worlds=args.test_worlds, min_steps=steps, validation_worlds=args.validation_worlds,
-                         baseline_state_source=args.baseline_state_source)
+                         baseline_state_source=args.baseline_state_source, baselines=args.baselines)
             if args.publish:
                 publish(args.runs, args.publish, steps, args.test_worlds)
             write_report(args.publish or args.runs, args.out or os.path.join(args.runs, "results.md"))
     elif args.command == "evaluate":
         evaluate_all(args.runs, worlds=args.test_worlds, baseline=not args.no_baseline, force=args.force,
                      min_steps=budget(args.steps), only=args.only, guidance=args.guidance,
-                     validation_worlds=args.validation_worlds, baseline_state_source=args.baseline_state_source)
+                     validation_worlds=args.validation_worlds, baseline_state_source=args.baseline_state_source,
+                     baselines=args.baselines)
     elif args.command == "status":
         if args.address:
             from drl_nav.experiments.cluster import cluster_view
             print("\n".join(cluster_view(args.address)) + "\n")
         print(status(args.runs, args.algorithms, args.rewards, args.seeds, budget(args.steps), args.combinations,
-                     args.test_worlds, args.validation_worlds, read_state(args.runs)))
+                     args.test_worlds, args.validation_worlds, read_state(args.runs), args.baselines))
     elif args.command == "publish":
         publish(args.runs, args.to, budget(args.steps), args.test_worlds)
     elif args.command == "carry":

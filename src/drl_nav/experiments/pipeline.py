@@ -7,7 +7,7 @@ import subprocess
 import tempfile
 
 from drl_nav.common import files
-from drl_nav.common.names import BASELINE, TEST_EPISODES, WORLDS
+from drl_nav.common.names import BASELINE, BASELINES, TEST_EPISODES, WORLDS
 from drl_nav.common.paths import variant_file, world_variant
 from drl_nav.common.rundir import BEST, CHECKPOINT, PUBLISHED, SELECTED, VALIDATE_LOG, RunDir, cut_short
 from drl_nav.experiments.console import log
@@ -51,7 +51,7 @@ def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance="", state_source="
     state_source: evaluate.launch's (scan, cloud; "": as the run was trained, the baseline's scan)."""
     base, variant = world_variant(world)
     name = os.path.basename(run_dir.rstrip("/"))
-    policy = BASELINE if name == BASELINE else run_dir
+    policy = name if name in BASELINES else run_dir
     os.makedirs(run_dir, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix="drl_nav_eval_")
     try:
@@ -77,8 +77,8 @@ def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance="", state_source="
                                "launch's output ended:\n%s" % (run_dir, world, scored_episodes, episodes,
                                                                 launch_tail(tmp)))
         # Paths on this machine mean nothing in a clone: keep the run's name.
-        summary["guidance"] = guidance or (RunDir(run_dir).guidance() if policy != BASELINE else "direct")
-        summary["state_source"] = state_source or (RunDir(run_dir).state_source() if policy != BASELINE else "scan")
+        summary["guidance"] = guidance or (RunDir(run_dir).guidance() if policy not in BASELINES else "direct")
+        summary["state_source"] = state_source or (RunDir(run_dir).state_source() if policy not in BASELINES else "scan")
         for bag_summary in summary["bags"]:
             bag_summary["bag"] = os.path.basename(bag_summary["bag"])
             for e in bag_summary["episodes"]:
@@ -112,17 +112,18 @@ def validate(run_dir, fresh=False, worlds=DEFAULT_WORLDS):
 
 
 def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, only=None, guidance="",
-                 validation_worlds=DEFAULT_WORLDS, baseline_state_source="scan"):
+                 validation_worlds=DEFAULT_WORLDS, baseline_state_source="scan", baselines=(BASELINE,)):
     names = sorted(n for n in os.listdir(runs) if os.path.isdir(os.path.join(runs, n))) if os.path.isdir(runs) else []
-    if baseline and BASELINE not in names:
-        names.append(BASELINE)
+    # Asked for by name (--only astar_dwa_tracked), a baseline is evaluated whether the grid names it or not.
+    wanted = list(baselines) + [b for b in BASELINES if only and b in only and b not in baselines]
+    names += [b for b in wanted if baseline and b not in names]
     for name in names:
         if only and name not in only:
             continue
         run_dir = os.path.join(runs, name)
-        if name != BASELINE and not is_trained(run_dir, min_steps):
+        if name not in BASELINES and not is_trained(run_dir, min_steps):
             continue
-        if name != BASELINE and (force or pick_is_due(run_dir) or
+        if name not in BASELINES and (force or pick_is_due(run_dir) or
                                  not RunDir(run_dir).exists(SELECTED)):
             if not RunDir(run_dir).keeps_candidates():
                 log("%s keeps no evaluation agents (trained before they were kept): its best.pt is evaluated" % name)
@@ -143,8 +144,8 @@ def evaluate_all(runs, worlds=WORLDS, baseline=True, force=False, min_steps=1, o
             if shortfall:
                 log("%s: %s; evaluating it again" % (name, shortfall))
             log("evaluate %s on %s" % (name, world))
-            t = evaluate(run_dir, world, guidance=guidance if name != BASELINE else "",
-                         state_source=baseline_state_source if name == BASELINE else "")
+            t = evaluate(run_dir, world, guidance=guidance if name not in BASELINES else "",
+                         state_source=baseline_state_source if name in BASELINES else "")
             log("%s on %s: %d/%d goals" % (name, world, t["goal"], t["episodes"]))
 
 
@@ -152,7 +153,7 @@ def publish(runs, dest, min_steps, worlds=WORLDS):
     """Copies finished, evaluated runs' small files into dest (the repository's policies/)."""
     for name in sorted(os.listdir(runs)):
         src = os.path.join(runs, name)
-        if not os.path.isdir(src) or (name != BASELINE and RunDir(src).trained_steps() < min_steps):
+        if not os.path.isdir(src) or (name not in BASELINES and RunDir(src).trained_steps() < min_steps):
             continue
         # Mid-grid, a trained run may wait for its validation: its best.pt is not the agent its report will judge.
         totals = {w: RunDir(src).evaluation(w) for w in worlds}

@@ -5,7 +5,7 @@ import os
 from typing import List
 
 from drl_nav.common.config import choice, load_file
-from drl_nav.common.names import ALGORITHMS, GUIDANCE, REWARDS, WORLDS
+from drl_nav.common.names import ALGORITHMS, BASELINE, BASELINES, GUIDANCE, REWARDS, WORLDS
 from drl_nav.common.paths import world_files
 from drl_nav.rl.validation import DEFAULT_WORLDS
 
@@ -37,6 +37,8 @@ class GridRecipe:
     # The baseline's costmap: from the planar scan (its own default), or from the projected cloud, which a grid of
     # cloud-state runs sets so that A*+DWA sees what they see (beside the scan grid's baseline: both costmaps).
     baseline_state_source: str = choice("scan", ("scan", "cloud"))
+    # The classical planners evaluated beside the runs: astar_dwa, and where movers are, astar_dwa_tracked too.
+    baselines: List[str] = dataclasses.field(default_factory=lambda: [BASELINE])
     runs: str = ""                  # where the runs train; default runs/<grid>
     publish: str = ""               # where finished runs are copied; default results/grids/<grid>
     report: ReportRecipe = dataclasses.field(default_factory=ReportRecipe)
@@ -46,6 +48,9 @@ class GridRecipe:
             unknown = [x for x in given if x not in known]
             if unknown or not given:
                 return "%s: %s (choose from %s)" % (name, ", ".join(unknown) or "none", ", ".join(known))
+        unknown = [b for b in self.baselines if b not in BASELINES]
+        if unknown:
+            return "baselines: %s (choose from %s)" % (", ".join(unknown), ", ".join(BASELINES))
         if self.steps < 0 or self.jobs < 1:
             return "need steps >= 0 and jobs >= 1"
         for pair in self.combinations:

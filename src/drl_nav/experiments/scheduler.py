@@ -57,7 +57,7 @@ def halt(task):
 
 def train(runs, algorithms, rewards, seeds, steps, launch_training, launch_evaluation, capacity, world="train",
           guidance="direct", rewards_file="", evaluate_finished=False, config_file="", combinations=None,
-          test_worlds=WORLDS, on_progress=None, perturb_file=""):
+          test_worlds=WORLDS, on_progress=None, perturb_file="", baselines=(BASELINE,)):
     """Trains every missing or unfinished run. guidance, rewards_file and config_file (train.launch's guidance,
     rewards and config) apply to every run alike, and perturb_file (its perturb:=) to their resumes too.
     evaluate_finished: each run trained to the budget is validated and tested as soon as its training ends, and
@@ -69,7 +69,8 @@ def train(runs, algorithms, rewards, seeds, steps, launch_training, launch_evalu
     lockstep and keeps about one core busy, and more of them than cores cost the grid 2.5 times the wall time per
     run trained. A waiting evaluation takes the next free slot before a training does, so that finished runs are
     whole (and can be published) before the next ones start. combinations: the (algorithm, reward) pairs, where
-    not every algorithm with every reward; test_worlds: where the finished runs are tested.
+    not every algorithm with every reward; test_worlds: where the finished runs are tested; baselines: the
+    classical planners evaluated there too.
     Returns the runs left unfinished (their training or evaluation stopped short)."""
     pairs = combinations or [(a, r) for a in algorithms for r in rewards]
     # SAC-dense first, all its seeds: the goals are stated for it and make demo ships it.
@@ -78,7 +79,7 @@ def train(runs, algorithms, rewards, seeds, steps, launch_training, launch_evalu
     todo = [x for x in grid if RunDir(os.path.join(runs, run_name(*x))).trained_steps() < steps]
     log("%d of %d runs to train (%d steps each) in %s" % (len(todo), len(grid), steps, runs))
     os.makedirs(runs, exist_ok=True)
-    to_evaluate = [n for n in [BASELINE] + [run_name(*x) for x in grid if x not in todo]
+    to_evaluate = [n for n in list(baselines) + [run_name(*x) for x in grid if x not in todo]
                    if not evaluated(os.path.join(runs, n), test_worlds)] if evaluate_finished else []
     running, evaluating, failed = [], [], []
 

@@ -3,7 +3,7 @@ status` prints."""
 import os
 import time
 
-from drl_nav.common.names import BASELINE, WORLDS, run_name
+from drl_nav.common.names import BASELINE, BASELINES, WORLDS, run_name
 from drl_nav.common.rundir import BEST, SELECTED, RunDir, cut_short
 from drl_nav.rl.validation import DEFAULT_WORLDS, FROM_STEP, read_rows, read_world_results
 
@@ -68,7 +68,7 @@ def task_state(task, now):
 
 
 def status(runs, algorithms, rewards, seeds, steps, combinations=None, worlds=WORLDS,
-           validation_worlds=DEFAULT_WORLDS, cluster=None):
+           validation_worlds=DEFAULT_WORLDS, cluster=None, baselines=(BASELINE,)):
     """A table of the grid's runs: steps trained, validation, the test worlds' goals, where its task runs; and a
     count of each. combinations: the (algorithm, reward) pairs, where not every algorithm with every reward.
     cluster: the grid's state file (sync.read_state), whose tasks and last progress line are shown; a grid that
@@ -78,14 +78,14 @@ def status(runs, algorithms, rewards, seeds, steps, combinations=None, worlds=WO
     lines = ["| Run | Trained | Validation | " + " | ".join(w.capitalize() for w in worlds) + " | Task |",
              "|---|---|---|" + "---|" * len(worlds) + "---|"]
     pairs = combinations or [(a, r) for a in algorithms for r in rewards]
-    names = [run_name(a, r, s) for s in seeds for a, r in pairs] + [BASELINE]
+    names = [run_name(a, r, s) for s in seeds for a, r in pairs] + list(baselines)
     counts = {"trained": 0, "validated": 0, "evaluated": 0}
     for name in names:
         run_dir = os.path.join(runs, name)
         run = RunDir(run_dir)
         got = [goals(run_dir, world) or "—" for world in worlds]
         counts["evaluated"] += not any(run.evaluation_shortfall(world) for world in worlds)
-        if name == BASELINE:
+        if name in BASELINES:
             lines.append("| %s | — | — | %s | %s |" % (name, " | ".join(got),
                                                        task_state(cluster["tasks"].get(name), now)))
             continue
@@ -96,9 +96,10 @@ def status(runs, algorithms, rewards, seeds, steps, combinations=None, worlds=WO
         lines.append("| %s | %s | %s | %s | %s |" % (name, "%d/%d" % (so_far, steps) if so_far else "not started",
                                                     state, " | ".join(got), task_state(cluster["tasks"].get(name),
                                                                                        now)))
-    lines += ["", "%d of %d runs trained to %d steps, %d validated, %d of %d (baseline included) evaluated on every "
-              "test world (%s)." % (counts["trained"], len(names) - 1, steps, counts["validated"],
-                                   counts["evaluated"], len(names), ", ".join(worlds))]
+    lines += ["", "%d of %d runs trained to %d steps, %d validated, %d of %d (%s included) evaluated on every "
+              "test world (%s)." % (counts["trained"], len(names) - len(baselines), steps, counts["validated"],
+                                   counts["evaluated"], len(names), "baseline" if len(baselines) == 1 else "baselines",
+                                   ", ".join(worlds))]
     if cluster.get("progress"):
         lines.append("Last progress, %d min ago: %s" % ((now - cluster["progress"]["at"]) // 60,
                                                       cluster["progress"]["line"]))

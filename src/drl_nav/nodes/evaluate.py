@@ -2,19 +2,22 @@
 classical baseline, policy:=astar_dwa) on a world's fixed episodes through the
 lockstep simulator, with episode events and the applied commands published so
 that the recorded bag alone can be scored."""
+import math
 import time
 
 import rospy
 from geometry_msgs.msg import Pose2D, Twist
+from sensor_msgs.msg import LaserScan
 
 from drl_nav.agents import CheckpointError, load_agent
 from drl_nav.common import files, threads
-from drl_nav.common.names import BASELINE, EVENTS_TOPIC
+from drl_nav.common.names import BASELINES, EVENTS_TOPIC, TRACKED_BASELINE
 from drl_nav.common.paths import package_path, require_episodes
 from drl_nav.common.rundir import RunDir
 from drl_nav.msg import EpisodeEvent
 from drl_nav.planning.baseline import ClassicalPlanner, goal_in_map
 from drl_nav.planning.params import load_planner_params
+from drl_nav.planning.tracker import MoverTracker
 from drl_nav.rl.actions import from_velocity
 from drl_nav.rl.config import STATE_SOURCES
 from drl_nav.rl.env import ACT_DIM, OBS_DIM, STATE_NAMES, NavEnv, load_episodes
@@ -24,6 +27,7 @@ from drl_nav.ros.guide import check_guidance, make_guide
 from drl_nav.ros.mapper_client import MapperClient, MapReader, wait_connected
 from drl_nav.ros.recorder import BagExists, BagRecorder
 from drl_nav.ros.sim_client import SimClient
+from drl_nav.ros.stamped import Stamped
 
 
 class PolicyDriver:
@@ -40,20 +44,35 @@ class PolicyDriver:
 
 
 class PlannerDriver:
-    """The classical baseline on the mapper's grid and pose estimate."""
+    """The classical baseline on the mapper's grid and pose estimate; tracked: with the movers tracked in the scan
+    (the velocity-aware variant), whose scans it waits for by the step's stamp."""
 
-    def __init__(self, params):
+    def __init__(self, params, tracked=False):
         self.map = MapReader()
         self.planner = ClassicalPlanner(params)
+        self.tracker = MoverTracker(params) if tracked else None
+        if tracked:
+            self.scans = Stamped("/scan", LaserScan, "scan", keep=64)
+            self.scans.wait_connected(time.monotonic() + 30)
+            self.mount_x = float(rospy.get_param("/sim/lidar/mount_x", 0.0))
 
     def begin(self, env):
         o, pose = env.last_obs, env.last_gain.pose
         self.planner.reset(goal_in_map((pose.x, pose.y, pose.theta), o.goal_distance, o.heading_error))
+        if self.tracker:
+            self.tracker.reset()
 
     def action(self, env, state):
         pose, o = env.last_gain.pose, env.last_obs
+        movers = None
+        if self.tracker:
+            scan = self.scans.get(o.stamp)
+            sensor = (pose.x + self.mount_x * math.cos(pose.theta), pose.y + self.mount_x * math.sin(pose.theta),
+                      pose.theta)
+            movers = self.tracker.update(o.stamp.to_sec(), scan.ranges, scan.angle_min, scan.angle_increment,
+                                         scan.range_max, sensor)
         v, w = self.planner.command((pose.x, pose.y, pose.theta), o.command_linear, o.command_angular,
-                                    *self.map.grid())
+                                    *self.map.grid(), movers=movers)
         return from_velocity(v, w)
 
 
@@ -84,14 +103,14 @@ def main():
     rospy.init_node("evaluator", disable_signals=True)
     rospy.loginfo("evaluator: threads: %s", threads.described())
     if not rospy.has_param("~policy"):
-        rospy.logfatal("evaluator: ~policy is not set (a run directory, a checkpoint or %s); "
-                       "evaluate.launch sets it", BASELINE)
+        rospy.logfatal("evaluator: ~policy is not set (a run directory, a checkpoint, %s); "
+                       "evaluate.launch sets it", " or ".join(BASELINES))
         return 2
     policy = rospy.get_param("~policy")
     world = rospy.get_param("~world", "sparse")
     baseline_config = rospy.get_param("~baseline_config", package_path("config", "baseline.yaml"))
     try:
-        if policy == BASELINE:
+        if policy in BASELINES:
             planner_params = load_planner_params(baseline_config)
         else:
             policy = RunDir.resolve_policy(policy)
@@ -101,8 +120,8 @@ def main():
                     policy, agent.obs_dim, agent.act_dim, OBS_DIM, ACT_DIM))
         # "": as the run was trained. The baseline plans by itself and sees the goal as it is.
         guidance = check_guidance(rospy.get_param("~guidance", "") or
-                                  (RunDir.of_policy(policy).guidance() if policy != BASELINE else "direct"))
-        if policy == BASELINE and guidance != "direct":
+                                  (RunDir.of_policy(policy).guidance() if policy not in BASELINES else "direct"))
+        if policy in BASELINES and guidance != "direct":
             raise ValueError("guidance:=%s: the classical baseline plans by itself (guidance:=direct)" % guidance)
         episodes_file = require_episodes(world)
         available = len(load_episodes(episodes_file))
@@ -125,7 +144,7 @@ def main():
     # Beside the yardstick, the reward the policy was trained with, by its own coefficients: what its learning
     # maximised, which the yardstick does not score for a sparse or a SLAM run.
     try:
-        own = run_reward(RunDir.of_policy(policy).config()) if policy != BASELINE else None
+        own = run_reward(RunDir.of_policy(policy).config()) if policy not in BASELINES else None
     except RewardError as e:
         rospy.logfatal("evaluator: %s: %s", policy, e)
         return 2
@@ -134,15 +153,16 @@ def main():
     # The baseline's planner does not read the state's previous action. ~state_source: as the run was trained
     # (the baseline: scan), or scan | cloud, which is also what the mapper's grid and so the baseline's costmap see.
     state_source = rospy.get_param("~state_source", "") or (
-        RunDir.of_policy(policy).state_source() if policy != BASELINE else "scan")
+        RunDir.of_policy(policy).state_source() if policy not in BASELINES else "scan")
     if state_source not in STATE_SOURCES:
         rospy.logfatal("evaluator: state_source:=%s: expected %s", state_source, " or ".join(STATE_SOURCES))
         return 2
     env = NavEnv(SimClient("/sim"), reward, MapperClient("/mapper"), max_steps=max_steps,
                  eval_episodes_file=episodes_file, guide=guide,
-                 initial_action=RunDir.of_policy(policy).initial_action() if policy != BASELINE else "zero",
+                 initial_action=RunDir.of_policy(policy).initial_action() if policy not in BASELINES else "zero",
                  state_source=state_source, extra_rewards={"own": own} if own else None)
-    driver = PlannerDriver(planner_params) if policy == BASELINE else PolicyDriver(agent)
+    driver = PlannerDriver(planner_params, tracked=policy == TRACKED_BASELINE) if policy in BASELINES \
+        else PolicyDriver(agent)
     perturbed = params.perturbation(rospy.get_param("/sim/perturb", {}))
     rospy.loginfo("evaluator: %s on %s, guidance %s, state from the %s%s", policy, world, guidance, state_source,
                   ", " + perturbed if perturbed else "")

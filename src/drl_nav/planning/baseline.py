@@ -52,7 +52,8 @@ class ClassicalPlanner(Replanning):
         self.stuck_steps = self.recoveries = 0
         self.idle, self.recovering = 0, False
 
-    def command(self, pose, v0, w0, occupancy, resolution, origin):
+    def command(self, pose, v0, w0, occupancy, resolution, origin, movers=None):
+        """movers: (n, 5) x, y, vx, vy, radius of tracked movers (the velocity-aware variant), or None."""
         self.replan_if_due(pose, lambda: (occupancy, resolution, origin))
         if self.recovering:
             w = self._face_the_plan(pose)
@@ -62,7 +63,7 @@ class ClassicalPlanner(Replanning):
         p = self.params
         reach = p.max_linear * p.horizon + p.inflation_radius + 0.5
         local = CostMap.around(occupancy, resolution, origin, p, pose, reach)
-        v, w, admissible = self.dwa.choose(pose, v0, w0, local, self.potential)
+        v, w, admissible = self.dwa.choose(pose, v0, w0, local, self.potential, movers)
         self.stuck_steps += not admissible
         # DWA's local minimum: facing the lowest potential with an obstacle in the way, standing
         # still scores best for ever. After a second of that, turn in place onto the plan.

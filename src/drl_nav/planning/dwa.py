@@ -36,14 +36,38 @@ class DWA:
         y = np.where(straight[:, None], y0 + vv * t * math.sin(th0), y0 - vv / ws * (np.cos(th) - math.cos(th0)))
         return np.stack([x, y, th], axis=-1)
 
-    def choose(self, pose, v0, w0, costmap, potential):
-        """(v, w) to command, and whether any sampled trajectory was admissible."""
+    def mover_clearance(self, poses, movers):
+        """Gap between the chassis at each of poses (n, k, 3), taken k control periods ahead, and each mover (x, y,
+        vx, vy, radius) where it will be then at constant velocity: the centre's gap (n, k) and the chassis's."""
+        t = self.p.control_period * np.arange(1, poses.shape[1] + 1)
+        mx = movers[None, None, :, 0] + movers[None, None, :, 2] * t[None, :, None]
+        my = movers[None, None, :, 1] + movers[None, None, :, 3] * t[None, :, None]
+        radius = movers[None, None, :, 4]
+
+        def gap(x, y):
+            return (np.hypot(x[..., None] - mx, y[..., None] - my) - radius).min(axis=-1)
+
+        x, y, th = poses[..., 0], poses[..., 1], poses[..., 2]
+        body = np.minimum.reduce([gap(x + d * np.cos(th), y + d * np.sin(th)) for d in self.p.footprint_offsets])
+        return gap(x, y), body
+
+    def choose(self, pose, v0, w0, costmap, potential, movers=None):
+        """(v, w) to command, and whether any sampled trajectory was admissible. movers: tracked movers (x, y,
+        vx, vy, radius), whose predicted positions each trajectory must keep clear of over its whole horizon."""
         p = self.p
         v, w = self.window(v0, w0)
         traj = self.rollout(pose, v, w)
         clearance = costmap.clearance(traj[..., 0], traj[..., 1])
         body = body_clearance(costmap, p, traj[..., 0], traj[..., 1], traj[..., 2])
         here = float(body_clearance(costmap, p, *[np.array([c]) for c in pose])[0])
+        meets = None
+        if movers is not None and len(movers):
+            # Each point of a trajectory against where each mover will be when the robot gets there, not where
+            # the map saw it last: the map keeps a mover's old cells for about a second and knows no velocity.
+            centre, chassis = self.mover_clearance(traj, movers)
+            clearance = np.minimum(clearance, centre)
+            hit = chassis < p.footprint_radius
+            meets = np.where(hit.any(axis=1), hit.argmax(axis=1), hit.shape[1])
         # Already closer than the footprint (the map grew a wall next to the robot): moves that
         # do not bring it closer still are allowed, so it can back out of the situation.
         limit = min(p.footprint_radius, here - 1e-3)
@@ -57,6 +81,11 @@ class DWA:
         stopping = v ** 2 / (2 * p.linear_accel) + v * p.control_period  # braking, plus a period to react
         ok = (first_blocked == steps) | ((first_blocked > 0) & (free_run >= stopping))
         valid = np.arange(steps)[None, :] < first_blocked[:, None]
+        if meets is not None and ok.any():
+            # Braking short of a mover does not keep it off: clear of the movers is a trajectory that meets none
+            # within the horizon; with none such, those that meet one latest, which leave the most time.
+            clear = ok & (meets == steps)
+            ok = clear if clear.any() else ok & (meets == meets[ok].max())
         if not ok.any():
             return 0.0, self._turn_downhill(pose, potential), False
         # Each trajectory is judged at its lowest point, so one that passes the goal within the

@@ -31,11 +31,26 @@ class PlannerParams:
     path_window: float = 3.0         # m of the plan ahead of the robot that count
     clearance_weight: float = 0.5    # cost per unit of inflation cost along the trajectory
     speed_weight: float = 0.3        # cost per m/s below max_linear
+    # The velocity-aware variant (policy:=astar_dwa_tracked, drl_nav.planning.tracker): movers tracked in the scan.
+    track_gap: float = 0.25          # m between consecutive returns that ends a segment
+    track_max_width: float = 1.0     # m: a wider segment is a wall, never a mover
+    track_min_radius: float = 0.15   # m: a mover's radius is at least this, however few beams it spans
+    track_gate: float = 0.6          # m from a track's prediction within which a segment is that track
+    track_alpha: float = 0.5         # alpha-beta filter: the share of the position's residual taken
+    track_beta: float = 0.3          # ... and of the residual per second added to the velocity
+    track_min_speed: float = 0.2     # m/s: a slower track is a static obstacle, left to the map
+    track_max_speed: float = 2.5     # m/s: a faster one is a wrong match; its velocity starts afresh
+    track_confirm: int = 3           # scans a track is seen before it counts as a mover
+    track_forget: int = 5            # scans a track goes unseen before it is dropped
+    track_margin: float = 0.05       # m added to a mover's radius
 
     def validate(self):
         problem = positive(self, [f.name for f in fields(self)])
         if problem:
             return problem
+        if self.track_alpha > 1 or self.track_beta > 1:
+            return "track_alpha and track_beta are shares: at most 1, not %r and %r" % (self.track_alpha,
+                                                                                        self.track_beta)
         if self.footprint_radius > self.lethal_radius or self.lethal_radius >= self.inflation_radius:
             return "need the footprint's circles (%.3f m) <= lethal_radius < inflation_radius" % self.footprint_radius
         return None

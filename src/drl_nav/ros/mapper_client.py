@@ -1,7 +1,6 @@
 """The mapper's per-scan gain, waited for by stamp: in lockstep, the gain of
 a step is the MapGain whose stamp equals the step's observation stamp. Its
 grid (dynamic_map), for the classical baseline and the path guide (drl_nav.ros.guide)."""
-import threading
 import time
 import xmlrpc.client
 
@@ -12,6 +11,7 @@ from nav_msgs.srv import GetMap, GetMapRequest, GetMapResponse
 from rospy.numpy_msg import numpy_msg
 
 from drl_nav.msg import MapGain
+from drl_nav.ros.stamped import Stamped
 from drl_nav.srv import ResetMapper
 
 
@@ -34,48 +34,28 @@ def wait_connected(node, topics, deadline):
 
 class MapperClient:
     def __init__(self, ns="/mapper", timeout=30.0, keep=256):
-        self._cond = threading.Condition()
-        self._by_stamp = {}
-        self._order = []
-        self._keep = keep
-        self._sub = rospy.Subscriber(ns + "/gain", MapGain, self._on_gain, queue_size=100, tcp_nodelay=True)
+        self._gains = Stamped(ns + "/gain", MapGain, "mapper gain for the scan", keep)
         rospy.wait_for_service(ns + "/reset", timeout)
         self._reset = rospy.ServiceProxy(ns + "/reset", ResetMapper, persistent=True)
         # Wall time: in lockstep, sim time stands still until someone steps.
         deadline = time.monotonic() + timeout
-        while self._sub.get_num_connections() == 0:
-            if time.monotonic() > deadline:
-                raise RuntimeError("no connection to %s/gain within %.0f s" % (ns, timeout))
-            time.sleep(0.01)
+        self._gains.wait_connected(deadline)
         # A message published before the mapper's subscriber has connected is lost, and in
         # lockstep nothing comes again: wait until the mapper hears the scans and tf.
         wait_connected(ns, [rospy.resolve_name("scan"), "/tf"], deadline)
 
-    def _on_gain(self, msg):
-        with self._cond:
-            self._by_stamp[msg.stamp] = msg
-            self._order.append(msg.stamp)
-            while len(self._order) > self._keep:
-                self._by_stamp.pop(self._order.pop(0), None)
-            self._cond.notify_all()
-
     def gain(self, stamp, timeout=5.0):
         """The MapGain of the scan stamped `stamp`; blocks until it arrives."""
-        with self._cond:
-            if not self._cond.wait_for(lambda: stamp in self._by_stamp, timeout):
-                raise TimeoutError("no mapper gain for the scan at %.3f s within %.1f s" % (stamp.to_sec(), timeout))
-            return self._by_stamp[stamp]
+        return self._gains.get(stamp, timeout)
 
     def reset(self):
         """Clears the maps for a new episode; returns how long that took (ms)."""
         res = self._reset()
-        with self._cond:
-            self._by_stamp.clear()
-            self._order.clear()
+        self._gains.clear()
         return res.duration_ms
 
     def close(self):
-        self._sub.unregister()
+        self._gains.close()
         self._reset.close()
 
 
