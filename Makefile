@@ -29,7 +29,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud pilot-memory clean
+  retrain-dynamic retrain-randomised retrain-cloud pilot-memory status carry queue clean
 
 all: build
 
@@ -102,6 +102,19 @@ retrain-randomised: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/randomised.yaml
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest --only sac_dense_s0 \
 	  sac_dense_s1 sac_dense_s2 --test-worlds sparse+perturb cluttered+perturb
+
+# A grid's progress, and what a clone needs to resume it staged in git (commit it yourself): make status GRID=dynamic.
+# Carry sparingly: a training run's replay buffer is ~0.2 KB a step, and each carry that replaces one adds it again
+# to the history.
+GRID ?= rest
+status: build
+	$(SETUP) && rosrun drl_nav experiments status --grid $(CURDIR)/config/grids/$(GRID).yaml
+carry: build
+	$(SETUP) && rosrun drl_nav experiments carry --grid $(CURDIR)/config/grids/$(GRID).yaml
+# Several grids one after the other, each resumable as retrain-* is: make queue QUEUE="dynamic cloud randomised".
+QUEUE ?= dynamic
+queue: build venv
+	for grid in $(QUEUE); do $(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/$$grid.yaml; done
 
 # The memory pilot (issue 38), on validation worlds only: recurrent and stacked SAC-Dense, seeds 0 and 1, beside the
 # memoryless thesis-method runs, all scored on validation_corridors and validation_traps.
