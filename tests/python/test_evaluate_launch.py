@@ -89,6 +89,22 @@ def test_the_classical_baseline_runs_in_the_same_harness(tmp_path):
     assert s["totals"]["mean_angular_jerk"] > 0
 
 
+def test_the_velocity_aware_baseline_keeps_clear_of_the_mover_that_the_plain_one_meets(tmp_path):
+    # sparse_dynamic's episode 2: a mover crosses the plain baseline's way, which sees it only as map cells.
+    outcomes = {}
+    for policy in ("astar_dwa", "astar_dwa_tracked"):
+        bag = tmp_path / (policy + ".bag")
+        out = launch(tmp_path, world="sparse_dynamic", first=2, episodes=1, policy=policy, bag=bag)
+        assert bag.exists(), out[-3000:]
+        p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", str(bag), "--out", str(tmp_path / policy)],
+                           capture_output=True, text=True, timeout=120)
+        assert p.returncode == 0, p.stderr
+        (e,) = json.load(open(tmp_path / policy / "summary.json"))["bags"][0]["episodes"]
+        outcomes[policy] = (e["policy"], e["outcome"], e.get("collision_moving"))
+    assert outcomes["astar_dwa"] == ("astar_dwa", "collision", True)
+    assert outcomes["astar_dwa_tracked"][:2] == ("astar_dwa_tracked", "goal")
+
+
 def test_path_guidance_changes_the_way_behind_a_wall_and_bad_guidance_is_refused(tmp_path):
     lengths = {}
     # Cluttered episode 22: the goal lies behind the partition. The thesis-method SAC-Dense policy, trained

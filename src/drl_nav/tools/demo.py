@@ -18,8 +18,9 @@ def main():
     ap.add_argument("--out", default=os.path.join(os.getcwd(), "out", "demo"))
     ap.add_argument("--world", default="sparse")
     ap.add_argument("--episodes", type=int, default=64)
-    ap.add_argument("--policy", default="", help="run directory, checkpoint, or astar_dwa (classical baseline); "
-                                                 "default: evaluate.launch's, the shipped SAC-dense policy")
+    ap.add_argument("--policy", default="", help="run directory, checkpoint, astar_dwa (classical baseline) or "
+                                                 "astar_dwa_tracked (its velocity-aware variant); default: "
+                                                 "evaluate.launch's, the shipped SAC-dense policy")
     ap.add_argument("--state-source", default="", choices=["", "scan", "cloud"],
                     help="the state's sectors and /scan from the planar scan or the projected cloud; default: as "
                          "the policy was trained (the baseline: scan)")
