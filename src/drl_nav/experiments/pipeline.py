@@ -77,8 +77,9 @@ def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance="", state_source="
                                "launch's output ended:\n%s" % (run_dir, world, scored_episodes, episodes,
                                                                 launch_tail(tmp)))
         # Paths on this machine mean nothing in a clone: keep the run's name.
-        summary["guidance"] = guidance or (RunDir(run_dir).guidance() if policy not in BASELINES else "direct")
-        summary["state_source"] = state_source or (RunDir(run_dir).state_source() if policy not in BASELINES else "scan")
+        planner = policy in BASELINES
+        summary["guidance"] = guidance or (RunDir(run_dir).guidance() if not planner else "direct")
+        summary["state_source"] = state_source or (RunDir(run_dir).state_source() if not planner else "scan")
         for bag_summary in summary["bags"]:
             bag_summary["bag"] = os.path.basename(bag_summary["bag"])
             for e in bag_summary["episodes"]:
