@@ -6,6 +6,7 @@
   <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
   <arg name="policy" default="$(find drl_nav)/results/grids/rest/sac_dense_s1" doc="a run directory (its selected agent), a checkpoint, astar_dwa: the classical baseline, or astar_dwa_tracked: its velocity-aware variant (movers tracked in the scan)"/>
   <arg name="world" default="sparse" doc="a name in worlds/ or a path to an SDF file"/>
+  <arg name="world_strict" default="false" doc="true: every element of the world the simulator skips (a mesh it cannot read, an unsupported geometry, a model that is not static) stops it with the list; false: each is a warning naming the file, model and element"/>
   <arg name="episodes" default="64" doc="how many fixed episodes, from first:="/>
   <arg name="first" default="0" doc="index of the first episode run"/>
   <arg name="max_steps" default="500" doc="an episode's step limit (the thesis code's max_ep)"/>
@@ -23,6 +24,7 @@
     <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
     <rosparam if="$(eval arg('perturb') != '')" command="load" file="$(arg perturb)" ns="perturb"/>
     <param name="world" value="$(arg world)"/>
+    <param name="world_strict" value="$(arg world_strict)"/>
     <param name="lockstep" value="true"/>
     <param name="lidar/publish_cloud" value="false"/>
   </node>

@@ -14,6 +14,7 @@
   <arg name="mapper" default="false" doc="start the grid SLAM mapper (map -> odom, /dynamic_map): goals in map, path guidance"/>
   <arg name="sim" default="false" doc="start the free-running simulator as the robot (sim time)"/>
   <arg name="world" default="sparse" doc="sim:=true: a name in worlds/ or a path to an SDF file"/>
+  <arg name="world_strict" default="false" doc="true: every element of the world the simulator skips (a mesh it cannot read, an unsupported geometry, a model that is not static) stops it with the list; false: each is a warning naming the file, model and element"/>
   <arg name="real_time_factor" default="1.0" doc="sim:=true: the simulator's speed against the wall clock"/>
   <arg name="scan" default="scan" doc="the LaserScan topic"/>
   <arg name="cloud" default="velodyne_points" doc="the PointCloud2 topic"/>
@@ -28,6 +29,7 @@
     <node pkg="drl_nav" type="sim_node" name="sim" required="true">
       <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
       <param name="world" value="$(arg world)"/>
+      <param name="world_strict" value="$(arg world_strict)"/>
       <param name="real_time_factor" value="$(arg real_time_factor)"/>
     </node>
     <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>

@@ -12,6 +12,7 @@
   <arg name="resume" default="" doc="a run directory to continue"/>
   <arg name="device" default="cpu" doc="the learner's torch device: cpu, or cuda (cuda:N) where torch here has one; the simulator stays on the CPU"/>
   <arg name="world" default="train" doc="the training world: a name in worlds/ or a path to an SDF file"/>
+  <arg name="world_strict" default="false" doc="true: every element of the world the simulator skips (a mesh it cannot read, an unsupported geometry, a model that is not static) stops it with the list; false: each is a warning naming the file, model and element"/>
   <arg name="config" default="$(find drl_nav)/config/train.yaml" doc="the training configuration, or a file of the fields it changes"/>
   <arg name="rewards" default="$(find drl_nav)/config/rewards.yaml" doc="the reward coefficients, or a file of those it changes"/>
   <arg name="guidance" default="direct" doc="direct: the thesis's state; path: its goal moved onto the global plan on the mapper's grid (config/baseline.yaml's planner). A resumed run keeps its own"/>
@@ -24,6 +25,7 @@
     <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
     <rosparam if="$(eval arg('perturb') != '')" command="load" file="$(arg perturb)" ns="perturb"/>
     <param name="world" value="$(arg world)"/>
+    <param name="world_strict" value="$(arg world_strict)"/>
     <param name="lockstep" value="true"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="lidar/publish_cloud" value="false"/>  <!-- the state needs the planar scan only -->

@@ -14,6 +14,7 @@
   <env if="$(arg loopback)" name="LD_PRELOAD" value="libdrl_nav_loopback.so"/>
   <arg name="run_dir" doc="the run whose kept agents are judged (required)"/>
   <arg name="world" default="validation" doc="the world this launch judges the agents in"/>
+  <arg name="world_strict" default="false" doc="true: every element of the world the simulator skips (a mesh it cannot read, an unsupported geometry, a model that is not static) stops it with the list; false: each is a warning naming the file, model and element"/>
   <arg name="worlds" default="validation validation_open" doc="the worlds whose episodes the pick pools"/>
   <arg name="from_step" default="50000" doc="earlier agents are not candidates"/>
   <arg name="max_steps" default="500" doc="an episode's step limit, as in training and evaluation"/>
@@ -23,6 +24,7 @@
   <node pkg="drl_nav" type="sim_node" name="sim" required="true">
     <rosparam command="load" file="$(find drl_nav)/config/sim.yaml"/>
     <param name="world" value="$(arg world)"/>
+    <param name="world_strict" value="$(arg world_strict)"/>
     <param name="lockstep" value="true"/>
     <param name="lidar/publish_cloud" value="false"/>
   </node>

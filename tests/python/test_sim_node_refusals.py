@@ -37,16 +37,37 @@ def test_refused_at_start(master, args, fragments):
         assert f in out, out
 
 
+SKIPS = ("<?xml version='1.0'?><sdf version='1.6'><world name='w'>"
+         "<model name='hydrant'><static>true</static><link name='l'><collision name='c'><geometry><mesh>"
+         "<uri>file:///nowhere/hydrant.dae</uri></mesh></geometry></collision></link></model>"
+         "<model name='crate'><pose>2 0 0.25 0 0 0</pose><link name='l'><collision name='c'><geometry><box>"
+         "<size>0.5 0.5 0.5</size></box></geometry></collision></link></model></world></sdf>")
+
+
 def test_a_strict_world_refuses_what_the_loader_skips(master, tmp_path):
     world = tmp_path / "skips.sdf"
-    world.write_text(
-        "<?xml version='1.0'?><sdf version='1.6'><world name='w'>"
-        "<model name='hydrant'><static>true</static><link name='l'><collision name='c'><geometry><mesh>"
-        "<uri>file:///nowhere/hydrant.dae</uri></mesh></geometry></collision></link></model>"
-        "<model name='crate'><pose>2 0 0.25 0 0 0</pose><link name='l'><collision name='c'><geometry><box>"
-        "<size>0.5 0.5 0.5</size></box></geometry></collision></link></model></world></sdf>")
+    world.write_text(SKIPS)
     code, out = run_sim("sim_strict", "_world:=%s" % world, "_world_strict:=true")
     assert code == 2, out
     assert "/sim_strict/world_strict is true, and the world has elements the simulator skips" in out
     assert "mesh collision 'hydrant::l::c' (file:///nowhere/hydrant.dae) skipped: no such file" in out
+    assert "model 'crate' is not <static>" in out
+
+
+@pytest.mark.parametrize("launch", ["sim", "train", "evaluate", "validate", "navigate"])
+def test_every_launch_that_starts_the_simulator_takes_world_strict(launch):
+    p = subprocess.run(["roslaunch", "--ros-args", "drl_nav", launch + ".launch"], capture_output=True, text=True,
+                       timeout=60)
+    assert "world_strict" in p.stdout, p.stdout + p.stderr
+
+
+def test_sim_launch_with_world_strict_stops_on_a_skipped_element(tmp_path):
+    world = tmp_path / "skips.sdf"
+    world.write_text(SKIPS)
+    port = rosenv.free_port()
+    p = subprocess.run(["roslaunch", "-p", str(port), "drl_nav", "sim.launch", "world:=%s" % world,
+                        "world_strict:=true"], env=rosenv.loopback_env(port), capture_output=True, text=True,
+                       timeout=120)
+    out = p.stdout + p.stderr
+    assert "/sim/world_strict is true, and the world has elements the simulator skips" in out, out[-3000:]
     assert "model 'crate' is not <static>" in out
