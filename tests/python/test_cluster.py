@@ -125,6 +125,28 @@ def grid(runs, log, *extra):
                             + list(extra), stdout=log, stderr=subprocess.STDOUT, env=loopback_env(free_port()))
 
 
+def test_a_head_starts_on_a_machine_that_has_no_ray_token_and_a_node_joins_it_with_the_token_made(monkeypatch):
+    # A fresh machine: no ~/.ray/auth_token, which Ray 2.61's token authentication needs before `ray start`.
+    assert os.path.exists(cluster.venv_python()), "no Ray: make venv (make test makes it first)"
+    home = tempfile.mkdtemp(prefix="rh", dir="/tmp")
+    temp = tempfile.mkdtemp(prefix="rt", dir="/tmp")
+    monkeypatch.setenv("HOME", home)
+    monkeypatch.delenv("RAY_AUTH_TOKEN", raising=False)
+    monkeypatch.delenv("RAY_AUTH_TOKEN_PATH", raising=False)
+    try:
+        head_port = free_port()
+        cluster.start_node(head_port, temp)
+        token = os.path.join(home, ".ray", "auth_token")
+        assert os.path.getsize(token) > 0 and os.stat(token).st_mode & 0o077 == 0
+        node_port = free_port()
+        cluster.start_node(head_port, temp, node_manager_port=node_port)
+        assert len(cluster.node_processes("--node_manager_port=%d" % node_port)) == 1
+    finally:
+        cluster.kill_processes(temp)
+        shutil.rmtree(temp, ignore_errors=True)
+        shutil.rmtree(home, ignore_errors=True)
+
+
 def test_a_grid_on_two_nodes_completes_when_one_dies_and_its_run_resumes_from_the_heads_checkpoint(tmp_path):
     assert os.path.exists(cluster.venv_python()), "no Ray: make venv (make test makes it first)"
     runs = tmp_path / "runs"

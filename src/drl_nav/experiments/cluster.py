@@ -81,10 +81,20 @@ def start_node(head_port, temp_dir, cpus=1, node_manager_port=None, timeout=180)
     else:
         args += ["--address=127.0.0.1:%d" % head_port, "--node-manager-port=%d" % node_manager_port]
     env = dict(os.environ, RAY_USAGE_STATS_ENABLED="0")
+    if node_manager_port is None:
+        # Ray 2.61 authenticates every cluster by a token, and `ray start --head` refuses to make one (the other
+        # nodes would need it): on one machine every node reads the same file (~/.ray/auth_token, or
+        # RAY_AUTH_TOKEN_PATH's), which `ray get-auth-token --generate` writes where there is none yet, as the
+        # local Ray's ray.init does. It prints the token: kept out of every log.
+        ray_cli(["get-auth-token", "--generate"], env, timeout)
+    ray_cli(args, env, timeout)
+
+
+def ray_cli(args, env, timeout):
     p = subprocess.run([venv_python(), "-c", RAY_START] + args, env=env, capture_output=True, text=True,
                        timeout=timeout)
     if p.returncode != 0:
-        raise RuntimeError("ray start %s failed:\n%s" % (" ".join(args), (p.stdout + p.stderr)[-3000:]))
+        raise RuntimeError("ray %s failed:\n%s" % (" ".join(args), (p.stdout + p.stderr)[-3000:]))
 
 
 def node_processes(marker):
