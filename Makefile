@@ -73,10 +73,11 @@ demo-sim: build
 bench: build
 	$(SETUP) && rosrun drl_nav bench
 
-# The three reports and their figures from the committed runs (no training), each from its grid's recipe in
+# The reports and their figures from the committed runs (no training), each from its grid's recipe in
 # config/grids/: docs/results.md for the shipped grid in results/grids/rest/, beside the thesis-method grid and the
-# first guided grid, and a report of each of those two.
-GRIDS := rest thesis_method initial_zero
+# first guided grid, a report of each of those two, and docs/results_dynamic.md for the grid among moving obstacles
+# (results/grids/dynamic/: its runs that are finished).
+GRIDS := rest thesis_method initial_zero dynamic
 results: build
 	for grid in $(GRIDS); do $(SETUP) && rosrun drl_nav experiments report --grid $(CURDIR)/config/grids/$$grid.yaml; done
 
