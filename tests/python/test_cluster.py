@@ -1,6 +1,8 @@
-"""The grid on Ray: what a node sends the head at each checkpoint and how the head takes it in (no Ray), and a
-grid on a two-node cluster on this machine that loses a node mid-training and still completes, the lost run
-resumed from the last checkpoint the head had (make venv installs Ray; make test makes it first)."""
+"""The grid on Ray: what a node sends the head at each checkpoint and how the head takes it in (no Ray), a task's
+launch stopped with its worker, and a grid on a two-node cluster on this machine that loses a node mid-training and
+still completes, the lost run resumed from the last checkpoint the head had (make venv installs Ray; make test makes
+it first)."""
+import contextlib
 import csv
 import os
 import shutil
@@ -123,6 +125,76 @@ def grid(runs, log, *extra):
     return subprocess.Popen(["rosrun", "drl_nav", "experiments", "train", "--runs", str(runs), "--rewards", "sparse",
                              "--steps", str(TINY["steps"]), "--config-file", os.path.abspath(TINY_FILE)]
                             + list(extra), stdout=log, stderr=subprocess.STDOUT, env=loopback_env(free_port()))
+
+
+# A Ray worker as far as its task's launch can tell: it starts the launch as run_stage does, says the guard's pid
+# and waits.
+WORKER = """
+import sys
+from drl_nav.experiments import cluster
+from drl_nav.ros.launch import start_launch
+launch = start_launch(["sim.launch", "world:=sparse", "rviz:=false"], open(sys.argv[1], "a"),
+                      preexec_fn=cluster._child_setup, prefix=cluster.guard_prefix())
+print(launch.pid, flush=True)
+launch.wait()
+"""
+
+
+def descendants(pid):
+    parents = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open("/proc/%s/stat" % entry) as f:
+                    parents[int(entry)] = int(f.read().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+    out, todo = [], [pid]
+    while todo:
+        pid = todo.pop()
+        children = [p for p, parent in parents.items() if parent == pid]
+        out += children
+        todo += children
+    return out
+
+
+def alive(pid):
+    try:
+        with open("/proc/%d/stat" % pid) as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.parametrize("killed", ["worker", "guard"])
+def test_a_tasks_launch_stops_its_nodes_when_its_worker_dies(tmp_path, killed):
+    """A Ray worker whose raylet has died SIGKILLs its children as it goes (killed == "guard"); one killed itself
+    leaves them (killed == "worker"). Either way the launch is stopped as by a Ctrl-C: every node it started ends,
+    and roslaunch shuts them down itself, instead of a master, a simulator and a trainer left running with no
+    parent."""
+    log = tmp_path / "launch.log"
+    worker = subprocess.Popen(["/usr/bin/python3", "-c", WORKER, str(log)], stdout=subprocess.PIPE, text=True)
+    try:
+        guard = int(worker.stdout.readline())
+        deadline = time.time() + 60
+        while "sim-2]: started" not in (log.read_text() if log.exists() else "") and time.time() < deadline:
+            time.sleep(0.2)
+        nodes = descendants(guard)
+        assert len(nodes) >= 4, log.read_text()  # roslaunch, rosmaster, rosout, sim_node, ...
+        if killed == "guard":
+            os.kill(guard, signal.SIGKILL)
+        os.kill(worker.pid, signal.SIGKILL)
+        worker.wait()
+        deadline = time.time() + 45
+        while any(alive(p) for p in nodes) and time.time() < deadline:
+            time.sleep(0.5)
+        left = [p for p in nodes if alive(p)]
+        assert not left, (left, log.read_text())
+        assert "shutting down processing monitor complete" in log.read_text()
+    finally:
+        for pid in [worker.pid] + descendants(worker.pid):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
 
 
 def test_a_head_starts_on_a_machine_that_has_no_ray_token_and_a_node_joins_it_with_the_token_made(monkeypatch):

@@ -120,17 +120,41 @@ def kill_processes(marker):
 
 
 def _child_setup():
-    """In a task's child, before exec. A Ray worker runs with SIGINT blocked, and a blocked signal stays blocked
-    across exec, down to roslaunch and its nodes: stop()'s SIGINT would wait there until the SIGKILL, and the
-    trainer would never write its checkpoint. So the mask is cleared and SIGINT and SIGTERM take their default
-    action (roslaunch and the nodes install their own). Then a SIGINT when the Ray worker dies, as a stop would
-    send: a node that dies takes its launches with it instead of leaving them to train on alone."""
+    """In a task's child (the guard below), before exec. A Ray worker runs with SIGINT blocked, and a blocked
+    signal stays blocked across exec, down to roslaunch and its nodes: stop()'s SIGINT would wait there until the
+    SIGKILL, and the trainer would never write its checkpoint. So the mask is cleared and SIGINT and SIGTERM take
+    their default action (the guard, roslaunch and the nodes install their own). Then a SIGTERM when the Ray worker
+    dies, which the guard turns into the SIGINT a stop would send."""
     import ctypes
     import signal
     signal.pthread_sigmask(signal.SIG_SETMASK, set())
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, signal.SIG_DFL)
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+
+
+# The task's child, between the Ray worker and the launch (or `experiments evaluate`), which it runs as its own
+# child and waits for. A worker whose raylet has died SIGKILLs its children as it goes: roslaunch, killed so,
+# leaves its master, simulator and trainer running, and a training that nobody watches goes on writing into the
+# run that the task's next attempt resumes. Its launch has this guard's death as PDEATHSIG SIGINT instead, which
+# roslaunch meets as a Ctrl-C: it stops its nodes and the trainer writes its checkpoint. The SIGTERM of
+# _child_setup (the worker died first) is passed on as that SIGINT; a SIGINT to the process group (stop()) reaches
+# the launch by itself, so the guard only waits. Its exit code is the launch's (128 + N for a signal N).
+GUARD = r"""
+import ctypes, signal, subprocess, sys
+def child():
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGINT)  # PR_SET_PDEATHSIG
+signal.signal(signal.SIGINT, lambda *_: None)
+launch = subprocess.Popen(sys.argv[1:], preexec_fn=child)
+signal.signal(signal.SIGTERM, lambda *_: launch.send_signal(signal.SIGINT))
+rc = launch.wait()
+sys.exit(rc if rc >= 0 else 128 - rc)
+"""
+
+
+def guard_prefix():
+    """The command line that runs a task's child under the guard."""
+    return [sys.executable, "-c", GUARD]
 
 
 def scratch_folder(runs, node_id):
@@ -177,10 +201,10 @@ def run_stage(store, head_node, kind, name, job, shared):
         log.write(("\n" if log.tell() else "") + "[experiments] %s on %s (%s), attempt %s\n" % (
             "resume from %s" % buffers[-1] if buffers else "new", node_ip, node_id[:12], token))
         log.flush()
-        proc = start_launch(args, log, preexec_fn=_child_setup)
+        proc = start_launch(args, log, preexec_fn=_child_setup, prefix=guard_prefix())
     else:
         proc = start_evaluation(root, name, job["steps"], log, job["test_worlds"], job["validation_worlds"],
-                                preexec_fn=_child_setup,
+                                preexec_fn=_child_setup, prefix=guard_prefix(),
                                 baseline_state_source=job.get("baseline_state_source", "scan"))
 
     def push():

@@ -36,11 +36,13 @@ def train_command(run_dir, algorithm, reward, seed, steps, world, guidance="dire
 
 
 def start_evaluation(runs, name, steps, out, test_worlds=WORLDS, validation_worlds=DEFAULT_WORLDS, preexec_fn=None,
-                     baseline_state_source="scan"):
-    """`experiments evaluate` of one run (or the baseline) in a process of its own, output to `out`."""
-    return subprocess.Popen(["rosrun", "drl_nav", "experiments", "evaluate", "--runs", runs, "--only", name,
-                             "--steps", str(steps), "--test-worlds"] + list(test_worlds) + ["--validation-worlds"]
-                            + list(validation_worlds) + ["--baseline-state-source", baseline_state_source],
+                     baseline_state_source="scan", prefix=()):
+    """`experiments evaluate` of one run (or the baseline) in a process of its own, output to `out`; prefix: a
+    command that runs it (a cluster task's guard)."""
+    return subprocess.Popen(list(prefix) + ["rosrun", "drl_nav", "experiments", "evaluate", "--runs", runs, "--only",
+                                            name, "--steps", str(steps), "--test-worlds"] + list(test_worlds)
+                            + ["--validation-worlds"] + list(validation_worlds)
+                            + ["--baseline-state-source", baseline_state_source],
                             stdout=out, stderr=subprocess.STDOUT, start_new_session=True, preexec_fn=preexec_fn)
 
 

@@ -112,13 +112,15 @@ def wait_for_service(name, proc=None, timeout=30.0):
     raise RuntimeError("service %s did not appear within %.0f s" % (name, timeout))
 
 
-def start_launch(args, out, preexec_fn=None, extra_env=None):
+def start_launch(args, out, preexec_fn=None, extra_env=None, prefix=()):
     """roslaunch drl_nav <args> on a master of its own (loopback, a free port), output to `out`, in a process
     group of its own, which stop() ends: a Ctrl-C meant for the caller reaches each child once, through it.
-    preexec_fn: run in the child before roslaunch starts; extra_env: variables its nodes get (a DISPLAY)."""
+    preexec_fn: run in the child before roslaunch starts; extra_env: variables its nodes get (a DISPLAY); prefix: a
+    command that runs roslaunch (a cluster task's guard)."""
     port = free_port()
-    return subprocess.Popen(["roslaunch", "-p", str(port), "drl_nav"] + args, env=loopback_env(port, extra_env),
-                            stdout=out, stderr=subprocess.STDOUT, start_new_session=True, preexec_fn=preexec_fn)
+    return subprocess.Popen(list(prefix) + ["roslaunch", "-p", str(port), "drl_nav"] + args,
+                            env=loopback_env(port, extra_env), stdout=out, stderr=subprocess.STDOUT,
+                            start_new_session=True, preexec_fn=preexec_fn)
 
 
 def wait_launch(proc, grace=60.0):
