@@ -179,10 +179,14 @@ def test_a_late_lossy_scan_that_goes_dark_never_drives_the_robot_blind(tmp_path)
 
 def test_the_navigator_drives_on_the_projected_cloud(tmp_path):
     """input:=cloud: the state from /velodyne_points between the floor and the robot's height, as the cloud state
-    is made in training; the scan-trained policy sees the same walls and boxes there."""
-    result, out = navigate_check(tmp_path, "--first", "10", "--episodes", "3", "--input", "cloud")
+    is made in training; the scan-trained policy sees the same walls and boxes there. Four episodes that it reaches
+    in lockstep, one of which may go: on a machine the CPU of which is taken (a grid beside the tests), the
+    mapper's pose, in which the goal is given, has been seen 1.2 m off at an episode's end, and the navigator
+    stopped there, "reached"."""
+    result, out = navigate_check(tmp_path, "--first", "11", "--episodes", "4", "--input", "cloud")
     assert result["input"] == "cloud" and result["commands"] > 100
-    assert result["goal"] >= min(2, result["lockstep_goal"]) and result["collision"] == 0, out
+    assert result["lockstep_goal"] == 4, out
+    assert result["goal"] >= 3 and result["collision"] == 0, out
 
 
 def test_heights_are_measured_from_the_ground_the_cloud_sees_when_the_robot_pitches():
