@@ -17,6 +17,7 @@ import yaml
 from drl_nav.common.rundir import RunDir
 from drl_nav.experiments import cluster, sync
 from drl_nav.ros.launch import free_port, loopback_env
+from processes import descendants
 
 TINY_FILE = os.path.join(os.path.dirname(__file__), "..", "..", "config", "train_tiny.yaml")
 with open(TINY_FILE) as _f:
@@ -140,24 +141,6 @@ launch.wait()
 """
 
 
-def descendants(pid):
-    parents = {}
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                with open("/proc/%s/stat" % entry) as f:
-                    parents[int(entry)] = int(f.read().rsplit(")", 1)[1].split()[1])
-            except (OSError, IndexError, ValueError):
-                continue
-    out, todo = [], [pid]
-    while todo:
-        pid = todo.pop()
-        children = [p for p, parent in parents.items() if parent == pid]
-        out += children
-        todo += children
-    return out
-
-
 def alive(pid):
     try:
         with open("/proc/%d/stat" % pid) as f:
@@ -180,7 +163,7 @@ def test_a_tasks_launch_stops_its_nodes_when_its_worker_dies(tmp_path, killed):
         while "sim-2]: started" not in (log.read_text() if log.exists() else "") and time.time() < deadline:
             time.sleep(0.2)
         nodes = descendants(guard)
-        assert len(nodes) >= 4, log.read_text()  # roslaunch, rosmaster, rosout, sim_node, ...
+        assert len(nodes) >= 5, log.read_text()  # the guard, roslaunch, rosmaster, rosout, sim_node, ...
         if killed == "guard":
             os.kill(guard, signal.SIGKILL)
         os.kill(worker.pid, signal.SIGKILL)
@@ -192,7 +175,7 @@ def test_a_tasks_launch_stops_its_nodes_when_its_worker_dies(tmp_path, killed):
         assert not left, (left, log.read_text())
         assert "shutting down processing monitor complete" in log.read_text()
     finally:
-        for pid in [worker.pid] + descendants(worker.pid):
+        for pid in descendants(worker.pid):
             with contextlib.suppress(ProcessLookupError):
                 os.kill(pid, signal.SIGKILL)
 

@@ -7,26 +7,10 @@ import time
 import yaml
 
 from drl_nav.ros import launch as rosenv
+from processes import descendants
 
 TINY = {"steps": 100000, "start_steps": 100, "batch_size": 16, "hidden": [8, 8], "eval_every": 0,
         "checkpoint_every": 0, "buffer_size": 1000, "env": {"max_steps": 40}}
-
-
-def descendants(root):
-    """root and every process below it (roslaunch puts its nodes in sessions of their own)."""
-    parent = {}
-    for pid in filter(str.isdigit, os.listdir("/proc")):
-        try:
-            with open("/proc/%s/stat" % pid) as f:
-                parent[int(pid)] = int(f.read().rsplit(")", 1)[1].split()[1])  # field 4 of stat, the parent
-        except OSError:
-            continue
-    out, todo = [], [root]
-    while todo:
-        pid = todo.pop()
-        out.append(pid)
-        todo += [child for child, p in parent.items() if p == pid]
-    return out
 
 
 def listening(pids):
