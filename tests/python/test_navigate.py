@@ -165,6 +165,9 @@ def test_the_navigator_drives_the_free_running_simulator_as_well_as_the_lockstep
     # At least 95 % of what the policy reaches in lockstep on the same episodes, rounded down: one of eight may go.
     assert result["goal"] >= math.floor(0.95 * result["lockstep_goal"]) > 0, out
     assert result["stale_drives"] == 0
+    # The goal is given in the mapper's frame: its pose is what the navigator steers by. The odometry alone drifts
+    # by a metre or more on some of these episodes (2 % wheel noise per step); scan matching holds the pose.
+    assert result["mapper_error_max"] < 0.5, out
 
 
 def test_a_late_lossy_scan_that_goes_dark_never_drives_the_robot_blind(tmp_path):

@@ -11,6 +11,7 @@ With --latency/--drop/--blackout the scan reaches the navigator through drl_nav'
 navigator sent while its scan was older than the safety layer's limit is counted (it must be zero), and so is
 every contact that happened then."""
 import argparse
+import bisect
 import math
 import os
 import sys
@@ -20,6 +21,7 @@ import time
 import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PoseStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from std_msgs.msg import String
 
@@ -37,9 +39,17 @@ from drl_nav.srv import ResetMapper
 EVAL_SEED = 10 ** 6  # NavEnv's: episode i's boxes are placed by this seed + i, as in the lockstep evaluation
 
 
+def in_start_frame(start, x, y):
+    """(x, y) of the world frame seen from the episode's start pose: the odometry's frame, and the mapper's once
+    its first scan after the reset defines the map there."""
+    sx, sy, syaw = start
+    c, s = math.cos(syaw), math.sin(syaw)
+    return c * (x - sx) + s * (y - sy), -s * (x - sx) + c * (y - sy)
+
+
 class Watch:
-    """What the simulator and the navigator say during an episode: the truth the episode is judged by, and the
-    navigator's commands with its scan's age."""
+    """What the simulator and the navigator say during an episode: the truth the episode is judged by, the
+    navigator's commands with its scan's age, and how far the odometry and the mapper's pose are from the truth."""
 
     def __init__(self, stale_after):
         self.stale_after = stale_after
@@ -49,12 +59,15 @@ class Watch:
         rospy.Subscriber("/sim/observation", StepObservation, self.on_observation, queue_size=50)
         rospy.Subscriber("/navigator/status", String, self.on_status, queue_size=50)
         rospy.Subscriber("/scan_relayed", rospy.AnyMsg, self.on_relayed, queue_size=5)
+        rospy.Subscriber("/mapper/pose", PoseStamped, self.on_mapper_pose, queue_size=50)
         self.stale_drives = self.commands = self.stale_stops = self.relayed = 0
 
-    def begin(self, t0):
+    def begin(self, t0, start=(0.0, 0.0, 0.0)):
         with self.lock:
             self.t0, self.goal_at, self.collision_at, self.collision_stale = t0, None, None, False
             self.scan_age, self.closest, self.distance = 0.0, float("inf"), float("inf")
+            self.start, self.truth_t, self.truth_xy = start, [], []
+            self.odom_error = self.mapper_error = self.mapper_error_end = 0.0
 
     def on_observation(self, o):
         t = o.stamp.to_sec()
@@ -62,6 +75,9 @@ class Watch:
             self.now = max(self.now, t)
             if t <= self.t0 or self.goal_at is not None or self.collision_at is not None:
                 return
+            x, y = in_start_frame(self.start, o.pose.x, o.pose.y)
+            self.truth_t.append(t), self.truth_xy.append((x, y))
+            self.odom_error = max(self.odom_error, math.hypot(o.odom_pose.x - x, o.odom_pose.y - y))
             self.distance, self.closest = o.goal_distance, min(self.closest, o.goal_distance)
             if o.goal_distance < self.goal_radius:
                 self.goal_at = t
@@ -71,6 +87,20 @@ class Watch:
 
     def on_relayed(self, _):
         self.relayed += 1
+
+    def on_mapper_pose(self, msg):
+        """The mapper's pose against the truth of the observation nearest its scan's stamp (the scan and the
+        observation are not stamped alike; 50 ms of driving is 3 cm)."""
+        t = msg.header.stamp.to_sec()
+        with self.lock:
+            k = bisect.bisect_left(self.truth_t, t)
+            near = [j for j in (k - 1, k) if 0 <= j < len(self.truth_t) and abs(self.truth_t[j] - t) <= 0.05]
+            if not near:
+                return
+            j = min(near, key=lambda j: abs(self.truth_t[j] - t))
+            x, y = self.truth_xy[j]
+            self.mapper_error_end = math.hypot(msg.pose.position.x - x, msg.pose.position.y - y)
+            self.mapper_error = max(self.mapper_error, self.mapper_error_end)
 
     def on_status(self, msg):
         t, reason, v, w, age = msg.data.split()
@@ -102,7 +132,7 @@ def run_episode(i, start, goal, sim, mapper, client, watch, limit, rtf):
     target.target_pose.pose.position.x = math.cos(syaw) * dx + math.sin(syaw) * dy
     target.target_pose.pose.position.y = -math.sin(syaw) * dx + math.cos(syaw) * dy
     target.target_pose.pose.orientation.w = 1.0
-    watch.begin(watch.now)
+    watch.begin(watch.now, start)
     client.send_goal(target)
     deadline = time.monotonic() + 3 * limit / rtf + 30  # wall: a stalled simulator must not hang the check
     while True:
@@ -124,9 +154,13 @@ def run_episode(i, start, goal, sim, mapper, client, watch, limit, rtf):
         else:
             outcome, t_end = "timeout", watch.now
         stale, closest, final = watch.collision_stale, watch.closest, watch.distance
-    return {"index": i, "outcome": outcome, "time": round(t_end - watch.t0, 2),
-            "navigator": client.get_goal_status_text(), "collision_on_stale_scan": stale,
-            "closest": round(closest, 3), "final_distance": round(final, 3)}
+        errors = {"odom_error_max": round(watch.odom_error, 3)}
+        if mapper is not None:
+            errors.update(mapper_error_max=round(watch.mapper_error, 3),
+                          mapper_error_end=round(watch.mapper_error_end, 3))
+    return dict({"index": i, "outcome": outcome, "time": round(t_end - watch.t0, 2),
+                 "navigator": client.get_goal_status_text(), "collision_on_stale_scan": stale,
+                 "closest": round(closest, 3), "final_distance": round(final, 3)}, **errors)
 
 
 def lockstep_outcomes(policy, world):
@@ -190,8 +224,10 @@ def main(argv=None):
                 r = run_episode(i, start, goal, sim, mapper, client, watch, limit, args.rtf)
                 results.append(r)
                 print("episode %d: %s in %.1f s, %.2f m from the goal at the end, %.2f at the closest (navigator: "
-                      "%s)" % (i, r["outcome"], r["time"], r["final_distance"], r["closest"], r["navigator"]),
-                      flush=True)
+                      "%s); odometry up to %.2f m off%s" % (
+                          i, r["outcome"], r["time"], r["final_distance"], r["closest"], r["navigator"],
+                          r["odom_error_max"], "" if mapper is None else ", the mapper's pose up to %.2f m (%.2f at "
+                          "the end)" % (r["mapper_error_max"], r["mapper_error_end"])), flush=True)
         finally:
             rosenv.stop(relay)
             rosenv.stop(launch, grace=15)
@@ -225,6 +261,8 @@ def report(args, results, watch, lockstep):
            "collisions_on_stale_scan": sum(r["collision_on_stale_scan"] for r in results),
            "latency": args.latency, "drop": args.drop, "blackout": args.blackout, "rtf": args.rtf,
            "input": args.input or RunDir.of_policy(args.policy).state_source(),
+           "odom_error_max": max((r["odom_error_max"] for r in results), default=None),
+           "mapper_error_max": max((r["mapper_error_max"] for r in results if "mapper_error_max" in r), default=None),
            "episodes_detail": results}
     if lockstep is not None:
         same = [lockstep.get(r["index"]) for r in results]
