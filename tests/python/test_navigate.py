@@ -166,7 +166,8 @@ def test_the_navigator_drives_the_free_running_simulator_as_well_as_the_lockstep
     assert result["goal"] >= math.floor(0.95 * result["lockstep_goal"]) > 0, out
     assert result["stale_drives"] == 0
     # The goal is given in the mapper's frame: its pose is what the navigator steers by. The odometry alone drifts
-    # by a metre or more on some of these episodes (2 % wheel noise per step); scan matching holds the pose.
+    # by a metre or more on some of these episodes (wheel noise, and slip on the policy's jerky commands);
+    # scan matching holds the pose.
     assert result["mapper_error_max"] < 0.5, out
 
 

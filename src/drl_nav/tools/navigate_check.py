@@ -115,7 +115,7 @@ class Watch:
 
 
 def run_episode(i, start, goal, sim, mapper, client, watch, limit, rtf):
-    (sx, sy, syaw), (gx, gy) = start, goal
+    gx, gy = goal
     client.cancel_all_goals()
     obs = sim.reset(start=start, goal=goal, seed=EVAL_SEED + i)
     if mapper is not None:
@@ -125,12 +125,10 @@ def run_episode(i, start, goal, sim, mapper, client, watch, limit, rtf):
     # time lets tf, the scan and the odometry of the new pose reach the navigator first.
     while watch.now < t_reset + 0.5:
         time.sleep(0.01)
-    dx, dy = gx - sx, gy - sy
     target = MoveBaseGoal()
     target.target_pose.header.frame_id = "odom"
     target.target_pose.header.stamp = rospy.Time(0)
-    target.target_pose.pose.position.x = math.cos(syaw) * dx + math.sin(syaw) * dy
-    target.target_pose.pose.position.y = -math.sin(syaw) * dx + math.cos(syaw) * dy
+    target.target_pose.pose.position.x, target.target_pose.pose.position.y = in_start_frame(start, gx, gy)
     target.target_pose.pose.orientation.w = 1.0
     watch.begin(watch.now, start)
     client.send_goal(target)
