@@ -214,6 +214,9 @@ def test_a_trainer_that_died_resumes_while_it_gets_further_then_is_named_and_not
             (d / "evals.csv").write_text("total_steps,wall_s,eval/success_rate\n10000,300.0,0.1\n")
             (d / "episodes.csv").write_text("episode,total_steps\n1,500\n2,%d\n" % reached)
             (d / "checkpoint.pt").write_bytes(b"x")
+            for old in d.glob("buffer_*.npz"):  # as the trainer's save: the checkpoint's buffer only
+                old.unlink()
+            (d / "buffer_0010000.npz").write_bytes(b"x")
         return FakeProcess(2, died)
 
     failed = scheduler.train(str(runs), ["sac"], ["dense", "slam"], [0], 110000, launch_training,
@@ -223,7 +226,7 @@ def test_a_trainer_that_died_resumes_while_it_gets_further_then_is_named_and_not
     # New, then resumed from its checkpoint twice.
     assert launches == [("sac_slam_s0", False), ("sac_slam_s0", True), ("sac_slam_s0", True)]
     out = capsys.readouterr().out
-    assert "train sac_slam_s0 (resume from 10000 steps)" in out
+    assert "train sac_slam_s0 (resume from its checkpoint at 10000 steps)" in out
     assert "sac_slam_s0: stopped at 12000 of 110000 steps (exit 0); starting it again" in out
     assert "sac_slam_s0: stopped at 14000 of 110000 steps (exit 0); starting it again" in out
     assert ("sac_slam_s0: stopped at 14000 of 110000 steps, no further than before this start (exit 0); run the same "

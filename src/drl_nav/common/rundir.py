@@ -11,6 +11,7 @@ import glob
 import hashlib
 import json
 import os
+import re
 import shutil
 
 import yaml
@@ -107,6 +108,14 @@ class RunDir:
         the buffer is written first: a trainer killed between the two writes leaves the last checkpoint with
         the buffer it names, never a pair from two different steps."""
         return self.file("buffer_%07d.npz" % steps)
+
+    def checkpoint_steps(self):
+        """The step of the checkpoint, from the one buffer beside it (the trainer deletes the others once the
+        checkpoint is written); None where that does not say it (two buffers after a kill mid-save, or none).
+        The checkpoint itself holds the step, but reading it takes torch and the whole file."""
+        buffers = self.old_buffers(keep=None)
+        match = re.match(r"buffer_(\d+)\.npz$", os.path.basename(buffers[0])) if len(buffers) == 1 else None
+        return int(match.group(1)) if match else None
 
     def old_buffers(self, keep):
         """The replay buffers in the directory other than `keep`, the one the checkpoint names."""

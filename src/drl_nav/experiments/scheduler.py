@@ -55,6 +55,12 @@ def halt(task):
         stop(task, STOP_GRACE_S)
 
 
+def resume_point(run):
+    """Where a run with a checkpoint resumes, for the log: trained_steps() would give its last evaluation's."""
+    steps = run.checkpoint_steps()
+    return "resume from its checkpoint" + (" at %d steps" % steps if steps is not None else "")
+
+
 def train(runs, algorithms, rewards, seeds, steps, launch_training, launch_evaluation, capacity, world="train",
           guidance="direct", rewards_file="", evaluate_finished=False, config_file="", combinations=None,
           test_worlds=WORLDS, on_progress=None, perturb_file="", baselines=(BASELINE,)):
@@ -100,8 +106,7 @@ def train(runs, algorithms, rewards, seeds, steps, launch_training, launch_evalu
                 name = run_name(a, r, s)
                 run = RunDir(os.path.join(runs, name))
                 reached_at_launch[name] = ((a, r, s), run.steps_so_far())
-                log("train %s (%s)" % (name, "resume from %d steps" % run.trained_steps()
-                                       if run.exists(CHECKPOINT) else "new"))
+                log("train %s (%s)" % (name, resume_point(run) if run.exists(CHECKPOINT) else "new"))
                 running.append((launch_training(name, a, r, s, steps, world, guidance, rewards_file, config_file,
                                                 perturb_file), name))
             time.sleep(5)
