@@ -13,3 +13,5 @@ report:
   out: docs/results.md
   notes: docs/results_notes.md
   compare: [thesis_method, initial_zero]
+  # The thesis's claim among moving obstacles, judged on the dynamic grid's runs: its verdict repeated here.
+  movers_from: [dynamic]

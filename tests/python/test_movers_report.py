@@ -27,7 +27,8 @@ def test_the_dynamic_recipe_names_its_combinations_and_worlds(tmp_path):
     for text, said in (("combinations: [sac-dense, ppo-dense]\n", "combinations: 'ppo-dense' is not algorithm-reward"),
                        ("test_worlds: [sparse, validation]\nvalidation_worlds: [validation]\n",
                         "test_worlds and validation_worlds share validation"),
-                       ("test_worlds: [atlantis]\n", "test_worlds: atlantis (no worlds/<world>.episodes.yaml)")):
+                       ("test_worlds: [atlantis]\n", "test_worlds: atlantis (no worlds/<world>.episodes.yaml)"),
+                       ("report:\n  movers_from: [nowhere]\n", "report names the grid 'nowhere', but ")):
         (grids / "bad.yaml").write_text(text)
         with pytest.raises(ConfigError, match=re.escape(said)):
             load_recipe(str(grids / "bad.yaml"))
@@ -78,3 +79,27 @@ def test_the_report_judges_the_claim_against_the_velocity_aware_baseline_too(tmp
     assert "- Sparse_dynamic: SAC-Dense 56.0/64 against A*+DWA 40/64: +16.0" in text
     assert "- Sparse_dynamic: SAC-Dense 56.0/64 against A*+DWA tracked 60/64: -4.0" in text
     assert "| A*+DWA tracked |" in text  # a row of its own in the tables
+
+
+def test_the_shipped_report_repeats_the_verdict_of_a_grid_among_movers(tmp_path):
+    static, dynamic = tmp_path / "rest", tmp_path / "dynamic"
+    for seed, g in enumerate((40, 42, 41)):
+        make_run(static, "sac", "dense", seed, (64, 60), picked=(110000, 0.9))
+        make_run(dynamic, "sac", "dense", seed, (g, g - 10, 64, 60), picked=(110000, 0.9), worlds=WORLDS)
+    write_evaluations(static / BASELINE, (64, 62), (1.0, 6.0))
+    write_evaluations(dynamic / BASELINE, (50, 40, 64, 62), (1.0, 6.0), WORLDS)
+    text = report(str(static), str(tmp_path / "r.md"), root=str(tmp_path), movers_from=[(str(dynamic), WORLDS)])
+    assert "### Among moving obstacles: learned policies against the classical planner (the runs in `dynamic/`)" \
+        in text
+    assert "- Sparse_dynamic: SAC-Dense 41.0/64 against A*+DWA 50/64: -9.0 ± 2.5: the claim is **refuted** here." \
+        in text
+    # Only the verdict: the other grid's tables stay in its own report.
+    assert "Among the movers (mean over seeds" not in text and "## Sparse_dynamic" not in text
+    # A grid not yet published leaves the section out rather than failing the report.
+    assert "Among moving obstacles" not in report(str(static), str(tmp_path / "r2.md"),
+                                                  movers_from=[(str(tmp_path / "none"), WORLDS)])
+
+
+def test_the_shipped_recipe_names_the_dynamic_grid_for_the_verdict_among_movers():
+    [(folder, worlds)] = load_recipe(os.path.join(REPO, "config", "grids", "rest.yaml")).report.movers_from
+    assert folder.endswith(os.path.join("results", "grids", "dynamic")) and "crowd" in worlds

@@ -346,7 +346,8 @@ def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
         out = recipe.report.out
         text = rep.report(recipe.publish, str(tmp_path / os.path.basename(out)), recipe.report.notes,
                           os.path.join(REPO, "worlds"), recipe.report.title or None, load_config(),
-                          recipe.report.compare, root=os.path.abspath(REPO), worlds=recipe.test_worlds)
+                          recipe.report.compare, root=os.path.abspath(REPO), worlds=recipe.test_worlds,
+                          movers_from=recipe.report.movers_from)
         assert "## Goals behind a wall" in text
         with open(out) as f:
             assert f.read() == text, "run make results and commit %s" % out

@@ -63,9 +63,10 @@ def verdict(diff, half):
     return "not shown (the interval includes 0)"
 
 
-def movers_findings(cells, worlds):
+def movers_findings(cells, worlds, source=None):
     """Per world among movers: the claim for SAC-Dense against A*+DWA (and against its velocity-aware variant
-    where that was run), and every combination's difference."""
+    where that was run), and every combination's difference. source: the folder of those runs where they are
+    another grid's than the report's."""
     out = []
     for world in worlds:
         among = dict(_among(cells, world))
@@ -73,13 +74,16 @@ def movers_findings(cells, worlds):
         if not bases:
             continue
         if not out:
-            out += ["", "### Among moving obstacles: learned policies against the classical planner", "",
+            out += ["", "### Among moving obstacles: learned policies against the classical planner" +
+                    (" (the runs in `%s/`)" % source if source else ""), "",
                     "The thesis argues that DRL beats A*/Dijkstra planners because those \"cannot adapt to dynamic "
                     "changes in the environment\" (§1.4–1.5). Judged for %s, the thesis's method, named before "
                     "any test world was run; the difference is its mean successes minus the planner's (one "
                     "deterministic run), with a 95 %% interval over the seeds. %s sees the movers only as cells "
                     "of the map; %s tracks them in the scan and keeps DWA's trajectories clear of where each "
-                    "will be." % (CLAIMED, BASELINE_LABEL, TRACKED_LABEL), ""]
+                    "will be.%s" % (CLAIMED, BASELINE_LABEL, TRACKED_LABEL, (
+                        " These runs trained among movers; their tables are in their own report, and this "
+                        "section is generated from them." if source else "")), ""]
         runs = among.get(CLAIMED)
         for base_label, b in bases:
             if runs:

@@ -65,14 +65,16 @@ def shown(folder, root=None):
 
 
 def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_rewards=None, compare=None,
-           root=None, worlds=WORLDS):
+           root=None, worlds=WORLDS, movers_from=()):
     """worlds_dir: where <world>.sdf and <world>.episodes.yaml lie, for the table of goals behind walls
     (left out without it). title: the heading of a report on runs other than the grid's (a pilot), which
     says nothing of `make results` or of the policy `make demo` runs. shipped_rewards: config/rewards.yaml's
     coefficients, which the runs' own are compared with. compare: other policies folders (grids trained
     otherwise; one folder or a list), each in a section of its own that sets its successes beside these. The
     figures go to a folder named as out_md. root: the repository, from which the report names the folders.
-    worlds: the grid's test worlds, each in a section of its own; among movers, their own tables and verdict."""
+    worlds: the grid's test worlds, each in a section of its own; among movers, their own tables and verdict.
+    movers_from: (folder, test worlds) of other grids trained among movers, whose verdict on the thesis's claim
+    there this report repeats (their own reports hold the tables)."""
     cells, runs = collect(policies, worlds)
     fig_dir = os.path.splitext(out_md)[0]
     names = figures(cells, fig_dir, worlds) if cells else []
@@ -143,6 +145,9 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
     if cells and {"sparse", "cluttered"} <= set(worlds):
         parts += claims(cells, blocked)
     parts += movers_findings(cells, worlds)
+    for folder, their_worlds in movers_from:
+        if os.path.isdir(folder):
+            parts += movers_findings(collect(folder, their_worlds)[0], their_worlds, source=shown(folder, root))
     if notes and os.path.exists(notes):
         with open(notes) as f:
             parts += ["", f.read().rstrip()]

@@ -53,6 +53,7 @@ def recipe_defaults(path):
             "baselines": r.baselines,
             "publish": r.publish, "to": r.publish, "policies": r.publish,
             "out": r.report.out, "notes": r.report.notes, "title": r.report.title, "compare": r.report.compare,
+            "movers_from": r.report.movers_from,
             "root": grid_root(path)}
 
 
@@ -166,7 +167,7 @@ def parse(argv):
         defaults = recipe_defaults(first.grid)
         sub.choices[first.command].set_defaults(**{k: v for k, v in defaults.items()
                                                    if k in {a.dest for a in sub.choices[first.command]._actions}
-                                                   or k == "root"})
+                                                   or k in ("root", "movers_from")})
         if first.command == "evaluate":  # the recipe's runs were trained with its guidance; evaluate as trained
             sub.choices[first.command].set_defaults(guidance="")
     args = ap.parse_args(argv)
@@ -188,7 +189,8 @@ def main(argv=None):
 
     def write_report(policies, out):
         return report(policies, out, args.notes or None, worlds_dir(), args.title or None, load_config(),
-                      args.compare, root=root, worlds=args.test_worlds)
+                      args.compare, root=root, worlds=args.test_worlds,
+                      movers_from=getattr(args, "movers_from", ()))
 
     if args.command in ("train", "all"):
         steps = budget(args.steps)

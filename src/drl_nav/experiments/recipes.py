@@ -4,7 +4,7 @@ import dataclasses
 import os
 from typing import List
 
-from drl_nav.common.config import choice, load_file
+from drl_nav.common.config import ConfigError, choice, load_file
 from drl_nav.common.names import ALGORITHMS, BASELINE, BASELINES, GUIDANCE, REWARDS, WORLDS
 from drl_nav.common.paths import world_files
 from drl_nav.rl.validation import DEFAULT_WORLDS
@@ -16,6 +16,10 @@ class ReportRecipe:
     notes: str = ""                 # typed notes appended to it
     title: str = ""                 # a heading other than the shipped grid's (which names make demo's policy)
     compare: List[str] = dataclasses.field(default_factory=list)   # other grids, each set beside this one
+    # Grids among movers whose verdict on the thesis's claim there (learned policies above the classical planner)
+    # this report repeats: the shipped grid's report says where it is judged. Names in the file; load_recipe
+    # makes each (publish folder, test worlds), what the report reads them with.
+    movers_from: List[str] = dataclasses.field(default_factory=list)
 
 
 @dataclasses.dataclass
@@ -89,17 +93,32 @@ def _absolute(root, path):
     return os.path.join(root, path) if path and not os.path.isabs(path) else path
 
 
+def _publish_folder(root, name, recipe):
+    return _absolute(root, recipe.publish or os.path.join("results", "grids", name))
+
+
+def published(root, name):
+    """(publish folder, test worlds) of the grid <name>, read without its report's own other grids: two reports
+    may name each other."""
+    recipe = load_file(GridRecipe, grid_file(root, name))
+    return _publish_folder(root, name, recipe), list(recipe.test_worlds)
+
+
 def load_recipe(path):
     """The recipe with every path made absolute, and the defaults that depend on its name filled in; the grids of
-    report.compare become their publish folders."""
+    report.compare become their publish folders, those of report.movers_from (publish folder, test worlds)."""
     recipe = load_file(GridRecipe, path)
     root, name = grid_root(path), os.path.splitext(os.path.basename(path))[0]
+    for other in recipe.report.compare + recipe.report.movers_from:
+        if not os.path.exists(grid_file(root, other)):
+            raise ConfigError("%s: report names the grid '%s', but %s does not exist"
+                              % (path, other, grid_file(root, other)))
     report = dataclasses.replace(recipe.report, out=_absolute(root, recipe.report.out),
                                  notes=_absolute(root, recipe.report.notes),
-                                 compare=[load_recipe(grid_file(root, other)).publish
-                                          for other in recipe.report.compare])
+                                 compare=[published(root, other)[0] for other in recipe.report.compare],
+                                 movers_from=[published(root, other) for other in recipe.report.movers_from])
     return dataclasses.replace(
         recipe, train_config=_absolute(root, recipe.train_config),
         rewards_config=_absolute(root, recipe.rewards_config), perturb=_absolute(root, recipe.perturb),
         runs=_absolute(root, recipe.runs or os.path.join("runs", name)),
-        publish=_absolute(root, recipe.publish or os.path.join("results", "grids", name)), report=report)
+        publish=_publish_folder(root, name, recipe), report=report)
