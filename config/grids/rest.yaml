@@ -12,6 +12,8 @@ rewards_config: config/rewards_guided.yaml
 report:
   out: docs/results.md
   notes: docs/results_notes.md
-  compare: [thesis_method, initial_zero]
+  # randomised: its SAC-Dense trained under domain randomisation, beside the shipped one on the test worlds as they
+  # are and perturbed (the worlds both grids were evaluated in), once make retrain-randomised has published it.
+  compare: [thesis_method, initial_zero, randomised]
   # The thesis's claim among moving obstacles, judged on the dynamic grid's runs: its verdict repeated here.
   movers_from: [dynamic]

@@ -279,6 +279,30 @@ def test_each_grid_beside_gets_its_own_section_and_finding(tmp_path):
     assert text.count("## Beside the grid in") == 2
 
 
+def test_worlds_both_grids_were_evaluated_in_join_the_comparison(tmp_path):
+    """The shipped runs evaluated perturbed (make retrain-randomised's last step) beside the randomised grid: the
+    perturbed worlds are not the shipped report's test worlds, but both grids have them, so they are compared."""
+    from grid_runs import write_evaluations
+    perturbed = ("sparse+perturb", "cluttered+perturb")
+    for seed in range(3):
+        make_run(tmp_path / "policies", "sac", "dense", seed, (64, 58))
+        write_evaluations(tmp_path / "policies" / ("sac_dense_s%d" % seed), (50 + seed, 40), worlds=perturbed)
+        make_run(tmp_path / "policies_randomised", "sac", "dense", seed, (63, 56, 60, 50 + seed),
+                 worlds=("sparse", "cluttered") + perturbed)
+        make_run(tmp_path / "policies_thesis_method", "sac", "dense", seed, (61, 44))
+    text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"),
+                      compare=[str(tmp_path / "policies_thesis_method"), str(tmp_path / "policies_randomised"),
+                               str(tmp_path / "not_yet_published")])
+    randomised = text.split("## Beside the grid in `policies_randomised/`")[1].split("## How the episodes end")[0]
+    assert randomised.index("**Sparse**") < randomised.index("**Cluttered**") < randomised.index(
+        "**Sparse+perturb**") < randomised.index("**Cluttered+perturb**")
+    assert "| SAC-Dense | — | 51.00 ± 2.48 (50, 51, 52) | 60.00 ± 0.00 (60, 60, 60) | -9.00 ± 2.48 |" in randomised
+    # The thesis-method grid was not evaluated perturbed; the shipped report's own sections stay its test worlds.
+    thesis = text.split("## Beside the grid in `policies_thesis_method/`")[1].split("## Beside")[0]
+    assert "perturb" not in thesis and "## Sparse+perturb" not in text
+    assert text.count("## Beside the grid in") == 2
+
+
 def test_report_without_runs_says_so(tmp_path):
     (tmp_path / "policies").mkdir()
     text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))

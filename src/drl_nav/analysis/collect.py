@@ -75,6 +75,16 @@ def collect(policies, worlds=WORLDS):
     return cells, runs
 
 
+def shared_worlds(policies, other, worlds):
+    """The worlds beyond `worlds` in which runs of both folders were evaluated (the shipped runs perturbed, beside
+    a grid trained for it), each after the world it varies ("sparse+perturb" after "sparse")."""
+    def evaluated(folder):
+        return {w for name in os.listdir(folder) for w in RunDir(os.path.join(folder, name)).evaluated_worlds()}
+    extra = (evaluated(policies) & evaluated(other)) - set(worlds)
+    order = list(worlds)
+    return sorted(extra, key=lambda w: (order.index(w.split("+")[0]) if w.split("+")[0] in order else len(order), w))
+
+
 def best_run(runs, lab="SAC-Dense"):
     """The run of a combination that make demo ships: most goals over both unseen worlds, then the
     sparse world's, then the lowest seed. None while no run of it has both evaluations."""

@@ -7,7 +7,7 @@ import os
 import numpy as np
 
 from drl_nav.analysis.claims import claims
-from drl_nav.analysis.collect import best_run, collect, rows_for
+from drl_nav.analysis.collect import best_run, collect, rows_for, shared_worlds
 from drl_nav.analysis.compare import METRICS
 from drl_nav.analysis.findings import findings
 from drl_nav.analysis.method import method_text, validation_text
@@ -100,7 +100,11 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
             parts += [among, ""]
     compared = []
     for folder in [compare] if isinstance(compare, str) else list(compare or ()):
-        other, _ = collect(folder, worlds)
+        if not os.path.isdir(folder):  # a grid not yet published
+            continue
+        extra = shared_worlds(policies, folder, worlds)
+        other, _ = collect(folder, list(worlds) + extra)
+        here = {**cells, **collect(policies, extra)[0]}
         folders = tuple(shown(d, root) for d in (policies, folder))
         compared.append((folders[1], other))
         parts += ["## Beside the grid in `%s/`" % folders[1], "",
@@ -108,9 +112,9 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
                   "of `%s/`, trained otherwise (its own report says how). The difference is this grid's mean minus "
                   "that one's, with a 95 %% interval from Welch's t (unequal variances): where it excludes 0, the "
                   "grids differ at the 5 %% level." % folders[1], ""]
-        for world in worlds:
+        for world in list(worlds) + extra:
             if any(lab_world[1] == world for lab_world in other):
-                parts += ["**%s**" % world.capitalize(), "", grids_table(cells, other, folders, world), ""]
+                parts += ["**%s**" % world.capitalize(), "", grids_table(here, other, folders, world), ""]
     if cells:
         parts += ["## How the episodes end", "", "Episodes of 64 per world, mean over seeds.", "",
                   outcomes_table(cells, worlds), ""]

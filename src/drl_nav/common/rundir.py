@@ -229,6 +229,12 @@ class RunDir:
     def evaluation_path(self, world):
         return self.file("eval_%s.json" % world)
 
+    def evaluated_worlds(self):
+        """The worlds the run has an evaluation of (eval_<world>.json), in name order."""
+        names = os.listdir(self.path) if os.path.isdir(self.path) else ()
+        return sorted(n[len("eval_"):-len(".json")] for n in names
+                      if n.startswith("eval_") and n.endswith(".json") and ".tmp" not in n)
+
     def evaluation_summary(self, world):
         """evaluate_bag's summary of the run's evaluation on a test world (eval_<world>.json), or None before it."""
         if not self.exists("eval_%s.json" % world):
