@@ -541,7 +541,7 @@ def test_the_grid_recipes_say_what_the_makefile_flags_said(tmp_path):
     rest = load_recipe(os.path.join(REPO, "config", "grids", "rest.yaml"))
     assert (rest.steps, rest.world, rest.guidance, rest.jobs) == (150000, "train_doors_near", "path", 2)
     assert rest.publish == os.path.join(os.path.abspath(REPO), "results", "grids", "rest")
-    assert [os.path.basename(c) for c in rest.report.compare] == ["thesis_method", "initial_zero"]
+    assert [os.path.basename(c) for c in rest.report.compare] == ["thesis_method", "initial_zero", "randomised"]
     thesis = load_recipe(os.path.join(REPO, "config", "grids", "thesis_method.yaml"))
     assert (thesis.world, thesis.guidance, thesis.train_config, thesis.rewards_config) == ("train", "direct", "", "")
     args = cli.parse(["all", "--grid", os.path.join(REPO, "config", "grids", "rest.yaml"), "--jobs", "1"])
