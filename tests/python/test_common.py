@@ -100,6 +100,20 @@ def test_what_a_kill_leaves_in_a_run_directory_is_named_once_each(tmp_path):
     assert sorted(run.stale_files(keep)) == sorted(run.file(n) for n in (
         "buffer_0000120.npz", "buffer_0000140.npz.tmp.npz", "checkpoint.pt.tmp", "evals/0000100.pt.tmp"))
     assert run.old_buffers(keep) == [run.file("buffer_0000120.npz")]
+    # Two buffers (a kill between the two writes): which one the checkpoint names is inside it, not said outside.
+    assert run.checkpoint_steps() is None
+    os.remove(run.file("buffer_0000120.npz"))
+    assert run.checkpoint_steps() == 100
+
+
+def test_a_run_names_the_worlds_it_was_evaluated_in(tmp_path):
+    run = RunDir(tmp_path / "run")
+    assert run.evaluated_worlds() == []
+    os.makedirs(run.path)
+    for name in ("eval_sparse.json", "eval_sparse+perturb.json", "eval_crowd.json.tmp", "eval_cluttered.bag",
+                 "evals.csv"):
+        (tmp_path / "run" / name).write_bytes(b"x")
+    assert run.evaluated_worlds() == ["sparse", "sparse+perturb"]
 
 
 def test_yaw_and_quaternion_round_trip():
