@@ -303,6 +303,17 @@ def test_worlds_both_grids_were_evaluated_in_join_the_comparison(tmp_path):
     assert text.count("## Beside the grid in") == 2
 
 
+def test_a_perturbed_world_has_its_worlds_walls_in_the_report(tmp_path):
+    worlds = ("sparse", "cluttered", "cluttered+perturb")
+    for seed in range(2):
+        make_run(tmp_path / "policies", "sac", "dense", seed, (64, 58, 50), worlds=worlds)
+    text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"), worlds_dir=os.path.join(REPO, "worlds"),
+                      worlds=worlds)
+    header = text.split("## Goals behind a wall")[1].split("| Algorithm |")[1].split("\n")[0]
+    assert "Cluttered: goal behind a wall (of 30)" in header and "Cluttered+perturb: goal behind a wall (of 30)" \
+        in header
+
+
 def test_report_without_runs_says_so(tmp_path):
     (tmp_path / "policies").mkdir()
     text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"))

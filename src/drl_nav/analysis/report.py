@@ -16,9 +16,10 @@ from drl_nav.analysis.tables import grids_table, outcomes_table, runs_table, wor
 from drl_nav.analysis.walls import behind_walls_table, goals_behind_walls
 from drl_nav.common import files
 from drl_nav.common.names import WORLDS
+from drl_nav.common.paths import world_variant
+from drl_nav.common.plotting import pyplot
 
 THESIS_TABLES = {"sparse": "4.2", "cluttered": "4.3"}
-from drl_nav.common.plotting import pyplot
 
 
 def figures(cells, out_dir, worlds=WORLDS):
@@ -118,9 +119,10 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
     if cells:
         parts += ["## How the episodes end", "", "Episodes of 64 per world, mean over seeds.", "",
                   outcomes_table(cells, worlds), ""]
-    blocked = {w: goals_behind_walls(os.path.join(worlds_dir, w + ".sdf"),
-                                     os.path.join(worlds_dir, w + ".episodes.yaml")) for w in worlds} \
-        if worlds_dir else {}
+    # A variant ("sparse+perturb") has its world's walls and episodes.
+    blocked = {w: goals_behind_walls(os.path.join(worlds_dir, world_variant(w)[0] + ".sdf"),
+                                     os.path.join(worlds_dir, world_variant(w)[0] + ".episodes.yaml"))
+               for w in worlds} if worlds_dir else {}
     walls = behind_walls_table(cells, blocked) if cells else None
     if walls:
         parts += ["## Goals behind a wall", "",
