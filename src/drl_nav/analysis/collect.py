@@ -6,6 +6,7 @@ import os
 from drl_nav.analysis.compare import seed_statistics
 from drl_nav.analysis.metrics import mean_ci95
 from drl_nav.common.names import BASELINES, LABEL_ORDER, WORLDS, label
+from drl_nav.common.paths import world_variant
 from drl_nav.common.rundir import CONFIG, RunDir, cut_short
 
 
@@ -82,7 +83,8 @@ def shared_worlds(policies, other, worlds):
         return {w for name in os.listdir(folder) for w in RunDir(os.path.join(folder, name)).evaluated_worlds()}
     extra = (evaluated(policies) & evaluated(other)) - set(worlds)
     order = list(worlds)
-    return sorted(extra, key=lambda w: (order.index(w.split("+")[0]) if w.split("+")[0] in order else len(order), w))
+    base = {w: world_variant(w)[0] for w in extra}
+    return sorted(extra, key=lambda w: (order.index(base[w]) if base[w] in order else len(order), w))
 
 
 def best_run(runs, lab="SAC-Dense"):

@@ -105,7 +105,7 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
             continue
         extra = shared_worlds(policies, folder, worlds)
         other, _ = collect(folder, list(worlds) + extra)
-        here = {**cells, **collect(policies, extra)[0]}
+        here = {**cells, **collect(policies, extra)[0]} if extra else cells
         folders = tuple(shown(d, root) for d in (policies, folder))
         compared.append((folders[1], other))
         parts += ["## Beside the grid in `%s/`" % folders[1], "",
@@ -120,9 +120,8 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
         parts += ["## How the episodes end", "", "Episodes of 64 per world, mean over seeds.", "",
                   outcomes_table(cells, worlds), ""]
     # A variant ("sparse+perturb") has its world's walls and episodes.
-    blocked = {w: goals_behind_walls(os.path.join(worlds_dir, world_variant(w)[0] + ".sdf"),
-                                     os.path.join(worlds_dir, world_variant(w)[0] + ".episodes.yaml"))
-               for w in worlds} if worlds_dir else {}
+    bases = {w: os.path.join(worlds_dir, world_variant(w)[0]) for w in worlds} if worlds_dir else {}
+    blocked = {w: goals_behind_walls(base + ".sdf", base + ".episodes.yaml") for w, base in bases.items()}
     walls = behind_walls_table(cells, blocked) if cells else None
     if walls:
         parts += ["## Goals behind a wall", "",
