@@ -11,7 +11,7 @@ import yaml
 
 from drl_nav.analysis import collect
 from drl_nav.common import names
-from drl_nav.common.rundir import RunDir
+from drl_nav.common.rundir import RunDir, cut_short as cut_short_why
 from drl_nav.experiments import cli, pipeline, scheduler
 from drl_nav.experiments import status as st
 from drl_nav.experiments.recipes import load_recipe
@@ -92,6 +92,18 @@ def test_a_test_world_variant_is_its_world_under_the_variants_randomisation(tmp_
     with pytest.raises(Launched):
         pipeline.evaluate(str(tmp_path / "sac_dense_s0"), "sparse+perturb")
     assert "world:=sparse" in launched[0] and "perturb:=" + package_path("config", "perturb.yaml") in launched[0]
+
+
+def test_an_evaluation_asks_for_all_of_a_worlds_episodes_and_is_whole_with_them(tmp_path, launched):
+    # A pilot tests on validation worlds (32 fixed episodes): asking for a test world's 64 made every one of its
+    # evaluations "end early" and write nothing.
+    for world, whole in (("validation_corridors", 32), ("sparse+perturb", 64)):
+        with pytest.raises(Launched):
+            pipeline.evaluate(str(tmp_path / "astar_dwa"), world)
+        assert "episodes:=%d" % whole in launched[-1]
+        assert cut_short_why({"episodes": whole}, world) is None
+    assert cut_short_why({"episodes": 32}, "sparse") == \
+        "eval_sparse.json holds 32 of the 64 episodes: an evaluation cut short"
 
 
 def test_a_cloud_grids_baseline_plans_on_the_projected_clouds_costmap(tmp_path, launched):
@@ -555,7 +567,7 @@ def test_the_grid_recipes_say_what_the_makefile_flags_said(tmp_path):
 
 
 def test_each_test_world_has_the_episodes_a_whole_evaluation_holds():
-    from drl_nav.rl.env import load_episodes
+    from drl_nav.common.episodes import load_episodes
 
     for world in names.WORLDS:
         assert len(load_episodes(os.path.join(REPO, "worlds", world + ".episodes.yaml"))) == names.TEST_EPISODES

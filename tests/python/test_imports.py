@@ -131,7 +131,7 @@ def test_the_grid_and_its_report_run_without_loading_rospy():
     """Read from the interpreter itself: rosbag and the message packages load rospy too, which the graph above
     does not see."""
     code = ("import sys; import drl_nav.experiments.cli, drl_nav.analysis.report, drl_nav.rl.training, "
-            "drl_nav.planning.guide, drl_nav.ros.launch; print('rospy' in sys.modules, 'drl_nav.rl.env' in sys.modules)")
+            "drl_nav.planning.guide, drl_nav.ros.launch; print('rospy' in sys.modules, 'drl_nav.common.episodes' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["False", "True"], out
 

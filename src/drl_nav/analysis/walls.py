@@ -4,8 +4,8 @@ import math
 
 from drl_nav.analysis.collect import rows_for
 from drl_nav.analysis.figures import world_footprints
+from drl_nav.common.episodes import load_episodes
 from drl_nav.common.names import BASELINE_LABELS
-from drl_nav.rl.env import load_episodes
 
 
 def _segment_crosses_box(p0, p1, box):

@@ -14,8 +14,9 @@ BASELINES = {BASELINE: BASELINE_LABEL, TRACKED_BASELINE: TRACKED_LABEL}
 BASELINE_LABELS = tuple(BASELINES.values())
 # The goal in the state: as it is (the thesis's), or along the plan on the mapper's grid (NavEnv's guide).
 GUIDANCE = ("direct", "path")
-# Each test world's fixed episodes (worlds/<world>.episodes.yaml), all of which the grid evaluates: a summary of
-# fewer is an evaluation that was stopped, whose bag was scored as far as it went.
+# Each test world's fixed episodes (worlds/<world>.episodes.yaml; a validation world has 32). The grid evaluates all
+# of a world's (common.episodes.episode_count): a summary of fewer is an evaluation that was stopped, whose bag
+# was scored as far as it went.
 TEST_EPISODES = 64
 # The evaluator's episode events, from which a bag alone is scored.
 EVENTS_TOPIC = "/evaluation/events"

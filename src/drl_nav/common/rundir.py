@@ -17,7 +17,7 @@ import shutil
 import yaml
 
 from drl_nav.common import files
-from drl_nav.common.names import TEST_EPISODES
+from drl_nav.common.episodes import episode_count
 
 CONFIG, EPISODES, UPDATES, EVALS = "config.yaml", "episodes.csv", "updates.csv", "evals.csv"
 CHECKPOINT, BUFFER, BEST, SELECTED, CURVES = "checkpoint.pt", "buffer.npz", "best.pt", "selected.pt", "curves.png"
@@ -32,11 +32,12 @@ def digest(path):
 
 
 def cut_short(totals, world):
-    """Why an evaluation's totals on a test world fall short of a whole one, in words; None where they do not."""
-    if totals["episodes"] == TEST_EPISODES:
+    """Why an evaluation's totals on a world fall short of a whole one (all of the world's fixed episodes), in
+    words; None where they do not."""
+    whole = episode_count(world)
+    if totals["episodes"] == whole:
         return None
-    return "eval_%s.json holds %d of the %d episodes: an evaluation cut short" % (
-        world, totals["episodes"], TEST_EPISODES)
+    return "eval_%s.json holds %d of the %d episodes: an evaluation cut short" % (world, totals["episodes"], whole)
 
 
 class RunDir:

@@ -7,7 +7,8 @@ import subprocess
 import tempfile
 
 from drl_nav.common import files
-from drl_nav.common.names import BASELINE, BASELINES, TEST_EPISODES, WORLDS
+from drl_nav.common.episodes import episode_count
+from drl_nav.common.names import BASELINE, BASELINES, WORLDS
 from drl_nav.common.paths import variant_file, world_variant
 from drl_nav.common.rundir import BEST, CHECKPOINT, PUBLISHED, SELECTED, VALIDATE_LOG, RunDir, cut_short
 from drl_nav.experiments.console import log
@@ -46,12 +47,14 @@ def start_evaluation(runs, name, steps, out, test_worlds=WORLDS, validation_worl
                             stdout=out, stderr=subprocess.STDOUT, start_new_session=True, preexec_fn=preexec_fn)
 
 
-def evaluate(run_dir, world, episodes=TEST_EPISODES, guidance="", state_source=""):
+def evaluate(run_dir, world, episodes=None, guidance="", state_source=""):
     """Evaluates one run (or the baseline, run_dir=<dir>/astar_dwa) on a world; writes eval_<world>.json.
+    episodes: how many of the world's fixed episodes (None: all of them, a test world's 64, a validation world's 32).
     guidance: evaluate.launch's (direct, path; "": as the run was trained). A world "<world>+<variant>" is that
     world's episodes under config/<variant>.yaml's domain randomisation (evaluate.launch perturb:=).
     state_source: evaluate.launch's (scan, cloud; "": as the run was trained, the baseline's scan)."""
     base, variant = world_variant(world)
+    episodes = episode_count(world) if episodes is None else episodes
     name = os.path.basename(run_dir.rstrip("/"))
     policy = name if name in BASELINES else run_dir
     os.makedirs(run_dir, exist_ok=True)

@@ -11,6 +11,7 @@ from sensor_msgs.msg import LaserScan
 
 from drl_nav.agents import CheckpointError, load_agent
 from drl_nav.common import files, threads
+from drl_nav.common.episodes import load_episodes
 from drl_nav.common.names import BASELINES, EVENTS_TOPIC, TRACKED_BASELINE
 from drl_nav.common.paths import package_path, require_episodes
 from drl_nav.common.rundir import RunDir
@@ -20,7 +21,7 @@ from drl_nav.planning.params import load_planner_params
 from drl_nav.planning.tracker import MoverTracker
 from drl_nav.rl.actions import from_velocity
 from drl_nav.rl.config import STATE_SOURCES
-from drl_nav.rl.env import ACT_DIM, OBS_DIM, STATE_NAMES, NavEnv, load_episodes
+from drl_nav.rl.env import ACT_DIM, OBS_DIM, STATE_NAMES, NavEnv
 from drl_nav.rl.rewards import Reward, RewardError, load_config, run_reward
 from drl_nav.ros import params
 from drl_nav.ros.guide import check_guidance, make_guide

@@ -12,8 +12,8 @@ in [-pi/2, pi/2] rad/s.
 import math
 
 import numpy as np
-import yaml
 
+from drl_nav.common.episodes import load_episodes
 from drl_nav.rl.actions import to_velocity
 from drl_nav.rl.config import INITIAL_ACTIONS
 from drl_nav.rl.state import SECTORS, build_state
@@ -25,15 +25,6 @@ STATE_NAMES = ["sector_%02d" % i for i in range(SECTORS)] + ["goal_distance", "g
 
 class ObservationError(RuntimeError):
     """The simulator answered with something that cannot enter the network (NaN, wrong size)."""
-
-
-def load_episodes(path):
-    """A world's fixed episodes (worlds/<world>.episodes.yaml): [((x, y, yaw), (x, y))], start and goal."""
-    with open(path) as f:
-        eps = yaml.safe_load(f)
-    if not isinstance(eps, list):
-        raise ValueError("%s: expected a list of {start: [x, y, yaw], goal: [x, y]}" % path)
-    return [(tuple(e["start"]), tuple(e["goal"])) for e in eps]
 
 
 class NavEnv:

@@ -26,11 +26,11 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from std_msgs.msg import String
 
 from drl_nav.common import files
+from drl_nav.common.episodes import load_episodes
 from drl_nav.common.paths import package_path, world_files
 from drl_nav.common.rundir import RunDir
 from drl_nav.msg import StepObservation
 from drl_nav.planning.safety import load_navigate_config
-from drl_nav.rl.env import load_episodes
 from drl_nav.rl.rewards import load_config
 from drl_nav.ros import launch as rosenv
 from drl_nav.ros.sim_client import SimClient
