@@ -29,7 +29,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud pilot-memory status carry queue clean
+  retrain-dynamic retrain-randomised retrain-cloud pilot-memory evaluate-corridors status carry queue clean
 
 all: build
 
@@ -103,6 +103,13 @@ retrain-randomised: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/randomised.yaml
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest --only sac_dense_s0 \
 	  sac_dense_s1 sac_dense_s2 --test-worlds sparse+perturb cluttered+perturb
+
+# The thesis's third test condition (issue 38) for the committed grids: every run of the thesis-method grid and of
+# the shipped grid, and A*+DWA, on corridors' 64 episodes, the two grids side by side (one evaluation each at once).
+evaluate-corridors: build
+	$(SETUP) && { rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/thesis_method \
+	  --test-worlds corridors & first=$$!; rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest \
+	  --test-worlds corridors; second=$$?; wait $$first && test $$second = 0; }
 
 # A grid's progress, and what a clone needs to resume it staged in git (commit it yourself): make status GRID=dynamic.
 # Carry sparingly: a training run's replay buffer is ~0.2 KB a step, and each carry that replaces one adds it again
