@@ -412,6 +412,25 @@ def test_each_claim_of_the_thesis_gets_a_verdict_with_its_number(tmp_path):
     assert "- The dense reward escapes local minima: untested" in claims
 
 
+def test_a_grid_that_met_corridors_is_judged_there_against_the_planner_and_for_the_local_minima(tmp_path):
+    pol = tmp_path / "policies"
+    worlds = ("sparse", "cluttered", "corridors")
+    for seed, (dense, sparse) in enumerate(zip(((60, 50, 30), (61, 52, 33), (62, 54, 27)),
+                                               ((40, 30, 10), (42, 31, 12), (41, 32, 11)))):
+        make_run(pol, "sac", "dense", seed, dense, worlds=worlds)
+        make_run(pol, "sac", "sparse", seed, sparse, worlds=worlds)
+    from grid_runs import write_evaluations
+    write_evaluations(pol / names.BASELINE, (58, 40, 49), worlds=worlds)
+    text = rep.report(str(pol), str(tmp_path / "r.md"), title="Claims", worlds=list(worlds))
+    claims = text[text.index("### The thesis's claims"):]
+    assert "the planner and the local minima also on `corridors`, the thesis's third condition." in claims
+    assert "corridors refuted, -19.0 ± 7.5 against A*+DWA's 49." in claims
+    assert "; in `corridors`, all 64 of its episodes: against SAC-Sparse confirmed, +19.0 ± " in claims
+    # Without corridors, the section is the thesis's two worlds alone.
+    plain = rep.report(str(pol), str(tmp_path / "p.md"), title="Claims")
+    assert "corridors" not in plain[plain.index("### The thesis's claims"):]
+
+
 def test_the_top_view_draws_a_sphere_as_its_footprint(tmp_path):
     from drl_nav.analysis.figures import world_footprints
 

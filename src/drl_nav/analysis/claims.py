@@ -1,6 +1,8 @@
 """The thesis's claims, one line each: confirmed, refuted or untested, with the number that decides it, from a
-grid's test worlds `sparse` and `cluttered` (the thesis's Tables 4.2 and 4.3). A claim needs the combinations it
-speaks of; without them it is untested. Where seeds allow an interval, a difference counts only when its 95 %
+grid's test worlds `sparse` and `cluttered` (the thesis's Tables 4.2 and 4.3), and, where a grid met it, `corridors`
+(its third condition, narrow corridors and local minima, §1.4) for the two claims that speak of it: DRL beats the
+classical planner, and the dense reward escapes local minima. A claim needs the combinations it speaks of; without
+them it is untested. Where seeds allow an interval, a difference counts only when its 95 %
 interval excludes 0."""
 import math
 
@@ -10,6 +12,8 @@ from drl_nav.analysis.movers import against_baseline, verdict
 from drl_nav.common.names import ALGORITHMS, BASELINE_LABEL, BASELINE_LABELS, label
 
 WORLDS = ("sparse", "cluttered")
+# The thesis names A*'s being "trapped in thin corridors" and the dense reward's escaping local minima.
+THIRD = "corridors"
 CLAIMED = "SAC-Dense"
 
 
@@ -44,8 +48,11 @@ def _lowest(cells, keys):
 
 def claims(cells, blocked=None):
     """The lines of the section. blocked: {world: (indices of the episodes whose goal lies behind a wall, count)}."""
+    third = any(world == THIRD for _, world in cells)
     out = ["", "### The thesis's claims", "",
-           "Each judged on `sparse` and `cluttered` as the thesis did (successes of 64, mean over seeds).", ""]
+           "Each judged on `sparse` and `cluttered` as the thesis did (successes of 64, mean over seeds)%s." % (
+               "; the planner and the local minima also on `corridors`, the thesis's third condition" if third
+               else ""), ""]
 
     # 1. SAC-Dense is the best combination.
     parts, top, tested = [], True, False
@@ -95,7 +102,7 @@ def claims(cells, blocked=None):
 
     # 6. DRL beats classical planners.
     parts, verdicts = [], []
-    for world in WORLDS:
+    for world in WORLDS + ((THIRD,) if third else ()):
         mine, base = _goals(cells, CLAIMED, world), _goals(cells, BASELINE_LABEL, world)
         if mine and base:
             diff, half = against_baseline(mine, base[0])
@@ -122,9 +129,26 @@ def claims(cells, blocked=None):
             parts.append("against %s %s, %+.1f%s" % (other, verdict(diff, half), diff,
                                                       "" if math.isnan(half) else " ± %.1f" % half))
         out.append("- The dense reward escapes local minima (SAC-Dense's successes on the %d `cluttered` goals behind "
-                   "a wall minus those of SAC with another reward, Welch's 95 %% interval): %s." % (
-                       len(indices), "; ".join(parts)))
+                   "a wall minus those of SAC with another reward, Welch's 95 %% interval): %s%s." % (
+                       len(indices), "; ".join(parts), _in_third(cells)))
     else:
         out.append("- The dense reward escapes local minima: untested (it needs SAC with the dense and another "
-                   "reward, and the `cluttered` goals behind a wall).")
+                   "reward, and the `cluttered` goals behind a wall)%s." % _in_third(cells))
     return out
+
+
+def _in_third(cells):
+    """The local-minima claim on all of `corridors`' episodes, a world made of them: SAC-Dense's successes minus
+    SAC's with each other reward; "" where the grid has no such pair there."""
+    mine = _goals(cells, CLAIMED, THIRD)
+    parts = []
+    for other in ("SAC-Sparse", "SAC-Slam"):
+        theirs = _goals(cells, other, THIRD)
+        if mine and theirs:
+            diff, half = difference_ci95(mine, theirs)
+            parts.append("against %s %s, %+.1f%s" % (other, verdict(diff, half), diff,
+                                                      "" if math.isnan(half) else " ± %.1f" % half))
+    if not parts:
+        return ""
+    episodes = next(iter(cells[(CLAIMED, THIRD)].values()))["episodes"]
+    return "; in `%s`, all %d of its episodes: %s" % (THIRD, episodes, "; ".join(parts))
