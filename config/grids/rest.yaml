@@ -9,6 +9,9 @@ world: train_doors_near
 guidance: path
 train_config: config/train_guided.yaml
 rewards_config: config/rewards_guided.yaml
+# The thesis's two test worlds, and its third condition (narrow corridors and local minima), which the committed runs
+# met after they were finished (make evaluate-corridors), nothing chosen after it.
+test_worlds: [sparse, cluttered, corridors]
 report:
   out: docs/results.md
   notes: docs/results_notes.md
