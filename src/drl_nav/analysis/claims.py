@@ -125,9 +125,7 @@ def claims(cells, blocked=None):
         for other in ("SAC-Sparse", "SAC-Slam"):
             if other not in behind_wall:
                 continue
-            diff, half = difference_ci95(behind_wall[CLAIMED], behind_wall[other])
-            parts.append("against %s %s, %+.1f%s" % (other, verdict(diff, half), diff,
-                                                      "" if math.isnan(half) else " ± %.1f" % half))
+            parts.append(_against(other, behind_wall[CLAIMED], behind_wall[other]))
         out.append("- The dense reward escapes local minima (SAC-Dense's successes on the %d `cluttered` goals behind "
                    "a wall minus those of SAC with another reward, Welch's 95 %% interval): %s%s." % (
                        len(indices), "; ".join(parts), _in_third(cells)))
@@ -145,10 +143,14 @@ def _in_third(cells):
     for other in ("SAC-Sparse", "SAC-Slam"):
         theirs = _goals(cells, other, THIRD)
         if mine and theirs:
-            diff, half = difference_ci95(mine, theirs)
-            parts.append("against %s %s, %+.1f%s" % (other, verdict(diff, half), diff,
-                                                      "" if math.isnan(half) else " ± %.1f" % half))
+            parts.append(_against(other, mine, theirs))
     if not parts:
         return ""
     episodes = next(iter(cells[(CLAIMED, THIRD)].values()))["episodes"]
     return "; in `%s`, all %d of its episodes: %s" % (THIRD, episodes, "; ".join(parts))
+
+
+def _against(other, mine, theirs):
+    """"against SAC-Sparse confirmed, +10.0 ± 9.9": SAC-Dense's successes minus another combination's, Welch's."""
+    diff, half = difference_ci95(mine, theirs)
+    return "against %s %s, %+.1f%s" % (other, verdict(diff, half), diff, "" if math.isnan(half) else " ± %.1f" % half)
