@@ -5,6 +5,7 @@ import json
 import yaml
 
 from drl_nav.common import names
+from drl_nav.common.episodes import episode_count
 
 
 def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=110000, wall=(600.0, 1500.0),
@@ -38,16 +39,17 @@ def make_run(root, algorithm, reward, seed, goals, jerk=(3.0, 80.0), steps=11000
 
 
 def write_evaluations(d, goals, jerk=(3.0, 80.0), worlds=names.WORLDS):
-    """eval_<world>.json of each test world, as experiments.evaluate writes them, with goals[i] of 64 goals. A
-    world whose name ends in _dynamic or is crowd has movers: its totals say how the episodes met them (every
-    collision one with a mover)."""
+    """eval_<world>.json of each world, as experiments.evaluate writes them, with goals[i] of its episodes (a test
+    world's 64, a validation world's 32). A world whose name ends in _dynamic or is crowd has movers: its totals say
+    how the episodes met them (every collision one with a mover)."""
     d.mkdir(parents=True, exist_ok=True)
     for world, goal in zip(worlds, goals):
-        totals = {"episodes": 64, "goal": goal, "collision": 64 - goal, "timeout": 0, "success_rate": goal / 64,
+        n = episode_count(world)
+        totals = {"episodes": n, "goal": goal, "collision": n - goal, "timeout": 0, "success_rate": goal / n,
                   "mean_steps": 150.0, "mean_path_length": 12.0, "mean_time": 15.0, "mean_linear_jerk": jerk[0],
                   "mean_angular_jerk": jerk[1], "mean_reward": 250.0}
         if world.endswith("_dynamic") or world == "crowd":
-            totals.update(collision_moving=64 - goal, collision_static=0, mean_min_mover_distance=0.4,
+            totals.update(collision_moving=n - goal, collision_static=0, mean_min_mover_distance=0.4,
                           min_mover_distance=-0.05, mean_time_near_mover=1.5)
         (d / ("eval_%s.json" % world)).write_text(json.dumps({"bags": [{"bag": "b", "episodes": [],
                                                                         "totals": totals}]}))

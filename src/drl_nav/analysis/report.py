@@ -12,7 +12,7 @@ from drl_nav.analysis.compare import METRICS
 from drl_nav.analysis.findings import findings
 from drl_nav.analysis.method import method_text, validation_text
 from drl_nav.analysis.movers import movers_findings, movers_text
-from drl_nav.analysis.tables import grids_table, outcomes_table, runs_table, world_table
+from drl_nav.analysis.tables import episodes_of, grids_table, outcomes_table, runs_table, world_table
 from drl_nav.analysis.walls import behind_walls_table, goals_behind_walls
 from drl_nav.common import files
 from drl_nav.common.names import WORLDS
@@ -88,9 +88,9 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
              "in `%s/`; nothing here is typed by hand except the notes at the end. Each cell is the mean over seeds "
              "± the half-width of a 95 %% confidence interval (Student t; none with one seed, and with two the "
              "factor t = 12.7 makes it wide); the per-seed successes follow in brackets. Steps, path length, "
-             "time, jerk and reward are means over all 64 episodes of a run (failed ones included), then over seeds. "
+             "time, jerk and reward are means over all %s episodes of a run (failed ones included), then over seeds. "
              "The thesis column is its single run (Tables 4.2 and 4.3)."
-             % (command, shown(policies, root)), ""]
+             % (command, shown(policies, root), episodes_of(worlds)), ""]
     for world in worlds:
         rows = rows_for(cells, world)
         table = THESIS_TABLES.get(world)
@@ -109,16 +109,16 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
         folders = tuple(shown(d, root) for d in (policies, folder))
         compared.append((folders[1], other))
         parts += ["## Beside the grid in `%s/`" % folders[1], "",
-                  "Successful episodes of 64, mean over seeds ± 95 %% CI (per seed in brackets), here and in the runs "
-                  "of `%s/`, trained otherwise (its own report says how). The difference is this grid's mean minus "
-                  "that one's, with a 95 %% interval from Welch's t (unequal variances): where it excludes 0, the "
-                  "grids differ at the 5 %% level." % folders[1], ""]
+                  "Successful episodes of %s, mean over seeds ± 95 %% CI (per seed in brackets), here and in the "
+                  "runs of `%s/`, trained otherwise (its own report says how). The difference is this grid's mean "
+                  "minus that one's, with a 95 %% interval from Welch's t (unequal variances): where it excludes 0, "
+                  "the grids differ at the 5 %% level." % (episodes_of(list(worlds) + extra), folders[1]), ""]
         for world in list(worlds) + extra:
             if any(lab_world[1] == world for lab_world in other):
                 parts += ["**%s**" % world.capitalize(), "", grids_table(here, other, folders, world), ""]
     if cells:
-        parts += ["## How the episodes end", "", "Episodes of 64 per world, mean over seeds.", "",
-                  outcomes_table(cells, worlds), ""]
+        parts += ["## How the episodes end", "", "Episodes of %s per world, mean over seeds." % episodes_of(worlds),
+                  "", outcomes_table(cells, worlds), ""]
     # A variant ("sparse+perturb") has its world's walls and episodes.
     bases = {w: os.path.join(worlds_dir, world_variant(w)[0]) for w in worlds} if worlds_dir else {}
     blocked = {w: goals_behind_walls(base + ".sdf", base + ".episodes.yaml") for w, base in bases.items()}

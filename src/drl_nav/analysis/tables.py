@@ -5,12 +5,20 @@ from drl_nav.analysis.collect import rows_for
 from drl_nav.analysis.compare import METRICS, fmt
 from drl_nav.analysis.metrics import difference_ci95, mean_ci95
 from drl_nav.analysis.thesis import THESIS
+from drl_nav.common.episodes import episode_count
 from drl_nav.common.names import LABEL_ORDER, WORLDS
 
 
+def episodes_of(worlds):
+    """The worlds' episode count as the report's prose gives it: "64" for the test worlds, "32" for the validation
+    worlds a pilot is scored on, "32 or 64" where a report holds both."""
+    return " or ".join(str(n) for n in sorted({episode_count(w) for w in worlds}))
+
+
 def world_table(rows, world):
-    head = ("| Algorithm | Seeds | Successful episodes (of 64) | Success rate (%) | Thesis | Steps | Path length (m) "
-            "| Time (s) | Linear jerk (m/s³) | Angular jerk (rad/s³) | Cumulative reward | Own training reward |")
+    head = ("| Algorithm | Seeds | Successful episodes (of %d) | Success rate (%%) | Thesis | Steps "
+            "| Path length (m) | Time (s) | Linear jerk (m/s³) | Angular jerk (rad/s³) | Cumulative reward "
+            "| Own training reward |" % episode_count(world))
     lines = [head, "|" + "---|" * 12]
     for r in rows:
         thesis = THESIS.get(world, {}).get(r["label"])
@@ -75,5 +83,5 @@ def runs_table(runs, worlds=WORLDS):
                   else f["picked_by"])
         lines.append("| %s | %d | %.1f | %s | %.0f %% | %s | %s | %s |" % (
             f["name"], f["steps"], f["wall_min"], to90, 100 * f["best_train"], best, picked,
-            " | ".join("%d/64" % f[w]["goal"] if w in f else "—" for w in worlds)))
+            " | ".join("%d/%d" % (f[w]["goal"], episode_count(w)) if w in f else "—" for w in worlds)))
     return "\n".join(lines)
