@@ -29,7 +29,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud pilot-memory evaluate-corridors status carry queue clean
+  retrain-dynamic retrain-randomised retrain-cloud retrain-memory pilot-memory evaluate-corridors status carry queue clean
 
 all: build
 
@@ -135,6 +135,11 @@ pilot-memory: build venv
 	    results/pilots/memory_none/$$run/; done
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/pilots/memory_none --no-baseline \
 	  --only sac_dense_s0 sac_dense_s1 --test-worlds validation_corridors validation_traps
+
+# The grid with memory (issue 38.4): the thesis's method with the memory the pilot chose (config/grids/memory.yaml),
+# SAC with the three rewards, TD3 and DDPG with the dense one, 3 seeds each, beside the memoryless grids.
+retrain-memory: build venv
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/memory.yaml
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel $(WS)/install

@@ -15,6 +15,7 @@ from drl_nav.common.rundir import RunDir, cut_short as cut_short_why
 from drl_nav.experiments import cli, pipeline, scheduler
 from drl_nav.experiments import status as st
 from drl_nav.experiments.recipes import load_recipe
+from drl_nav.rl.config import load_train_file
 from drl_nav.rl.rewards import load_config
 from grid_runs import make_run, write_evaluations
 
@@ -556,6 +557,15 @@ def test_the_grid_recipes_say_what_the_makefile_flags_said(tmp_path):
     assert [os.path.basename(c) for c in rest.report.compare] == ["thesis_method", "initial_zero", "randomised"]
     thesis = load_recipe(os.path.join(REPO, "config", "grids", "thesis_method.yaml"))
     assert (thesis.world, thesis.guidance, thesis.train_config, thesis.rewards_config) == ("train", "direct", "", "")
+    # The grid with memory is the thesis's method but for the memory its pilot chose, and meets the third condition.
+    memory = load_recipe(os.path.join(REPO, "config", "grids", "memory.yaml"))
+    assert (memory.world, memory.guidance, memory.rewards_config, memory.steps) == ("train", "direct", "", 0)
+    assert sorted(memory.grid()) == [("ddpg", "dense"), ("sac", "dense"), ("sac", "slam"), ("sac", "sparse"),
+                                     ("td3", "dense")]
+    assert memory.test_worlds == ["sparse", "cluttered", "corridors"] and memory.seeds == [0, 1, 2]
+    chosen = load_train_file(memory.train_config)
+    assert chosen.memory.kind == "stack" and chosen.steps == 110000 and chosen.hidden == [128, 128]
+    assert [os.path.basename(c) for c in memory.report.compare] == ["thesis_method", "rest"]
     args = cli.parse(["all", "--grid", os.path.join(REPO, "config", "grids", "rest.yaml"), "--jobs", "1"])
     assert (args.jobs, args.steps, args.world, args.config_file) == (1, 150000, "train_doors_near",
                                                                     rest.train_config)
