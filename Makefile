@@ -29,7 +29,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud retrain-memory pilot-memory evaluate-corridors status carry queue clean
+  retrain-dynamic retrain-randomised retrain-cloud retrain-memory pilot-memory pilot-long evaluate-corridors status carry queue clean
 
 all: build
 
@@ -135,6 +135,21 @@ pilot-memory: build venv
 	    results/pilots/memory_none/$$run/; done
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/pilots/memory_none --no-baseline \
 	  --only sac_dense_s0 sac_dense_s1 --test-worlds validation_corridors validation_traps
+
+# The issue's held-back corridor and local-minimum figures are at a 1,000-step limit: their stand-in on the corridor
+# validation worlds (no test world), SAC-Dense's three seeds of the thesis-method grid, the grid with memory and the
+# shipped grid, and A*+DWA, each episode to at most 1,000 steps (a world key <world>@<steps>). It chooses nothing.
+LONG := results/pilots/long_episodes
+LONG_WORLDS := validation_corridors@1000 validation_traps@1000
+pilot-long: build
+	for grid in thesis_method memory rest; do for run in sac_dense_s0 sac_dense_s1 sac_dense_s2; do \
+	  mkdir -p $(LONG)/$$grid/$$run && cp -n results/grids/$$grid/$$run/{config.yaml,evals.csv,episodes.csv,selected.pt,validation.csv} \
+	    $(LONG)/$$grid/$$run/; done; done
+	$(SETUP) && for grid in thesis_method memory rest; do rosrun drl_nav experiments evaluate --runs $(CURDIR)/$(LONG)/$$grid \
+	  $$([ $$grid = thesis_method ] || echo --no-baseline) --test-worlds $(LONG_WORLDS) || exit 1; done
+	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/$(LONG)/thesis_method \
+	  --out $(CURDIR)/$(LONG)/report/results.md --test-worlds $(LONG_WORLDS) --compare $(CURDIR)/$(LONG)/memory \
+	  $(CURDIR)/$(LONG)/rest --title "Pilot: SAC-Dense and A*+DWA on the corridor validation worlds at a 1,000-step limit"
 
 # The grid with memory (issue 38.4): the thesis's method with the memory the pilot chose (config/grids/memory.yaml),
 # SAC with the three rewards, TD3 and DDPG with the dense one, 3 seeds each, beside the memoryless grids.

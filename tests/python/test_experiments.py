@@ -95,6 +95,22 @@ def test_a_test_world_variant_is_its_world_under_the_variants_randomisation(tmp_
     assert "world:=sparse" in launched[0] and "perturb:=" + package_path("config", "perturb.yaml") in launched[0]
 
 
+def test_a_step_limit_runs_its_worlds_episodes_to_that_many_steps(tmp_path, launched):
+    # The held-back figures are at 1,000 steps, which some corridor episodes need; the evaluation's
+    # default (the thesis code's) is 500.
+    from drl_nav.common.paths import step_limit, world_files, world_variant
+    assert step_limit("corridors@1000") == ("corridors", 1000) and step_limit("corridors") == ("corridors", None)
+    assert step_limit("corridors@0") == ("corridors@0", None) and step_limit("corridors@many")[1] is None
+    assert world_variant("cluttered+perturb@1000") == ("cluttered", "perturb")
+    assert world_files("validation_traps@1000") == world_files("validation_traps")
+    for world, limit in (("validation_traps@1000", "max_steps:=1000"), ("validation_traps", None)):
+        with pytest.raises(Launched):
+            pipeline.evaluate(str(tmp_path / "astar_dwa"), world)
+        assert "world:=validation_traps" in launched[-1] and "episodes:=32" in launched[-1]
+        assert [a for a in launched[-1] if a.startswith("max_steps:=")] == ([limit] if limit else [])
+    assert cut_short_why({"episodes": 32}, "validation_traps@1000") is None
+
+
 def test_an_evaluation_asks_for_all_of_a_worlds_episodes_and_is_whole_with_them(tmp_path, launched):
     # A pilot tests on validation worlds (32 fixed episodes): asking for a test world's 64 made every one of its
     # evaluations "end early" and write nothing.

@@ -27,6 +27,8 @@ def test_the_dynamic_recipe_names_its_combinations_and_worlds(tmp_path):
     for text, said in (("combinations: [sac-dense, ppo-dense]\n", "combinations: 'ppo-dense' is not algorithm-reward"),
                        ("test_worlds: [sparse, validation]\nvalidation_worlds: [validation]\n",
                         "test_worlds and validation_worlds share validation"),
+                       ("test_worlds: [sparse, validation@1000]\nvalidation_worlds: [validation]\n",
+                        "test_worlds and validation_worlds share validation"),
                        ("test_worlds: [atlantis]\n", "test_worlds: atlantis (no worlds/<world>.episodes.yaml)"),
                        ("report:\n  movers_from: [nowhere]\n", "report names the grid 'nowhere', but ")):
         (grids / "bad.yaml").write_text(text)

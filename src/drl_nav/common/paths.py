@@ -15,13 +15,24 @@ def package_path(*parts):
     return os.path.join(package_root(), *parts)
 
 
+def step_limit(world):
+    """(world, limit) of a world key with an episode step limit: "corridors@1000" is corridors' episodes run to at
+    most 1,000 steps (evaluate.launch max_steps:=), ("corridors", 1000); without one, (world, None) and the
+    evaluation's default limit (the thesis code's 500)."""
+    name, sep, limit = world.rpartition("@")
+    if sep and name and limit.isdigit() and int(limit) > 0:
+        return name, int(limit)
+    return world, None
+
+
 def world_variant(world):
     """A test world and its variant: "sparse+perturb" is sparse's episodes under config/perturb.yaml's domain
-    randomisation (evaluate.launch perturb:=), ("sparse", "perturb"); a plain world is (world, "")."""
-    name, sep, variant = world.rpartition("+")
+    randomisation (evaluate.launch perturb:=), ("sparse", "perturb"); a plain world is (world, ""). A step limit
+    ("sparse+perturb@1000", step_limit) is not part of either."""
+    name, sep, variant = step_limit(world)[0].rpartition("+")
     if sep and name and variant and os.path.exists(variant_file(variant)):
         return name, variant
-    return world, ""
+    return step_limit(world)[0], ""
 
 
 def variant_file(variant):

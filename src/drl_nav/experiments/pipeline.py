@@ -9,7 +9,7 @@ import tempfile
 from drl_nav.common import files
 from drl_nav.common.episodes import episode_count
 from drl_nav.common.names import BASELINE, BASELINES, WORLDS
-from drl_nav.common.paths import variant_file, world_variant
+from drl_nav.common.paths import step_limit, variant_file, world_variant
 from drl_nav.common.rundir import BEST, CHECKPOINT, PUBLISHED, SELECTED, VALIDATE_LOG, RunDir, cut_short
 from drl_nav.experiments.console import log
 from drl_nav.experiments.status import is_trained, pick_is_due
@@ -51,9 +51,11 @@ def evaluate(run_dir, world, episodes=None, guidance="", state_source=""):
     """Evaluates one run (or the baseline, run_dir=<dir>/astar_dwa) on a world; writes eval_<world>.json.
     episodes: how many of the world's fixed episodes (None: all of them, a test world's 64, a validation world's 32).
     guidance: evaluate.launch's (direct, path; "": as the run was trained). A world "<world>+<variant>" is that
-    world's episodes under config/<variant>.yaml's domain randomisation (evaluate.launch perturb:=).
+    world's episodes under config/<variant>.yaml's domain randomisation (evaluate.launch perturb:=), one
+    "<world>@<steps>" its episodes to at most that many steps (max_steps:=) instead of 500.
     state_source: evaluate.launch's (scan, cloud; "": as the run was trained, the baseline's scan)."""
     base, variant = world_variant(world)
+    limit = step_limit(world)[1]
     episodes = episode_count(world) if episodes is None else episodes
     name = os.path.basename(run_dir.rstrip("/"))
     policy = name if name in BASELINES else run_dir
@@ -66,6 +68,7 @@ def evaluate(run_dir, world, episodes=None, guidance="", state_source=""):
                                       "episodes:=%d" % episodes, "bag:=" + bag]
                                      + (["guidance:=" + guidance] if guidance else [])
                                      + (["perturb:=" + variant_file(variant)] if variant else [])
+                                     + (["max_steps:=%d" % limit] if limit else [])
                                      + (["state_source:=" + state_source] if state_source else []), out))
         scored = os.path.join(tmp, "report")
         p = subprocess.run(["rosrun", "drl_nav", "evaluate_bag", bag, "--out", scored], capture_output=True, text=True)

@@ -6,7 +6,7 @@ from typing import List
 
 from drl_nav.common.config import ConfigError, choice, load_file
 from drl_nav.common.names import ALGORITHMS, BASELINE, BASELINES, GUIDANCE, REWARDS, WORLDS
-from drl_nav.common.paths import world_files
+from drl_nav.common.paths import world_files, world_variant
 from drl_nav.rl.validation import DEFAULT_WORLDS
 
 
@@ -68,9 +68,11 @@ class GridRecipe:
                 return "%s: %s (no worlds/<world>.episodes.yaml)" % (name, ", ".join(missing) or "none given")
         if self.perturb and not os.path.exists(self.perturb):
             return "perturb: %s does not exist" % self.perturb
-        if set(self.test_worlds) & set(self.validation_worlds):
+        # A variant or a step limit ("validation@1000") runs its world's episodes: the same world.
+        shared = {world_variant(w)[0] for w in self.test_worlds} & {world_variant(w)[0] for w in self.validation_worlds}
+        if shared:
             return "test_worlds and validation_worlds share %s: a world that picks a policy cannot test it" % (
-                ", ".join(sorted(set(self.test_worlds) & set(self.validation_worlds))))
+                ", ".join(sorted(shared)))
         return None
 
     def grid(self):
