@@ -315,10 +315,13 @@ def test_a_perturbed_world_has_its_worlds_walls_in_the_report(tmp_path):
 
 
 def test_a_report_on_validation_worlds_counts_their_32_episodes(tmp_path):
-    # A pilot is scored on validation worlds, which hold 32 episodes: its report said "9/64" for 9 of 32.
-    worlds = ("validation_corridors", "validation_traps")
+    # A pilot is scored on validation worlds, which hold 32 episodes: its report said "9/64" for 9 of 32, and
+    # A*+DWA's line "27/64". A step limit ("@1000") runs the same 32 episodes.
+    from grid_runs import write_evaluations
+    worlds = ("validation_corridors", "validation_traps@1000")
     for seed, goals in enumerate(((9, 5), (3, 6))):
         make_run(tmp_path / "policies", "sac", "dense", seed, goals, worlds=worlds)
+    write_evaluations(tmp_path / "policies" / names.BASELINE, (27, 23), worlds=worlds)
     text = rep.report(str(tmp_path / "policies"), str(tmp_path / "results.md"), title="Pilot", worlds=worlds)
     assert "64" not in text.split("## Figures")[0]
     assert "| Algorithm | Seeds | Successful episodes (of 32) | Success rate (%) |" in text
@@ -326,6 +329,8 @@ def test_a_report_on_validation_worlds_counts_their_32_episodes(tmp_path):
     assert "means over all 32 episodes of a run" in text and "Episodes of 32 per world" in text
     runs = text.split("## Runs")[1].split("\n\n")[1]
     assert "| 9/32 | 5/32 |" in runs and "| 3/32 | 6/32 |" in runs
+    assert "- Validation_corridors, classical A*+DWA: 27/32," in text
+    assert "- Validation_traps@1000, classical A*+DWA: 23/32," in text
 
 
 def test_report_without_runs_says_so(tmp_path):

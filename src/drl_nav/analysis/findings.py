@@ -5,6 +5,7 @@ from drl_nav.analysis.collect import rows_for
 from drl_nav.analysis.metrics import mean_ci95
 from drl_nav.analysis.tables import grid_differences
 from drl_nav.analysis.thesis import THESIS
+from drl_nav.common.episodes import episode_count
 from drl_nav.common.names import ALGORITHMS, BASELINE_LABEL, BASELINE_LABELS, REWARDS, WORLDS, label
 
 
@@ -48,8 +49,9 @@ def findings(cells, compared=(), worlds=WORLDS):
         base = [r for r in rows_for(cells, world) if r["label"] == BASELINE_LABEL]
         if base:
             b = base[0]
-            out.append("- %s, classical A*+DWA: %.0f/64, linear jerk %.2f m/s³, angular jerk %.1f rad/s³." % (
-                world.capitalize(), b["goal"][0], b["mean_linear_jerk"][0], b["mean_angular_jerk"][0]))
+            out.append("- %s, classical A*+DWA: %.0f/%d, linear jerk %.2f m/s³, angular jerk %.1f rad/s³." % (
+                world.capitalize(), b["goal"][0], episode_count(world), b["mean_linear_jerk"][0],
+                b["mean_angular_jerk"][0]))
     return out
 
 

@@ -10,6 +10,7 @@ from scipy.stats import t as student_t
 from drl_nav.analysis.collect import rows_for
 from drl_nav.analysis.compare import fmt
 from drl_nav.analysis.metrics import mean_ci95
+from drl_nav.common.episodes import episode_count
 from drl_nav.common.names import BASELINE_LABEL, BASELINE_LABELS, TRACKED_LABEL
 
 CLAIMED = "SAC-Dense"
@@ -89,8 +90,9 @@ def movers_findings(cells, worlds, source=None):
             if runs:
                 goals = [t["goal"] for t in runs.values()]
                 diff, half = against_baseline(goals, b)
-                out.append("- %s: %s %.1f/64 against %s %d/64: %+.1f%s: the claim is **%s** here." % (
-                    world.capitalize(), CLAIMED, np.mean(goals), base_label, b, diff,
+                whole = episode_count(world)
+                out.append("- %s: %s %.1f/%d against %s %d/%d: %+.1f%s: the claim is **%s** here." % (
+                    world.capitalize(), CLAIMED, np.mean(goals), whole, base_label, b, whole, diff,
                     "" if math.isnan(half) else " ± %.1f" % half, verdict(diff, half)))
             others = []
             for lab, seeds in among.items():
