@@ -104,12 +104,16 @@ retrain-randomised: build venv
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest --only sac_dense_s0 \
 	  sac_dense_s1 sac_dense_s2 --test-worlds sparse+perturb cluttered+perturb
 
-# The thesis's third test condition (issue 38) for the committed grids: every run of the thesis-method grid and of
-# the shipped grid, and A*+DWA, on corridors' 64 episodes, the two grids side by side (one evaluation each at once).
+# The thesis's third test condition (issue 38) for the committed grids: every run of each grid, and A*+DWA (among
+# movers' grid also its tracked variant), on corridors' 64 episodes, two grids side by side (one evaluation each at
+# once). The grids that came later (memory, cloud) have corridors in their recipes.
 evaluate-corridors: build
 	$(SETUP) && { rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/thesis_method \
+	  --test-worlds corridors && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/initial_zero \
 	  --test-worlds corridors & first=$$!; rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest \
-	  --test-worlds corridors; second=$$?; wait $$first && test $$second = 0; }
+	  --test-worlds corridors && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/randomised \
+	  --test-worlds corridors && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/dynamic \
+	  --test-worlds corridors --baselines astar_dwa astar_dwa_tracked; second=$$?; wait $$first && test $$second = 0; }
 
 # A grid's progress, and what a clone needs to resume it staged in git (commit it yourself): make status GRID=dynamic.
 # Carry sparingly: a training run's replay buffer is ~0.2 KB a step, and each carry that replaces one adds it again

@@ -11,7 +11,9 @@ world: train_dynamic
 guidance: path
 train_config: config/train_guided.yaml
 rewards_config: config/rewards_guided.yaml
-test_worlds: [sparse_dynamic, crowd, sparse, cluttered]
+# The thesis's third condition (narrow corridors and local minima), which the committed runs met after they were
+# finished (make evaluate-corridors), nothing chosen after it.
+test_worlds: [sparse_dynamic, crowd, sparse, cluttered, corridors]
 validation_worlds: [validation_dynamic, validation_crowd]
 # Beside A*+DWA, its velocity-aware variant (movers tracked in the scan): chosen on the validation worlds
 # (results/pilots/tracked_baseline/).

@@ -5,6 +5,9 @@ jobs: 2
 world: train_doors_near
 guidance: path
 rewards_config: config/rewards_guided.yaml
+# The thesis's third condition (narrow corridors and local minima), which the committed runs met after they were
+# finished (make evaluate-corridors), nothing chosen after it.
+test_worlds: [sparse, cluttered, corridors]
 report:
   out: docs/results_initial_zero.md
   notes: docs/results_initial_zero_notes.md

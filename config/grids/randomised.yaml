@@ -12,7 +12,9 @@ guidance: path
 train_config: config/train_guided.yaml
 rewards_config: config/rewards_guided.yaml
 perturb: config/perturb.yaml
-test_worlds: [sparse, cluttered, sparse+perturb, cluttered+perturb]
+# The thesis's third condition (narrow corridors and local minima), which the committed runs met after they were
+# finished (make evaluate-corridors), nothing chosen after it.
+test_worlds: [sparse, cluttered, sparse+perturb, cluttered+perturb, corridors]
 validation_worlds: [validation, validation_open]
 report:
   out: docs/results_randomised.md

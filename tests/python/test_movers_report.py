@@ -20,7 +20,8 @@ WORLDS = ("sparse_dynamic", "crowd", "sparse", "cluttered")
 def test_the_dynamic_recipe_names_its_combinations_and_worlds(tmp_path):
     r = load_recipe(os.path.join(REPO, "config", "grids", "dynamic.yaml"))
     assert r.grid() == [("sac", "dense"), ("td3", "dense"), ("ddpg", "dense"), ("sac", "sparse"), ("sac", "slam")]
-    assert r.test_worlds == list(WORLDS) and r.validation_worlds == ["validation_dynamic", "validation_crowd"]
+    assert r.test_worlds == list(WORLDS) + ["corridors"]
+    assert r.validation_worlds == ["validation_dynamic", "validation_crowd"]
     assert r.world == "train_dynamic"
     grids = tmp_path / "config" / "grids"
     grids.mkdir(parents=True)
