@@ -143,6 +143,8 @@ pilot-memory: build venv
 # The issue's held-back corridor and local-minimum figures are at a 1,000-step limit: their stand-in on the corridor
 # validation worlds (no test world), SAC-Dense's three seeds of the thesis-method grid, the grid with memory and the
 # shipped grid, and A*+DWA, each episode to at most 1,000 steps (a world key <world>@<steps>). It chooses nothing.
+# It reads results/grids/memory/, which the grid with memory publishes when it is finished (the committed pilot
+# copied its three SAC-Dense runs from runs/memory/, where they were finished and tested).
 LONG := results/pilots/long_episodes
 LONG_WORLDS := validation_corridors@1000 validation_traps@1000
 pilot-long: build
