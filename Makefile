@@ -128,6 +128,9 @@ QUEUE ?= dynamic
 queue: build venv
 	for grid in $(QUEUE); do $(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/$$grid.yaml; done
 
+# What a finished, picked run needs to be evaluated again elsewhere (brace-expanded by bash).
+PICKED_RUN := config.yaml,evals.csv,episodes.csv,selected.pt,validation.csv
+
 # The memory pilot (issue 38), on validation worlds only: recurrent and stacked SAC-Dense, seeds 0 and 1, beside the
 # memoryless thesis-method runs, all scored on validation_corridors and validation_traps.
 pilot-memory: build venv
@@ -135,7 +138,7 @@ pilot-memory: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_memory_stack.yaml
 	mkdir -p results/pilots/memory_none
 	for run in sac_dense_s0 sac_dense_s1; do mkdir -p results/pilots/memory_none/$$run && \
-	  cp -n results/grids/thesis_method/$$run/{config.yaml,evals.csv,episodes.csv,selected.pt,validation.csv} \
+	  cp -n results/grids/thesis_method/$$run/{$(PICKED_RUN)} \
 	    results/pilots/memory_none/$$run/; done
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/pilots/memory_none --no-baseline \
 	  --only sac_dense_s0 sac_dense_s1 --test-worlds validation_corridors validation_traps
@@ -149,7 +152,7 @@ LONG := results/pilots/long_episodes
 LONG_WORLDS := validation_corridors@1000 validation_traps@1000
 pilot-long: build
 	for grid in thesis_method memory rest; do for run in sac_dense_s0 sac_dense_s1 sac_dense_s2; do \
-	  mkdir -p $(LONG)/$$grid/$$run && cp -n results/grids/$$grid/$$run/{config.yaml,evals.csv,episodes.csv,selected.pt,validation.csv} \
+	  mkdir -p $(LONG)/$$grid/$$run && cp -n results/grids/$$grid/$$run/{$(PICKED_RUN)} \
 	    $(LONG)/$$grid/$$run/; done; done
 	$(SETUP) && for grid in thesis_method memory rest; do rosrun drl_nav experiments evaluate --runs $(CURDIR)/$(LONG)/$$grid \
 	  $$([ $$grid = thesis_method ] || echo --no-baseline) --test-worlds $(LONG_WORLDS) || exit 1; done

@@ -29,10 +29,11 @@ def world_variant(world):
     """A test world and its variant: "sparse+perturb" is sparse's episodes under config/perturb.yaml's domain
     randomisation (evaluate.launch perturb:=), ("sparse", "perturb"); a plain world is (world, ""). A step limit
     ("sparse+perturb@1000", step_limit) is not part of either."""
-    name, sep, variant = step_limit(world)[0].rpartition("+")
+    world = step_limit(world)[0]
+    name, sep, variant = world.rpartition("+")
     if sep and name and variant and os.path.exists(variant_file(variant)):
         return name, variant
-    return step_limit(world)[0], ""
+    return world, ""
 
 
 def variant_file(variant):
