@@ -77,7 +77,7 @@ bench: build
 # config/grids/: docs/results.md for the shipped grid in results/grids/rest/, beside the thesis-method grid and the
 # first guided grid, a report of each of those two, and docs/results_dynamic.md for the grid among moving obstacles
 # (results/grids/dynamic/: its runs that are finished).
-GRIDS := rest thesis_method initial_zero dynamic randomised
+GRIDS := rest thesis_method initial_zero dynamic randomised memory
 results: build
 	for grid in $(GRIDS); do $(SETUP) && rosrun drl_nav experiments report --grid $(CURDIR)/config/grids/$$grid.yaml; done
 
