@@ -74,9 +74,8 @@ bench: build
 	$(SETUP) && rosrun drl_nav bench
 
 # The reports and their figures from the committed runs (no training), each from its grid's recipe in
-# config/grids/: docs/results.md for the shipped grid in results/grids/rest/, beside the thesis-method grid and the
-# first guided grid, a report of each of those two, and docs/results_dynamic.md for the grid among moving obstacles
-# (results/grids/dynamic/: its runs that are finished).
+# config/grids/: each grid in GRIDS reported from its published runs in results/grids/<grid>/ to its recipe's
+# report/out (docs/results.md for the shipped grid, beside the thesis-method grid and the first guided grid).
 GRIDS := rest thesis_method initial_zero dynamic randomised memory
 results: build
 	for grid in $(GRIDS); do $(SETUP) && rosrun drl_nav experiments report --grid $(CURDIR)/config/grids/$$grid.yaml; done
@@ -146,8 +145,7 @@ pilot-memory: build venv
 # The issue's held-back corridor and local-minimum figures are at a 1,000-step limit: their stand-in on the corridor
 # validation worlds (no test world), SAC-Dense's three seeds of the thesis-method grid, the grid with memory and the
 # shipped grid, and A*+DWA, each episode to at most 1,000 steps (a world key <world>@<steps>). It chooses nothing.
-# It reads results/grids/memory/, which the grid with memory publishes when it is finished (the committed pilot
-# copied its three SAC-Dense runs from runs/memory/, where they were finished and tested).
+# It reads the three grids' published runs in results/grids/.
 LONG := results/pilots/long_episodes
 LONG_WORLDS := validation_corridors@1000 validation_traps@1000
 pilot-long: build
