@@ -12,6 +12,8 @@ WS := catkin_ws
 SETUP := source $(WS)/devel/setup.bash
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS ?= 2
+# The run names of a grid's three seeds of each combination given: $(call seeds,sac_dense td3_dense).
+seeds = $(foreach c,$(1),$(c)_s0 $(c)_s1 $(c)_s2)
 
 APT_PACKAGES := \
   cmake g++ make pkg-config catkin python3-catkin-pkg ros-core-dev rosbash \
@@ -94,14 +96,18 @@ retrain-thesis-method: build venv
 retrain-dynamic: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/dynamic.yaml
 # The state from the 3D cloud: SAC, TD3 and DDPG dense x 3 seeds in train_low, A*+DWA on the cloud's costmap.
+# First the shipped grid's same combinations and its A*+DWA (the scan's costmap) meet the cloud grid's worlds they
+# had not met, once (skipped when done), so that the report the grid writes sets both states side by side there.
 retrain-cloud: build venv
+	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest \
+	  --only $(call seeds,sac_dense td3_dense ddpg_dense) astar_dwa --test-worlds low_obstacles sparse_dynamic crowd
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/cloud.yaml
 # Domain randomisation: SAC-Dense x 3 seeds trained under config/perturb.yaml, tested as they are and perturbed,
 # and the shipped runs evaluated perturbed beside them.
 retrain-randomised: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/randomised.yaml
-	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest --only sac_dense_s0 \
-	  sac_dense_s1 sac_dense_s2 --test-worlds sparse+perturb cluttered+perturb
+	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/rest \
+	  --only $(call seeds,sac_dense) --test-worlds sparse+perturb cluttered+perturb
 
 # The thesis's third test condition (issue 38) for the committed grids: every run of each grid, and A*+DWA (among
 # movers' grid also its tracked variant), on corridors' 64 episodes, two grids side by side (one evaluation each at
@@ -160,8 +166,13 @@ pilot-long: build
 
 # The grid with memory (issue 38.4): the thesis's method with the memory the pilot chose (config/grids/memory.yaml),
 # SAC with the three rewards, TD3 and DDPG with the dense one, 3 seeds each, beside the memoryless grids.
+# Then the memoryless thesis-method runs of the same combinations meet the worlds with movers the memory grid is
+# tested on, once (skipped when done), for its report's comparison there.
 retrain-memory: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/memory.yaml
+	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/grids/thesis_method \
+	  --only $(call seeds,sac_dense sac_sparse sac_slam td3_dense ddpg_dense) astar_dwa astar_dwa_tracked \
+	  --test-worlds sparse_dynamic crowd --baselines astar_dwa astar_dwa_tracked
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel $(WS)/install

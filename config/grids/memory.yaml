@@ -11,7 +11,10 @@ world: train
 guidance: direct
 train_config: config/train_memory_stack.yaml
 validation_worlds: [validation, validation_open]
-test_worlds: [sparse, cluttered, corridors]
+# The three test conditions of issue 38; then among movers (the thesis's other condition), which the finished runs
+# met once afterwards, nothing chosen from them, beside A*+DWA and its velocity-aware variant as in the dynamic grid.
+test_worlds: [sparse, cluttered, corridors, sparse_dynamic, crowd]
+baselines: [astar_dwa, astar_dwa_tracked]
 report:
   out: docs/results_memory.md
   notes: docs/results_memory_notes.md

@@ -573,12 +573,14 @@ def test_the_grid_recipes_say_what_the_makefile_flags_said(tmp_path):
     assert [os.path.basename(c) for c in rest.report.compare] == ["thesis_method", "initial_zero", "randomised"]
     thesis = load_recipe(os.path.join(REPO, "config", "grids", "thesis_method.yaml"))
     assert (thesis.world, thesis.guidance, thesis.train_config, thesis.rewards_config) == ("train", "direct", "", "")
-    # The grid with memory is the thesis's method but for the memory its pilot chose, and meets the third condition.
+    # The grid with memory is the thesis's method but for the memory its pilot chose, and meets the third condition
+    # and the worlds with movers, beside both baselines.
     memory = load_recipe(os.path.join(REPO, "config", "grids", "memory.yaml"))
     assert (memory.world, memory.guidance, memory.rewards_config, memory.steps) == ("train", "direct", "", 0)
     assert sorted(memory.grid()) == [("ddpg", "dense"), ("sac", "dense"), ("sac", "slam"), ("sac", "sparse"),
                                      ("td3", "dense")]
-    assert memory.test_worlds == ["sparse", "cluttered", "corridors"] and memory.seeds == [0, 1, 2]
+    assert memory.test_worlds == ["sparse", "cluttered", "corridors", "sparse_dynamic", "crowd"]
+    assert memory.seeds == [0, 1, 2] and memory.baselines == ["astar_dwa", "astar_dwa_tracked"]
     chosen = load_train_file(memory.train_config)
     assert chosen.memory.kind == "stack" and chosen.steps == 110000 and chosen.hidden == [128, 128]
     assert [os.path.basename(c) for c in memory.report.compare] == ["thesis_method", "rest"]
