@@ -53,7 +53,7 @@ state:                    # where the state's 21 sectors come from
                           # trained; cloud: the 16-ring cloud projected between floor and top, which also sees
                           # obstacles below or above the scan plane
   floor: 0.12             # m above the ground: the thesis code keeps cloud points above -0.2 m in the sensor frame
-  top: 0.5                # m: the robot's height with its sensor
+  top: 0.5                # m: above the robot's top (its sensor reaches 0.356 m), with a margin; higher it drives under
 
 frames:
   world: world            # ground truth frame of /ground_truth/odom

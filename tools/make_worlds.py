@@ -67,6 +67,35 @@ class Shape:
 """
 
 
+class Table(Shape):
+    """A table whose top is at the robot's height: four legs, and a top from 0.335 to 0.375 m. The planar scan
+    (0.32 m) passes under the top and sees only the legs; the chassis (its top plate 0.27 m up) drives under it,
+    and the Velodyne on its mast (up to 0.356 m) hits its edge. Its footprint is the top's."""
+    UNDERSIDE, THICKNESS, LEG_R, LEG_INSET = 0.335, 0.04, 0.025, 0.05
+
+    def __init__(self, name, x, y, yaw, length, width):
+        super().__init__(name, "box", x, y, yaw, (length, width, self.UNDERSIDE + self.THICKNESS))
+
+    def sdf(self):
+        length, width = self.size[0], self.size[1]
+        top = "<box><size>%.3f %.3f %.3f</size></box>" % (length, width, self.THICKNESS)
+        leg = "<cylinder><radius>%.3f</radius><length>%.3f</length></cylinder>" % (self.LEG_R, self.UNDERSIDE)
+        parts = [("top", 0.0, 0.0, self.UNDERSIDE + self.THICKNESS / 2, top)]
+        lx, ly = length / 2 - self.LEG_INSET, width / 2 - self.LEG_INSET
+        parts += [("leg_%d" % i, sx * lx, sy * ly, self.UNDERSIDE / 2, leg)
+                  for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1)))]
+        body = "".join(f"""        <collision name="{n}"><pose>{x:.3f} {y:.3f} {z:.4f} 0 0 0</pose><geometry>{g}</geometry></collision>
+        <visual name="{n}"><pose>{x:.3f} {y:.3f} {z:.4f} 0 0 0</pose><geometry>{g}</geometry></visual>
+""" for n, x, y, z, g in parts)
+        return f"""    <model name="{self.name}">
+      <static>true</static>
+      <pose>{self.x:.3f} {self.y:.3f} 0 0 0 {self.yaw:.4f}</pose>
+      <link name="link">
+{body}      </link>
+    </model>
+"""
+
+
 def walls():
     L = 2 * HALF + WALL_T
     o = HALF + WALL_T / 2
@@ -121,6 +150,14 @@ def scatter_low(rng, shapes, count, prefix, region, gap, steps=0.3):
                          (rng.uniform(1.5, 3.0), 0.3, rng.uniform(0.12, 0.2)))
         return Shape(f"{prefix}_{i}", "box", x, y, rng.uniform(-math.pi, math.pi),
                      (rng.uniform(0.3, 0.8), rng.uniform(0.3, 0.8), rng.uniform(0.15, 0.3)))
+    return place(rng, shapes, count, region, gap, make)
+
+
+def scatter_tables(rng, shapes, count, prefix, region, gap):
+    """Adds `count` tables (Table), desks and dining tables with tops 1.2-2.0 x 0.7-1.1 m: between the legs of
+    the long side lies a gap of 1.1-1.9 m, as wide as a door to the planar scan."""
+    def make(i, x, y):
+        return Table(f"{prefix}_{i}", x, y, rng.uniform(-math.pi, math.pi), rng.uniform(1.2, 2.0), rng.uniform(0.7, 1.1))
     return place(rng, shapes, count, region, gap, make)
 
 
@@ -465,25 +502,29 @@ def main(out_dir):
 
 
 def low_worlds(out_dir, doors, door_boxes):
-    """Obstacles below the scan plane, which only the cloud state sees: a training world, a validation world and
-    an unseen test world (64 episodes). The static test worlds stay as they are."""
+    """Obstacles below the scan plane and table tops above it, which only the cloud state sees: a training world,
+    a validation world and an unseen test world (64 episodes). The static test worlds stay as they are."""
     # train_low: train_doors_near with 8 more re-placed boxes and steps below the scan plane.
     rng = random.Random(51)
     low = scatter_low(rng, list(door_boxes), 8, "random_box_low", (-9, -9, 9, 9), gap=0.8)
+    low = scatter_tables(rng, low, 4, "random_box_table", (-9, -9, 9, 9), gap=0.8)
     write_episodes(os.path.join(out_dir, "train_low.episodes.yaml"),
                    episodes(random.Random(52), doors, count=32, min_dist=3.0),
                    "32 fixed evaluation episodes of train_low.sdf (boxes placed by the simulator with seed = index).")
     write_world(os.path.join(out_dir, "train_low.sdf"), "train_low", low,
-                "Training world with obstacles below the scan plane: train_doors_near.sdf and 8 more re-placed\n"
-                "     boxes and steps 0.12-0.3 m high, which the planar scan passes over.", randomizer(0.15))
+                "Training world with obstacles below and above the scan plane: train_doors_near.sdf, 8 more\n"
+                "     re-placed boxes and steps 0.12-0.3 m high, which the planar scan passes over, and 4 re-placed\n"
+                "     tables whose top (0.335-0.375 m) it passes under.", randomizer(0.15))
     for name, seed, count, comment in (
-            ("low_obstacles", 53, 64, "Unseen test world with obstacles below the scan plane: 6 obstacles of "
-             "the usual height\n     and 14 boxes and steps 0.12-0.3 m high."),
+            ("low_obstacles", 53, 64, "Unseen test world with obstacles below and above the scan plane: 6 "
+             "obstacles of the usual\n     height, 14 boxes and steps 0.12-0.3 m high and 6 tables whose top is at "
+             "the robot's height."),
             ("validation_low", 54, 32, "Validation world with obstacles below the scan plane: the kind of "
              "low_obstacles, another layout.")):
         rng = random.Random(seed)
         shapes = scatter(rng, walls(), 6, "obstacle", (-8, -8, 8, 8), gap=2.0, size_range=(0.6, 1.2))
         shapes = scatter_low(rng, shapes, 14, "low", (-8.5, -8.5, 8.5, 8.5), gap=1.0)
+        shapes = scatter_tables(rng, shapes, 6, "table", (-8.5, -8.5, 8.5, 8.5), gap=1.0)
         write_world(os.path.join(out_dir, name + ".sdf"), name, shapes, comment)
         write_episodes(os.path.join(out_dir, name + ".episodes.yaml"), episodes(random.Random(seed + 100), shapes,
                                                                               count=count),

@@ -12,7 +12,7 @@
 namespace drl_nav {
 namespace {
 
-enum class GeomKind { Ground, Obstacle, Chassis, Wheel, Caster };
+enum class GeomKind { Ground, Obstacle, Chassis, Sensor, Wheel, Caster };
 
 struct GeomInfo {
   GeomKind kind;
@@ -89,6 +89,8 @@ std::vector<std::string> SimConfig::validate() const {
   positive("robot/wheel_separation", robot.wheel_separation);
   positive("robot/wheel_torque", robot.wheel_torque);
   positive("robot/radius", robot.radius);
+  positive("robot/sensor_radius", robot.sensor_radius);
+  positive("robot/sensor_height", robot.sensor_height);
   non_negative("odom/wheel_noise", odom.wheel_noise);
   if (!(std::abs(odom.wheel_radius_bias) < 0.5))
     errors.push_back("odom/wheel_radius_bias must lie in (-0.5, 0.5)");
@@ -195,7 +197,8 @@ struct Simulator::Ode {
     if (ra->kind == GeomKind::Ground || ra->kind == GeomKind::Obstacle) std::swap(ra, rb), std::swap(a, b);
     // a is now the robot part, b the environment.
     const bool ground = rb->kind == GeomKind::Ground;
-    if (ra->kind != GeomKind::Chassis && !ground) return;  // the chassis box covers the wheels
+    // The chassis box covers the wheels; the sensor stands above it, where a table top catches it.
+    if (ground ? ra->kind == GeomKind::Sensor : (ra->kind != GeomKind::Chassis && ra->kind != GeomKind::Sensor)) return;
     dContact contact[4];
     const int n = dCollide(a, b, 4, &contact[0].geom, sizeof(dContact));
     if (n == 0) return;
@@ -319,6 +322,16 @@ void Simulator::buildRobot(const Pose2D& start) {
   dGeomSetBody(caster, ode_->chassis);
   dGeomSetOffsetPosition(caster, -0.5 * rc.chassis_length + 0.06, 0, caster_r - ode_->chassis_z);
   ode_->info[caster] = {GeomKind::Caster, nullptr};
+  // The sensor and its mast, massless on the chassis: the chassis box ends at the top plate (0.27 m), so without
+  // it the robot would drive under anything above that and its Velodyne through it.
+  const double plate = ode_->chassis_z + 0.5 * rc.chassis_height;
+  const double sensor_top = config_.lidar.mount.p.z + 0.5 * rc.sensor_height;
+  if (sensor_top > plate) {
+    dGeomID sensor = dCreateCylinder(ode_->robot_space, rc.sensor_radius, sensor_top - plate);
+    dGeomSetBody(sensor, ode_->chassis);
+    dGeomSetOffsetPosition(sensor, config_.lidar.mount.p.x - kChassisX, 0, 0.5 * (plate + sensor_top) - ode_->chassis_z);
+    ode_->info[sensor] = {GeomKind::Sensor, nullptr};
+  }
 
   auto wheel = [&](double side, dBodyID& body, dJointID& hinge) {
     body = dBodyCreate(ode_->world);

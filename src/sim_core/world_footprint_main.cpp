@@ -2,6 +2,7 @@
 // Prints the world's obstacles as the simulator reads them, in the plane, as one JSON object: what the top-view
 // figures and the wall analysis draw, so that no second SDF reader (with its own idea of includes, nested
 // models and meshes) can disagree with the simulator. Movers are not in it: their paths come from the bags.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -35,6 +36,15 @@ int main(int argc, char** argv) {
       const double yaw = ob.pose.R.yaw();
       std::printf("%s\n {\"name\": %s, \"movable\": %s, ", sep, quoted(ob.name).c_str(), ob.movable ? "true" : "false");
       sep = ",";
+      // Its height above the ground, lowest and highest point: what says whether the planar scan sees it, passes
+      // over it (a low box) or under it (a table top).
+      double zmin = ob.pose.p.z - 0.5 * ob.size.z, zmax = ob.pose.p.z + 0.5 * ob.size.z;
+      if (ob.type == drl_nav::ShapeType::Mesh) {
+        const drl_nav::TriMesh moved = *drl_nav::transformed(*ob.mesh, ob.pose, -1e9);
+        zmin = 1e300, zmax = -1e300;
+        for (const auto& v : moved.vertices()) zmin = std::min(zmin, v.z), zmax = std::max(zmax, v.z);
+      }
+      std::printf("\"z\": [%.17g, %.17g], ", zmin, zmax);
       if (ob.type == drl_nav::ShapeType::Box) {
         std::printf("\"kind\": \"box\", \"x\": %.17g, \"y\": %.17g, \"yaw\": %.17g, \"size\": [%.17g, %.17g]}",
                     ob.pose.p.x, ob.pose.p.y, yaw, ob.size.x, ob.size.y);

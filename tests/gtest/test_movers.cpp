@@ -228,6 +228,32 @@ TEST(CloudState, SeesALowBoxTheScanPlanePassesOver) {
   }
 }
 
+TEST(CloudState, SeesATableTopTheScanPassesUnderAndTheSensorHitsIt) {
+  // A table 2 m ahead, its top from 0.335 to 0.375 m over four legs 0.9 m apart across the robot's way: the
+  // chassis (up to 0.27 m) fits under it, the Velodyne (0.32 m, up to 0.356 m on its mast) does not.
+  std::string table = "<model name='table'><static>true</static><pose>0 2.2 0 0 0 0</pose><link name='link'>"
+                      "<collision name='top'><pose>0 0 0.355 0 0 0</pose><geometry><box><size>1 1 0.04</size></box>"
+                      "</geometry></collision>";
+  int n = 0;
+  for (const char* leg : {"0.45 0.45", "0.45 -0.45", "-0.45 0.45", "-0.45 -0.45"})
+    table += "<collision name='leg_" + std::to_string(n++) + "'><pose>" + leg + " 0.1675 0 0 0</pose><geometry><cylinder><radius>"
+             "0.025</radius><length>0.335</length></cylinder></geometry></collision>";
+  World w = loadWorldFromString(arenaSdf(table + "</link></model>"), "table.sdf");
+  SimConfig scan = quiet(), cloud = quiet();
+  cloud.state.source = StateSource::Cloud;
+  Simulator a(w, scan), b(w, cloud);
+  const Observation &sa = a.reset(at(0, 0, M_PI / 2, -4, -4, 0)), &sb = b.reset(at(0, 0, M_PI / 2, -4, -4, 0));
+  const std::size_t ahead = sa.sectors.size() / 2;
+  EXPECT_GT(sa.sectors[ahead], 3.0f);               // between the legs, under the top: the north wall
+  EXPECT_NEAR(sb.sectors[ahead], 1.7, 0.05);        // the top's near edge
+  bool hit = false;
+  for (int i = 0; i < 60 && !hit; ++i) hit = a.step(0.5, 0.0).collision;
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(a.observation().collision_with, "table::link::top");
+  // The sensor (0.0515 m in radius, above the axle) stops at the edge, with the chassis' front under the top.
+  EXPECT_NEAR(a.observation().pose.y, 1.7 - 0.0515, 0.05);
+}
+
 TEST(Spheres, AreReadSeenAndTouched) {
   // A ball of 0.4 m radius, its centre at the scan plane's height, 2 m ahead of the robot.
   World w = loadWorldFromString(

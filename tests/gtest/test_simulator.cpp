@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 
 #include "drl_nav/sim/simulator.h"
@@ -176,6 +177,29 @@ TEST(Simulator, TrainingBoxesMoveOnResetAndKeepClear) {
     if (episode == 0) first = now;
     else EXPECT_NE(first[0].x, now[0].x);
     EXPECT_GE(o.goal_distance, c.reset.min_goal_distance);
+  }
+}
+
+TEST(Simulator, TrainingTablesMoveAsOneInsideTheWorld) {
+  // train_low re-places its tables (a top and four legs each) on every reset: each leg keeps its place under its
+  // top, and every table finds room in the world rather than being parked outside it.
+  SimConfig c;
+  Simulator sim(loadWorld(kWorlds + "/train_low.sdf", c.robot.radius), c);
+  for (int episode = 0; episode < 10; ++episode) {
+    sim.reset({});
+    std::map<std::string, std::vector<const Obstacle*>> tables;
+    for (const auto& ob : sim.world().obstacles)
+      if (ob.model.rfind("random_box_table", 0) == 0) tables[ob.model].push_back(&ob);
+    ASSERT_EQ(tables.size(), 4u);
+    for (const auto& [model, parts] : tables) {
+      ASSERT_EQ(parts.size(), 5u) << model;
+      const Obstacle* top = parts.front();
+      ASSERT_EQ(top->type, ShapeType::Box) << model;
+      EXPECT_LT(std::abs(top->pose.p.x), 9.5) << model;
+      EXPECT_LT(std::abs(top->pose.p.y), 9.5) << model;
+      for (std::size_t i = 1; i < parts.size(); ++i)  // a leg's centre lies inside the top's footprint
+        EXPECT_LT(top->planarDistance(parts[i]->pose.p.x, parts[i]->pose.p.y), 0.0) << model;
+    }
   }
 }
 

@@ -280,6 +280,20 @@ TEST(World, ShippedWorldsWithObstaclesBelowTheScanPlane) {
   EXPECT_TRUE(std::all_of(train.obstacles.begin(), train.obstacles.end(), [](const Obstacle& o) {
     return o.model.rfind("random_box_low", 0) != 0 || o.movable;
   }));
+  // And tables whose top lies above the scan plane and below the sensor's top (0.356 m): the scan passes under
+  // it, the robot does not. Each model is a top and four legs, the training world's re-placed as one.
+  auto tops = [](const World& w) {
+    return std::count_if(w.obstacles.begin(), w.obstacles.end(), [](const Obstacle& o) {
+      const double under = o.pose.p.z - 0.5 * o.size.z;
+      return o.name.size() > 5 && o.name.compare(o.name.size() - 5, 5, "::top") == 0 && under > 0.32 && under < 0.356;
+    });
+  };
+  for (const char* name : {"low_obstacles", "validation_low"}) EXPECT_EQ(tops(loadWorld(resolveWorldPath(name, kWorlds), 0.3)), 6) << name;
+  EXPECT_EQ(tops(train), 4);
+  const auto legs = std::count_if(train.obstacles.begin(), train.obstacles.end(), [](const Obstacle& o) {
+    return o.model.rfind("random_box_table", 0) == 0 && o.type == ShapeType::Cylinder && o.movable;
+  });
+  EXPECT_EQ(legs, 16);
 }
 
 // make_episodes on two rooms 5 m x 6 m, side by side, the partition between them at x = 0 with a door of

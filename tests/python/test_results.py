@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from drl_nav.analysis import collect, findings, tables, walls
+from drl_nav.analysis import collect, findings, heights, tables, walls
 from drl_nav.analysis import report as rep
 from drl_nav.analysis.compare import METRICS
 from drl_nav.common import names
@@ -389,6 +389,48 @@ def test_successes_are_split_by_goals_behind_walls(tmp_path):
     assert lines[-1] == "Cluttered: 1 of 1 learned combinations reach a smaller share of the goals behind a wall " \
         "than of the others."
     assert walls.behind_walls_table(cells, {"sparse": (set(), 4)}) is None
+
+
+def test_collisions_are_told_apart_by_the_height_of_what_they_hit(tmp_path):
+    # A wall, a 0.2 m box under the scan plane and a table (its top 0.335-0.375 m over a leg): in the SDF as posed
+    # models whose links are lifted, as make_worlds writes them.
+    def model(name, parts):
+        return "<model name='%s'><static>true</static><pose>0 0 0 0 0 0</pose><link name='link'>%s</link></model>" % (
+            name, "".join("<collision name='%s'><pose>%s</pose><geometry>%s</geometry></collision>" % p for p in parts))
+    sdf = tmp_path / "low_obstacles.sdf"
+    sdf.write_text("<sdf version='1.6'><world name='w'>%s</world></sdf>" % "".join([
+        model("wall", [("collision", "0 5 0.5 0 0 0", "<box><size>10 0.2 1</size></box>")]),
+        model("low", [("collision", "2 0 0.1 0 0 0", "<box><size>0.5 0.5 0.2</size></box>")]),
+        model("table", [("top", "-2 0 0.355 0 0 0", "<box><size>1.5 1 0.04</size></box>"),
+                        ("leg_0", "-1.3 0.45 0.1675 0 0 0",
+                         "<cylinder><radius>0.025</radius><length>0.335</length></cylinder>")])]))
+    kinds = heights.obstacle_heights(str(sdf))
+    assert kinds == {"wall::link::collision": heights.ACROSS, "low::link::collision": heights.BELOW,
+                     "table::link::top": heights.ABOVE, "table::link::leg_0": heights.ACROSS}
+    pol, other = tmp_path / "cloud", tmp_path / "rest"
+    hits = {0: ["low::link::collision", "table::link::top"], 1: ["table::link::top", "wall::link::collision",
+                                                                   "mover_3"]}
+    for folder, seeds in ((pol, hits), (other, {0: ["low::link::collision"] * 3})):
+        for seed, names_hit in seeds.items():
+            d = make_run(folder, "sac", "dense", seed, (4, 4), worlds=("low_obstacles",))
+            summary = json.loads((d / "eval_low_obstacles.json").read_text())
+            summary["bags"][0]["episodes"] = [{"index": i, "outcome": "collision", "collision_with": n}
+                                              for i, n in enumerate(names_hit)] + [
+                {"index": 10, "outcome": "goal", "collision_with": ""}]
+            (d / "eval_low_obstacles.json").write_text(json.dumps(summary))
+    make_run(pol, "td3", "dense", 0, (4, 4), worlds=("low_obstacles",))  # kept no episodes: not counted
+    cells, _ = collect.collect(str(pol), ["low_obstacles"])
+    rest, _ = collect.collect(str(other), ["low_obstacles"])
+    table = heights.collision_heights_table([("", cells), (" (rest)", rest)], {"low_obstacles": kinds,
+                                                                              "sparse": {"w": heights.ACROSS}}, 64)
+    lines = table.splitlines()
+    assert lines[0] == "| Algorithm | Low_obstacles: below the scan plane | Low_obstacles: above the scan plane | " \
+        "Low_obstacles: across the scan plane |"
+    # A mover, not in the file, stands across the plane.
+    assert "| SAC-Dense | 0.5 (1, 0) | 1.0 (1, 1) | 1.0 (0, 2) |" in lines
+    assert "| SAC-Dense (rest) | 3.0 (3) | 0.0 (0) | 0.0 (0) |" in lines
+    assert not any(line.startswith("| TD3-Dense") for line in lines)
+    assert heights.collision_heights_table([("", cells)], {"sparse": {"w": heights.ACROSS}}, 64) is None
 
 
 def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):

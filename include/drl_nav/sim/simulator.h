@@ -43,6 +43,9 @@ struct RobotConfig {
   double wheel_torque = 2.5;        // N m per motor; bounds acceleration to about 4 m/s^2
   double chassis_length = 0.455, chassis_width = 0.381, chassis_height = 0.2;
   double chassis_mass = 9.0, wheel_mass = 0.5;
+  // The Velodyne and its mast, one cylinder from the top plate up to the sensor's top (VLP-16 data sheet: 103 mm
+  // across, 72 mm tall, centred on lidar.mount): what the robot hits first under a table top at its height.
+  double sensor_radius = 0.0515, sensor_height = 0.0717;
   double radius = 0.3;  // clearance a start or goal needs from any obstacle footprint
 };
 
@@ -66,7 +69,7 @@ enum class StateSource { Scan, Cloud };
 struct StateConfig {
   StateSource source = StateSource::Scan;
   double floor = 0.12;  // m above the ground: the thesis code keeps cloud points above -0.2 m in the sensor frame
-  double top = 0.5;     // m: the robot's height with its sensor; anything higher it drives under
+  double top = 0.5;     // m: above the robot's top (its sensor reaches 0.356 m); anything higher it drives under
 };
 
 // Domain randomisation (thesis §5.2: transfer through robustness to what differs on a robot): each value drawn

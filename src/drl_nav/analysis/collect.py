@@ -42,6 +42,9 @@ def collect(policies, worlds=WORLDS):
                 episodes = bag.get("episodes") or []
                 if episodes and all("index" in e for e in episodes):
                     totals = dict(totals, goal_episodes=[e["index"] for e in episodes if e["outcome"] == "goal"])
+                if episodes and all("collision_with" in e for e in episodes):
+                    totals = dict(totals, collisions_with=[e["collision_with"] for e in episodes
+                                                           if e["outcome"] == "collision"])
                 cells.setdefault((lab, world), {})[seed] = totals
                 facts[world] = totals
         if cfg is not None:

@@ -1,6 +1,7 @@
 """docs/results.md from a folder of published runs: the thesis's Tables 4.2 and 4.3 with the mean and 95 %
-confidence interval across seeds, the thesis's figures beside ours, how the episodes end, goals behind walls, how
-the runs were trained, one figure per metric, and statements checked against the numbers."""
+confidence interval across seeds, the thesis's figures beside ours, how the episodes end, what the collisions hit
+(below, above or across the scan plane), goals behind walls, how the runs were trained, one figure per metric, and
+statements checked against the numbers."""
 import math
 import os
 
@@ -10,6 +11,7 @@ from drl_nav.analysis.claims import claims
 from drl_nav.analysis.collect import best_run, collect, rows_for, shared_worlds
 from drl_nav.analysis.compare import METRICS
 from drl_nav.analysis.findings import findings
+from drl_nav.analysis.heights import SCAN_PLANE, collision_heights_table, obstacle_heights
 from drl_nav.analysis.method import method_text, validation_text
 from drl_nav.analysis.movers import movers_findings, movers_text
 from drl_nav.analysis.tables import episodes_of, grids_table, outcomes_table, runs_table, world_table
@@ -121,6 +123,15 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
                   "", outcomes_table(cells, worlds), ""]
     # A variant ("sparse+perturb") has its world's walls and episodes.
     bases = {w: os.path.join(worlds_dir, world_variant(w)[0]) for w in worlds} if worlds_dir else {}
+    heights = collision_heights_table([("", cells)] + [(" (`%s/`)" % f, c) for f, c in compared],
+                                      {w: obstacle_heights(base + ".sdf") for w, base in bases.items()},
+                                      episodes_of(worlds)) if cells else None
+    if heights:
+        parts += ["## What the collisions hit", "",
+                  "In the worlds with obstacles outside the planar scan's plane (%.2f m up): the collisions with "
+                  "those wholly below it (boxes and steps), with those wholly above it (table tops, which the "
+                  "chassis passes under and the sensor hits) and with the rest, mean over seeds (per seed in "
+                  "brackets), this grid's runs and those set beside it." % SCAN_PLANE, "", heights, ""]
     blocked = {w: goals_behind_walls(base + ".sdf", base + ".episodes.yaml") for w, base in bases.items()}
     walls = behind_walls_table(cells, blocked) if cells else None
     if walls:
