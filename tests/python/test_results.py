@@ -503,6 +503,26 @@ def test_the_top_view_draws_a_sphere_as_its_footprint(tmp_path):
     assert world_footprints(str(world)) == [("cylinder", 1.0, 2.0, 0.0, (0.5,))]
 
 
+def test_a_world_is_read_once_per_report_and_again_when_it_is_rewritten(tmp_path, monkeypatch):
+    from drl_nav.analysis import figures
+
+    runs = []
+    real = figures.subprocess.run
+    monkeypatch.setattr(figures.subprocess, "run", lambda cmd, **kw: runs.append(cmd) or real(cmd, **kw))
+    world = tmp_path / "ball.sdf"
+    sdf = ("<sdf version='1.6'><world name='w'><model name='b'><pose>1 2 0 0 0 0</pose><link name='l'>"
+           "<collision name='c'><geometry><sphere><radius>%s</radius></sphere></geometry></collision>"
+           "</link></model></world></sdf>")
+    world.write_text(sdf % "0.5")
+    first = figures.world_obstacles(str(world))
+    first[0][0]["size"] = [9.0]  # a caller's change does not reach the next caller
+    assert figures.world_footprints(str(world)) == [("cylinder", 1.0, 2.0, 0.0, (0.5,))]
+    assert len(runs) == 1
+    world.write_text(sdf % "0.75")
+    assert figures.world_footprints(str(world)) == [("cylinder", 1.0, 2.0, 0.0, (0.75,))]
+    assert len(runs) == 2
+
+
 def test_the_top_view_reads_the_world_as_the_simulator_does_meshes_and_nested_models_too(tmp_path):
     from drl_nav.analysis.bags import Trajectory
     from drl_nav.analysis.figures import world_footprints, write_figures

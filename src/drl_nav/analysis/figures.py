@@ -1,6 +1,8 @@
 """PNG figures in the spirit of thesis Figs. 4.2–4.8, from evaluate_bag's summaries:
 per-episode steps, path length and time; linear and angular jerk; cumulative
 reward; and a top view of every trajectory over the world."""
+import copy
+import functools
 import json
 import os
 import subprocess
@@ -20,6 +22,15 @@ def world_obstacles(sdf_path):
     """The world's obstacles in the plane as the simulator reads them (rosrun drl_nav world_footprint: includes,
     nested models, meshes and all), and their bounds [xmin, ymin, xmax, ymax]; an OSError naming the world when
     it cannot be read."""
+    st = os.stat(sdf_path)
+    return copy.deepcopy(_read_world(os.path.realpath(sdf_path), st.st_mtime_ns, st.st_size))
+
+
+# A report asks for each test world several times (walls, heights, the top views), and each read starts the tool
+# and parses every mesh; keyed on the file's time and size so that a world rewritten in the same process is read
+# again. The callers get copies, so none can change what another is given.
+@functools.lru_cache(maxsize=32)
+def _read_world(sdf_path, mtime_ns, size):
     p = subprocess.run([executable("world_footprint"), sdf_path], capture_output=True, text=True, timeout=120)
     if p.returncode != 0:
         raise OSError("%s: %s" % (sdf_path, p.stderr.strip()))
