@@ -31,7 +31,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud retrain-memory pilot-memory pilot-long evaluate-corridors status carry queue clean
+  retrain-dynamic retrain-randomised retrain-cloud retrain-memory pilot-memory pilot-structures pilot-long evaluate-corridors status carry queue clean
 
 all: build
 
@@ -147,6 +147,11 @@ pilot-memory: build venv
 	    results/pilots/memory_none/$$run/; done
 	$(SETUP) && rosrun drl_nav experiments evaluate --runs $(CURDIR)/results/pilots/memory_none --no-baseline \
 	  --only sac_dense_s0 sac_dense_s1 --test-worlds validation_corridors validation_traps
+
+# The training world of local minima (issue 38.3): the memory pilot's SAC-Dense trained in train_structures, scored
+# on the corridor validation worlds beside the memory pilot's runs (config/grids/pilot_structures.yaml, its rule).
+pilot-structures: build venv
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_structures.yaml
 
 # The issue's held-back corridor and local-minimum figures are at a 1,000-step limit: their stand-in on the corridor
 # validation worlds (no test world), SAC-Dense's three seeds of the thesis-method grid, the grid with memory and the

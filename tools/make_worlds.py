@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Writes the shipped worlds (train, train_clutter, train_doors, train_doors_near, validation, validation_open,
 sparse, cluttered), the worlds with moving obstacles (train_dynamic, validation_dynamic, validation_crowd,
-sparse_dynamic, crowd) and their fixed episodes.
+sparse_dynamic, crowd), those of narrow corridors and local minima (corridors, validation_corridors,
+validation_traps, and train_structures to train in), those with obstacles below the scan plane (train_low,
+validation_low, low_obstacles) and their fixed episodes.
 
 The output is committed; run this only to change the worlds:
     /usr/bin/python3 tools/make_worlds.py worlds/
@@ -94,6 +96,74 @@ class Table(Shape):
 {body}      </link>
     </model>
 """
+
+
+class Structure(Shape):
+    """Walls that move as one model: a U-shaped trap, a dead-end pocket or a narrow corridor, for a training world
+    that re-places them on every reset (the simulator moves a model's collisions rigidly). parts: (x, y, yaw,
+    length) of each wall in the model's frame."""
+
+    def __init__(self, name, x, y, yaw, parts):
+        super().__init__(name, "box", x, y, yaw, (0.0, 0.0, WALL_H))
+        c, s = math.cos(yaw), math.sin(yaw)
+        self.parts = parts
+        self.walls = [Shape("%s_%d" % (name, i), "box", x + c * px - s * py, y + s * px + c * py, yaw + pyaw,
+                            (length, WALL_T, WALL_H)) for i, (px, py, pyaw, length) in enumerate(parts)]
+
+    def distance(self, px, py):
+        return np.minimum.reduce([w.distance(px, py) for w in self.walls])
+
+    def radius(self):
+        """The farthest wall corner from the model's origin, as the simulator measures a re-placed model's room."""
+        return max(math.hypot(px + math.cos(pyaw) * u - math.sin(pyaw) * v, py + math.sin(pyaw) * u + math.cos(pyaw) * v)
+                   for px, py, pyaw, length in self.parts for u in (-length / 2, length / 2)
+                   for v in (-WALL_T / 2, WALL_T / 2))
+
+    def sdf(self):
+        body = "".join(f"""        <collision name="wall_{i}"><pose>{px:.3f} {py:.3f} {WALL_H / 2:.3f} 0 0 {pyaw:.4f}</pose><geometry>{g}</geometry></collision>
+        <visual name="wall_{i}"><pose>{px:.3f} {py:.3f} {WALL_H / 2:.3f} 0 0 {pyaw:.4f}</pose><geometry>{g}</geometry></visual>
+""" for i, (px, py, pyaw, length) in enumerate(self.parts)
+            for g in ["<box><size>%.3f %.3f %.3f</size></box>" % (length, WALL_T, WALL_H)])
+        return f"""    <model name="{self.name}">
+      <static>true</static>
+      <pose>{self.x:.3f} {self.y:.3f} 0 0 0 {self.yaw:.4f}</pose>
+      <link name="link">
+{body}      </link>
+    </model>
+"""
+
+
+def trap(width, depth):
+    """A U open along +x: the back wall at x = -depth/2, the two sides `width` apart."""
+    return [(-depth / 2, 0.0, math.pi / 2, width + WALL_T), (0.0, -width / 2, 0.0, depth),
+            (0.0, width / 2, 0.0, depth)]
+
+
+def corridor(gap, length):
+    """Two walls `length` long, `gap` apart inside (wall face to wall face), open at both ends."""
+    off = gap / 2 + WALL_T / 2
+    return [(0.0, -off, 0.0, length), (0.0, off, 0.0, length)]
+
+
+def pocket(gap, length):
+    """A corridor closed at its -x end: a dead end as narrow as a door."""
+    return corridor(gap, length) + [(-length / 2, 0.0, math.pi / 2, gap + 2 * WALL_T)]
+
+
+def scatter_structures(rng, shapes, count, prefix, region, gap):
+    """Adds `count` structures of the corridor worlds' kinds (thesis §1.4: narrow corridors and local minima), as
+    corridor_world draws them: U-shaped traps 2.0-2.8 m wide and 1.8-2.4 m deep, dead-end pockets and corridors
+    1.0-1.3 m wide, each at a random heading."""
+    def make(i, x, y):
+        kind = ("trap", "pocket", "corridor")[i % 3]
+        if kind == "trap":
+            parts = trap(rng.uniform(2.0, 2.8), rng.uniform(1.8, 2.4))
+        elif kind == "pocket":
+            parts = pocket(rng.uniform(1.0, 1.3), rng.uniform(2.5, 3.5))
+        else:
+            parts = corridor(rng.uniform(1.0, 1.3), rng.uniform(3.0, 4.5))
+        return Structure(f"{prefix}_{kind}_{i}", x, y, rng.uniform(-math.pi, math.pi), parts)
+    return place(rng, shapes, count, region, gap, make)
 
 
 def walls():
@@ -499,6 +569,26 @@ def main(out_dir):
     dynamic_worlds(out_dir, doors, boxes, sparse)
     corridor_worlds(out_dir)
     low_worlds(out_dir, doors, boxes)
+    structure_world(out_dir, tr)
+
+
+def structure_world(out_dir, train_fixed):
+    """train_structures: the local minima and narrow passages of the corridor worlds, for a policy to meet in
+    training without any test layout: train.sdf's walls and four blocks, and re-placed on every reset two each of
+    U-shaped traps, dead-end pockets and 1.0-1.3 m corridors, three 3 m walls and 12 boxes and cylinders, with
+    train.sdf's clearance round the starts and goals."""
+    rng = random.Random(61)
+    shapes = scatter_structures(rng, list(train_fixed), 6, "random_box_structure", (-8, -8, 8, 8), gap=1.0)
+    shapes = scatter_walls(rng, shapes, 3, "random_box_wall", (-8, -8, 8, 8), gap=1.0, length=3.0)
+    shapes = scatter(rng, shapes, 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.4, 1.0), cylinders=0.3)
+    write_episodes(os.path.join(out_dir, "train_structures.episodes.yaml"),
+                   episodes(random.Random(62), train_fixed, count=32, min_dist=3.0),
+                   "32 fixed evaluation episodes of train_structures.sdf (movable models placed by the simulator "
+                   "with seed = index).")
+    write_world(os.path.join(out_dir, "train_structures.sdf"), "train_structures", shapes,
+                "Training world of local minima and narrow passages: train.sdf's walls and four blocks, and two\n"
+                "     U-shaped traps, two dead-end pockets, two 1.0-1.3 m corridors, three 3 m walls and 12 boxes\n"
+                "     and cylinders that the simulator re-places at random on every reset.", randomizer(TRAIN_CLEARANCE))
 
 
 def low_worlds(out_dir, doors, door_boxes):

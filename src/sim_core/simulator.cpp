@@ -58,6 +58,20 @@ void setGeomPose(dGeomID g, const Transform& t) {
   dGeomSetRotation(g, R);
 }
 
+// How far the footprint of `ob` reaches from (x, y). A shape centred there reaches its circle's radius, as every
+// re-placed box and table top was always measured; a box off the centre (a wall of a trap) its farthest corner,
+// which for a long wall is much less than its centre's distance plus its circle.
+double reachFrom(const Obstacle& ob, double x, double y) {
+  const double dx = ob.pose.p.x - x, dy = ob.pose.p.y - y;
+  if (ob.type != ShapeType::Box || (dx == 0 && dy == 0)) return std::hypot(dx, dy) + ob.footprintRadius();
+  const double c = std::cos(ob.pose.R.yaw()), s = std::sin(ob.pose.R.yaw());
+  double reach = 0;
+  for (double u : {-0.5 * ob.size.x, 0.5 * ob.size.x})
+    for (double v : {-0.5 * ob.size.y, 0.5 * ob.size.y})
+      reach = std::max(reach, std::hypot(dx + c * u - s * v, dy + s * u + c * v));
+  return reach;
+}
+
 }  // namespace
 
 std::vector<std::string> SimConfig::validate() const {
@@ -453,30 +467,40 @@ void Simulator::placeMovables(const Pose2D& start, const std::array<double, 2>& 
   std::uniform_real_distribution<double> ux(rz.xmin, rz.xmax), uy(rz.ymin, rz.ymax), uyaw(-M_PI, M_PI);
   std::vector<std::pair<Vec3, double>> placed;  // centre, radius
   for (const auto& [model, idx] : models) {
+    // The draw puts the model's first collision at (x, y, yaw); the room it needs is a circle about the model's
+    // own origin, which for a box or a table is that collision's centre (offset 0, every draw as it always was)
+    // and for walls that make a trap or a corridor lies between them.
     const Transform ref = file_poses_[idx.front()].pose;
+    const Obstacle& first = file_poses_[idx.front()];
+    const bool known = std::isfinite(first.model_x) && std::isfinite(first.model_y);
+    const double ox = known ? first.model_x : ref.p.x, oy = known ? first.model_y : ref.p.y;
+    const double ref_yaw = ref.R.yaw();
+    const double lx = std::cos(ref_yaw) * (ox - ref.p.x) + std::sin(ref_yaw) * (oy - ref.p.y);
+    const double ly = -std::sin(ref_yaw) * (ox - ref.p.x) + std::cos(ref_yaw) * (oy - ref.p.y);
     double radius = 0;
-    for (std::size_t i : idx)
-      radius = std::max(radius, std::hypot(file_poses_[i].pose.p.x - ref.p.x, file_poses_[i].pose.p.y - ref.p.y) +
-                                    file_poses_[i].footprintRadius());
+    for (std::size_t i : idx) radius = std::max(radius, reachFrom(file_poses_[i], ox, oy));
     bool ok = false;
     Transform delta;
     for (int attempt = 0; attempt < config_.reset.max_tries && !ok; ++attempt) {
       const double x = ux(placement_rng_), y = uy(placement_rng_), yaw = uyaw(placement_rng_);
+      const double cx = x + std::cos(yaw) * lx - std::sin(yaw) * ly, cy = y + std::sin(yaw) * lx + std::cos(yaw) * ly;
       const double keep = radius + config_.robot.radius + rz.clearance;
-      if (std::hypot(x - start.x, y - start.y) < keep || std::hypot(x - goal[0], y - goal[1]) < keep) continue;
-      if (world_.clearance(x, y, nullptr, false) < radius + 0.05) continue;
-      if (actorPathGap(world_.actors, x, y) < radius + 0.05) continue;  // an actor never walks through a box
+      if (std::hypot(cx - start.x, cy - start.y) < keep || std::hypot(cx - goal[0], cy - goal[1]) < keep) continue;
+      if (world_.clearance(cx, cy, nullptr, false) < radius + 0.05) continue;
+      if (actorPathGap(world_.actors, cx, cy) < radius + 0.05) continue;  // an actor never walks through a box
       ok = std::all_of(placed.begin(), placed.end(), [&](const auto& p) {
-        return std::hypot(p.first.x - x, p.first.y - y) >= p.second + radius + 0.05;
+        return std::hypot(p.first.x - cx, p.first.y - cy) >= p.second + radius + 0.05;
       });
       if (ok) {
-        delta = Transform::planar(x, y, yaw) * Transform::planar(ref.p.x, ref.p.y, ref.R.yaw()).inverse();
-        placed.push_back({Vec3(x, y, 0), radius});
+        delta = Transform::planar(x, y, yaw) * Transform::planar(ref.p.x, ref.p.y, ref_yaw).inverse();
+        placed.push_back({Vec3(cx, cy, 0), radius});
       }
     }
     // A box that finds no place is parked far outside the world rather than left in the way.
     if (!ok) delta = Transform::planar(1e4 + 10.0 * placed.size(), 1e4, 0);
+    const Vec3 origin = delta.apply(Vec3(ox, oy, 0));
     for (std::size_t i : idx) {
+      world_.obstacles[i].model_x = origin.x, world_.obstacles[i].model_y = origin.y;
       world_.obstacles[i].pose = delta * file_poses_[i].pose;
       setGeomPose(ode_->obstacle_geoms[i], world_.obstacles[i].pose);
     }

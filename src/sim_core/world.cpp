@@ -179,6 +179,7 @@ class ModelCollector {
     if (scope.empty() && !model.Static() && model.LinkCount() + model.ModelCount() > 0)
       world_.warnings.push_back(label_ + ": model '" + name + "' is not <static>: simulated as static, where the "
                                 "file places it");
+    model_origin_ = world_T_model.p;
     for (uint64_t i = 0; i < model.LinkCount(); ++i) {
       const sdf::Link& link = *model.LinkByIndex(i);
       ignition::math::Pose3d link_raw;
@@ -201,6 +202,7 @@ class ModelCollector {
     Obstacle ob;
     ob.name = link + "::" + col.Name();
     ob.model = model;
+    ob.model_x = model_origin_.x, ob.model_y = model_origin_.y;
     ob.pose = world_T_link * toTransform(raw);
     const sdf::Geometry* geom = col.Geom();
     switch (geom->Type()) {
@@ -367,6 +369,7 @@ class ModelCollector {
   std::string label_;
   std::string world_dir_;
   const SavedState& state_;
+  Vec3 model_origin_;  // of the model whose collisions are being added
   std::map<std::string, std::shared_ptr<const TriMesh>> meshes_;  // a file used by many collisions is read once
 };
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -201,6 +202,53 @@ TEST(Simulator, TrainingTablesMoveAsOneInsideTheWorld) {
         EXPECT_LT(top->planarDistance(parts[i]->pose.p.x, parts[i]->pose.p.y), 0.0) << model;
     }
   }
+}
+
+TEST(Simulator, TrainingTrapsAndCorridorsMoveAsOneAndFindRoom) {
+  // train_structures re-places U-shaped traps, pockets and corridors, three walls each or two, none of them at
+  // the model's middle. Each keeps its shape; each finds room in the world, measured about the model's origin
+  // (measured about its first wall, a 4 m corridor asks for a circle of 3.6 m, and a third of them were parked
+  // outside the world); and none comes nearer the start or the goal than the randomiser's clearance.
+  SimConfig c;
+  const World file = loadWorld(kWorlds + "/train_structures.sdf", c.robot.radius);
+  Simulator sim(file, c);
+  auto walls_of = [](const World& w) {
+    std::map<std::string, std::vector<const Obstacle*>> m;
+    for (const auto& ob : w.obstacles)
+      if (ob.model.rfind("random_box_structure", 0) == 0) m[ob.model].push_back(&ob);
+    return m;
+  };
+  const auto in_file = walls_of(file);
+  ASSERT_EQ(in_file.size(), 6u);
+  const double keep = c.robot.radius + file.randomizer.clearance;
+  int placed = 0, drawn = 0;
+  for (int episode = 0; episode < 20; ++episode) {
+    sim.reset({});
+    const Observation& o = sim.observation();
+    for (const auto& [model, parts] : walls_of(sim.world())) {
+      const auto& before = in_file.at(model);
+      ASSERT_EQ(parts.size(), before.size()) << model;
+      ASSERT_GE(parts.size(), 2u) << model;
+      for (std::size_t i = 1; i < parts.size(); ++i) {
+        EXPECT_NEAR(std::hypot(parts[i]->pose.p.x - parts[0]->pose.p.x, parts[i]->pose.p.y - parts[0]->pose.p.y),
+                    std::hypot(before[i]->pose.p.x - before[0]->pose.p.x, before[i]->pose.p.y - before[0]->pose.p.y),
+                    1e-9) << model;
+        EXPECT_NEAR(wrapAngle(parts[i]->pose.R.yaw() - parts[0]->pose.R.yaw()),
+                    wrapAngle(before[i]->pose.R.yaw() - before[0]->pose.R.yaw()), 1e-9) << model;
+      }
+      ++drawn;
+      const bool inside = std::all_of(parts.begin(), parts.end(), [](const Obstacle* p) {
+        return std::abs(p->pose.p.x) < 9.5 && std::abs(p->pose.p.y) < 9.5;
+      });
+      if (!inside) continue;
+      ++placed;
+      for (const Obstacle* p : parts) {
+        EXPECT_GE(p->planarDistance(o.pose.x, o.pose.y), keep - 1e-9) << model << " episode " << episode;
+        EXPECT_GE(p->planarDistance(o.goal_x, o.goal_y), keep - 1e-9) << model << " episode " << episode;
+      }
+    }
+  }
+  EXPECT_GE(placed, drawn * 8 / 10) << placed << " of " << drawn << " structures found room";
 }
 
 TEST(Simulator, OdometryDriftsWithNoise) {

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <deque>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include "drl_nav/sim/episodes.h"
 #include "drl_nav/sim/world.h"
@@ -230,6 +232,33 @@ TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
   ASSERT_TRUE(near.randomizer.enabled);
   EXPECT_DOUBLE_EQ(near.randomizer.clearance, 0.15);
   EXPECT_DOUBLE_EQ(train_doors.randomizer.clearance, 0.6);
+  // In the older training worlds a re-placed model's origin is its first collision's centre (a box's, a table
+  // top's) to the last bit: the randomiser measures its room about that origin, so every one of them is drawn
+  // where it always was, and the grids trained there stay reproducible.
+  for (const char* name : {"train", "train_clutter", "train_doors", "train_doors_near", "train_dynamic", "train_low"}) {
+    const World w = loadWorld(resolveWorldPath(name, kWorlds), 0.3);
+    std::set<std::string> seen;
+    for (const Obstacle& o : w.obstacles) {
+      if (!o.movable || !seen.insert(o.model).second) continue;
+      EXPECT_EQ(o.model_x, o.pose.p.x) << name << " " << o.name;
+      EXPECT_EQ(o.model_y, o.pose.p.y) << name << " " << o.name;
+    }
+    EXPECT_FALSE(seen.empty()) << name;
+  }
+  // train_structures: the corridor worlds' traps, pockets and corridors as re-placed models of two or three
+  // walls each, whose origin lies between the walls, none of which stands on it.
+  const World structures = loadWorld(resolveWorldPath("train_structures", kWorlds), 0.3);
+  EXPECT_TRUE(structures.randomizer.enabled);
+  EXPECT_TRUE(structures.warnings.empty());
+  EXPECT_EQ(structures.episodes.size(), 32u);
+  std::map<std::string, int> walls;
+  for (const Obstacle& o : structures.obstacles) {
+    if (!o.movable || o.model.rfind("random_box_structure", 0) != 0) continue;
+    ++walls[o.model];
+    EXPECT_GT(std::hypot(o.pose.p.x - o.model_x, o.pose.p.y - o.model_y), 0.5) << o.name;
+  }
+  EXPECT_EQ(walls.size(), 6u);
+  for (const auto& [model, count] : walls) EXPECT_GE(count, 2) << model;
 }
 
 TEST(World, ShippedWorldsWithMovers) {

@@ -75,6 +75,10 @@ class TriMesh;
 struct Obstacle {
   std::string name;  // "model::link::collision", as Gazebo scopes it
   std::string model;
+  // Where the model's own frame lies in the plane: the centre about which a re-placed model keeps its room (a
+  // trap of three walls has none of them at its middle). NaN where no file said (a world built in code): the
+  // model's first collision stands for it.
+  double model_x = std::numeric_limits<double>::quiet_NaN(), model_y = std::numeric_limits<double>::quiet_NaN();
   ShapeType type = ShapeType::Box;
   Vec3 size;
   Transform pose;
