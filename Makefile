@@ -31,7 +31,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud retrain-memory pilot-memory pilot-structures pilot-long evaluate-corridors status carry queue clean
+  retrain-dynamic retrain-randomised retrain-cloud retrain-memory retrain-memory-structures pilot-memory pilot-structures pilot-structures-220k pilot-long evaluate-corridors status carry queue clean
 
 all: build
 
@@ -138,6 +138,11 @@ PICKED_RUN := config.yaml,evals.csv,episodes.csv,selected.pt,validation.csv
 
 # The memory pilot (issue 38), on validation worlds only: recurrent and stacked SAC-Dense, seeds 0 and 1, beside the
 # memoryless thesis-method runs, all scored on validation_corridors and validation_traps.
+# The grid with memory trained among local minima (config/grids/memory_structures.yaml): the memory grid's five
+# combinations x 3 seeds in train_structures at 220,000 steps, the pilots' choice on the corridor validation worlds.
+retrain-memory-structures: build venv
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/memory_structures.yaml
+
 pilot-memory: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_memory_gru.yaml
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_memory_stack.yaml
@@ -152,6 +157,11 @@ pilot-memory: build venv
 # on the corridor validation worlds beside the memory pilot's runs (config/grids/pilot_structures.yaml, its rule).
 pilot-structures: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_structures.yaml
+
+# The same runs at 220,000 steps (config/grids/pilot_structures_220k.yaml): here they were the 110,000-step pilot's
+# runs resumed; a clone without runs/pilot_structures trains them from the start.
+pilot-structures-220k: build venv
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_structures_220k.yaml
 
 # The issue's held-back corridor and local-minimum figures are at a 1,000-step limit: their stand-in on the corridor
 # validation worlds (no test world), SAC-Dense's three seeds of the thesis-method grid, the grid with memory and the

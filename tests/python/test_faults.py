@@ -46,10 +46,15 @@ def output(log):
     return log.read()
 
 
-def node_pid(launch, name, timeout=60):
-    """The pid of roslaunch's child node `name` (its command line carries __name:=<name>)."""
+def node_pid(launch, name, log, timeout=120):
+    """The pid of roslaunch's child node `name` (its command line carries __name:=<name>). The trainer's start
+    (torch's import, the simulator's world) takes seconds on an idle machine and far longer on one whose cores are
+    all taken; a roslaunch that exited first fails at once, with what it said."""
     deadline = time.time() + timeout
     while time.time() < deadline:
+        if launch.poll() is not None:
+            raise AssertionError("roslaunch %d exited (%d) before node %s started:\n%s" % (
+                launch.pid, launch.returncode, name, output(log)[-3000:]))
         for entry in os.listdir("/proc"):
             if not entry.isdigit():
                 continue
@@ -63,7 +68,8 @@ def node_pid(launch, name, timeout=60):
             if ppid == launch.pid and ("__name:=%s" % name).encode() in argv:
                 return int(entry)
         time.sleep(0.05)
-    raise AssertionError("no node %s under roslaunch %d" % (name, launch.pid))
+    raise AssertionError("no node %s under roslaunch %d after %d s:\n%s" % (name, launch.pid, timeout,
+                                                                         output(log)[-3000:]))
 
 
 def wait_for(predicate, timeout, poll=0.1):
@@ -116,7 +122,7 @@ def test_kill_9_of_the_trainer_at_random_moments_always_leaves_a_run_that_resume
         args = dict(resume=run) if (run / "config.yaml").exists() else dict(run_dir=run, config=config)
         launch, log = start(tmp_path, algorithm="sac", reward="sparse", **args)
         try:
-            trainer = node_pid(launch, "trainer")
+            trainer = node_pid(launch, "trainer", log)
             if attempt % 2:
                 # Aimed at a write: wait for the trainer to be under way, then for a temporary to appear.
                 assert wait_for(lambda: len(rows(run / "episodes.csv")) >= 2, 120), output(log)
@@ -161,7 +167,7 @@ def test_a_node_killed_under_the_trainer_leaves_a_checkpoint_to_resume_from(tmp_
     run = tmp_path / "run"
     launch, log = start(tmp_path, algorithm="td3", reward="dense", run_dir=run, config=config)
     try:
-        victim = node_pid(launch, node)
+        victim = node_pid(launch, node, log)
         assert wait_for(lambda: len(rows(run / "episodes.csv")) >= 3, 120), output(log)
         os.kill(victim, signal.SIGKILL)
         launch.wait(timeout=60)

@@ -1,6 +1,8 @@
 """Nothing the project starts is reachable from the network: every socket that the simulator, the mapper, the
-trainer and the recorder listen on, TCP and UDP, is bound to loopback (ss, from the kernel's own tables)."""
+trainer and the recorder listen on, TCP and UDP, is bound to loopback (ss, from the kernel's own tables); and a
+private master's port is one that no node's own ports can take before roslaunch binds it."""
 import os
+import socket
 import subprocess
 import time
 
@@ -68,3 +70,42 @@ def test_the_preload_is_what_keeps_roscpps_xmlrpc_off_the_network(tmp_path):
         assert [r for r in rows if r[2] == '"sim_node"' and r[1].startswith(("0.0.0.0:", "*:", "[::]:"))], rows
     finally:
         rosenv.stop(launch, grace=20)
+
+
+def bindable(port):
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        try:
+            s.bind(("127.0.0.1", port))
+            return True
+        except OSError:
+            return False
+
+
+class Draws:
+    """A random source that draws the given ports in turn."""
+    def __init__(self, ports):
+        self.ports = list(ports)
+
+    def randrange(self, low, high):
+        port = self.ports.pop(0)
+        assert low <= port < high, (low, port, high)
+        return port
+
+
+def test_a_masters_port_lies_below_the_ephemeral_range_and_is_not_one_taken():
+    with open("/proc/sys/net/ipv4/ip_local_port_range") as f:
+        ephemeral = int(f.read().split()[0])
+    for _ in range(50):
+        assert rosenv.PORT_FLOOR <= rosenv.free_port() < ephemeral
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as taken:
+        taken.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        for port in range(rosenv.PORT_FLOOR + 7, ephemeral):
+            try:
+                taken.bind(("127.0.0.1", port))
+                break
+            except OSError:
+                continue
+        taken.listen(1)
+        busy = taken.getsockname()[1]
+        other = next(p for p in range(busy + 1, ephemeral) if bindable(p))
+        assert rosenv.free_port(Draws([busy, busy, other])) == other

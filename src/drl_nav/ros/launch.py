@@ -3,6 +3,7 @@ launches in process groups of their own, one way to stop them, and waiting for s
 rospy: the grid and the tools that start ROS processes do not talk to ROS themselves."""
 import contextlib
 import os
+import random
 import signal
 import socket
 import subprocess
@@ -14,7 +15,33 @@ import rosgraph  # the master's API: asking it needs no rospy
 LOOPBACK_LIBRARY = "libdrl_nav_loopback.so"  # src/loopback: wildcard binds go to loopback
 
 
-def free_port():
+# Masters' ports come from below the kernel's ephemeral range: a port the kernel handed out (bind to 0) is free
+# again the moment it is returned, and every node of a running grid takes its XML-RPC and TCPROS ports from that
+# range, so one of them could take a master's port in the second before roslaunch binds it. Ray's workers use
+# 10002-19999 by default, hence the floor.
+PORT_FLOOR = 20000
+
+
+def _ephemeral_low():
+    try:
+        with open("/proc/sys/net/ipv4/ip_local_port_range") as f:
+            return int(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return 32768
+
+
+def free_port(rng=random.SystemRandom()):
+    """A loopback TCP port nobody listens on now, for a private master, drawn below the ephemeral range (the
+    kernel's own pick where that range leaves no room)."""
+    low = _ephemeral_low()
+    for _ in range(100 if low > PORT_FLOOR + 100 else 0):
+        port = rng.randrange(PORT_FLOOR, low)
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+            try:
+                s.bind(("127.0.0.1", port))
+            except OSError:
+                continue
+            return port
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
