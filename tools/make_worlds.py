@@ -2,7 +2,7 @@
 """Writes the shipped worlds (train, train_clutter, train_doors, train_doors_near, validation, validation_open,
 sparse, cluttered), the worlds with moving obstacles (train_dynamic, validation_dynamic, validation_crowd,
 sparse_dynamic, crowd), those of narrow corridors and local minima (corridors, validation_corridors,
-validation_traps, and train_structures to train in), those with obstacles below the scan plane (train_low,
+validation_traps, and train_structures and train_partitions to train in), those with obstacles below the scan plane (train_low,
 validation_low, low_obstacles) and their fixed episodes.
 
 The output is committed; run this only to change the worlds:
@@ -23,6 +23,7 @@ import numpy as np
 HALF = 10.0          # walls enclose [-10, 10]^2
 WALL_T = 0.2         # wall thickness
 WALL_H = 1.0
+PARTITION_WALL = 20.0  # each wall of a sliding partition: its door may lie 9 m off the middle either way
 ROBOT_RADIUS = 0.3   # same value as the simulator's robot/radius
 EPISODE_CLEARANCE = 0.55  # starts and goals keep this much space to any obstacle
 TRAIN_CLEARANCE = 0.6    # the randomizer keeps a re-placed box this far (beyond its circle and the robot) from them
@@ -128,6 +129,14 @@ class Structure(Shape):
         return self.model_sdf([("wall_%d" % i, f"{px:.3f} {py:.3f} {WALL_H / 2:.3f} 0 0 {pyaw:.4f}",
                                 "<box><size>%.3f %.3f %.3f</size></box>" % (length, WALL_T, WALL_H))
                                for i, (px, py, pyaw, length) in enumerate(self.parts)])
+
+
+def partition(door, length=PARTITION_WALL):
+    """Two walls in line with a door `door` wide between them at the model's origin: a partition from wall to wall
+    that the simulator slides along itself, each wall so long that the door may lie anywhere in the world and the
+    partition still meets the world's walls (the part beyond them is never seen)."""
+    off = door / 2 + length / 2
+    return [(-off, 0.0, 0.0, length), (off, 0.0, 0.0, length)]
 
 
 def trap(width, depth):
@@ -365,15 +374,21 @@ def corridor_world(rng):
     return shapes
 
 
-def randomizer(clearance):
+def randomizer(clearance, partitions=None):
     """The plugin that has the simulator re-place the random_box_* models on every reset, each keeping
-    `clearance` (m) beyond its bounding circle and the robot's radius from the start and the goal."""
-    return f"""    <!-- drl_nav re-places the random_box_* models on every reset; Gazebo ignores this plugin. -->
+    `clearance` (m) beyond its bounding circle and the robot's radius from the start and the goal.
+    partitions: (slide, shift) (m) for the random_partition_* models, which the simulator slides along themselves
+    and shifts across and turns together by a quarter turn (world.h)."""
+    extra = "" if partitions is None else (
+        "      <partition_prefix>random_partition</partition_prefix>\n"
+        "      <partition_slide>%g</partition_slide>\n      <partition_shift>%g</partition_shift>\n" % partitions)
+    what = "random_box_* models" if partitions is None else "random_box_* and random_partition_* models"
+    return f"""    <!-- drl_nav re-places the {what} on every reset; Gazebo ignores this plugin. -->
     <plugin name="drl_nav_randomizer" filename="drl_nav_randomizer">
       <model_prefix>random_box</model_prefix>
       <region>-9.2 -9.2 9.2 9.2</region>
       <clearance>{clearance}</clearance>
-    </plugin>
+{extra}    </plugin>
 """
 
 
@@ -573,6 +588,7 @@ def main(out_dir):
     corridor_worlds(out_dir)
     low_worlds(out_dir, doors, boxes)
     structure_world(out_dir, tr)
+    partition_world(out_dir, tr)
 
 
 def structure_world(out_dir, train_fixed):
@@ -589,6 +605,27 @@ def structure_world(out_dir, train_fixed):
                          "two\n     U-shaped traps, two dead-end pockets, two 1.0-1.3 m corridors, three 3 m walls and "
                          "12 boxes\n     and cylinders that the simulator re-places at random on every reset.",
                          randomizer(TRAIN_CLEARANCE))
+
+
+def partition_world(out_dir, train_fixed):
+    """train_partitions: train_structures with two partitions from wall to wall, each with one 1.0-1.3 m door, that
+    the simulator slides and turns on every reset: the corridor worlds' serpentine, whose door lies anywhere, so
+    that a policy must search along a partition for its door instead of learning where a layout keeps it. The
+    partitions lie 3.3 m either side of the middle, shifted by up to 1.7 m (never nearer each other than 3.2 m),
+    each door up to 9 m from the middle along its partition."""
+    rng = random.Random(71)
+    parts = [Structure("random_partition_%d" % k, 0.0, y, 0.0, partition(rng.uniform(1.0, 1.3)))
+             for k, y in enumerate((-3.3, 3.3))]
+    shapes = scatter_structures(rng, list(train_fixed) + parts, 6, "random_box_structure", (-8, -8, 8, 8), gap=1.0)
+    shapes = scatter_walls(rng, shapes, 3, "random_box_wall", (-8, -8, 8, 8), gap=1.0, length=3.0)
+    shapes = scatter(rng, shapes, 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.4, 1.0), cylinders=0.3)
+    write_training_world(out_dir, "train_partitions", shapes, train_fixed, 72,
+                         "Training world of doors to search for: train_structures.sdf's kinds (train.sdf's walls and "
+                         "four\n     blocks; two U-shaped traps, two dead-end pockets, two 1.0-1.3 m corridors, "
+                         "three 3 m walls and 12\n     boxes and cylinders re-placed at random on every reset) and "
+                         "two partitions from wall to wall,\n     each with one 1.0-1.3 m door, that the simulator "
+                         "slides and turns on every reset.",
+                         randomizer(TRAIN_CLEARANCE, partitions=(9.0, 1.7)))
 
 
 def low_worlds(out_dir, doors, door_boxes):

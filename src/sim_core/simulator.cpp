@@ -461,11 +461,27 @@ void Simulator::placeMovables(const Pose2D& start, const std::array<double, 2>& 
   if (!world_.randomizer.enabled) return;
   const Randomizer& rz = world_.randomizer;
   // Each model moves rigidly: all its collisions keep their pose relative to the first one.
-  std::map<std::string, std::vector<std::size_t>> models;
-  for (std::size_t i = 0; i < world_.obstacles.size(); ++i)
-    if (world_.obstacles[i].movable) models[world_.obstacles[i].model].push_back(i);
-  std::uniform_real_distribution<double> ux(rz.xmin, rz.xmax), uy(rz.ymin, rz.ymax), uyaw(-M_PI, M_PI);
+  std::map<std::string, std::vector<std::size_t>> models, partitions;
+  for (std::size_t i = 0; i < world_.obstacles.size(); ++i) {
+    const Obstacle& ob = world_.obstacles[i];
+    if (!ob.movable) continue;
+    const bool partition = !rz.partition_prefix.empty() && ob.model.rfind(rz.partition_prefix, 0) == 0;
+    (partition ? partitions : models)[ob.model].push_back(i);
+  }
   std::vector<std::pair<Vec3, double>> placed;  // centre, radius
+  // Partitions first, so that the boxes keep off their doors. A world without partitions draws nothing here and
+  // every box lands where it always did.
+  if (!partitions.empty()) placePartitions(partitions, start, goal, placed);
+  // And where there are partitions, every re-placed model keeps a lane free beside a partition or a fixed obstacle
+  // where it otherwise keeps 5 cm: a partition narrows the world to bands, and in a band a trap 5 cm from a fixed
+  // block sealed off the start or the goal (3 episodes of 40, by ReachGrid). Between two re-placed models it keeps
+  // 5 cm still, which their circles of room exceed: a lane there parked a third of them. A world without
+  // partitions keeps its 5 cm and its every draw.
+  std::vector<const Obstacle*> partition_walls;
+  for (const auto& [model, idx] : partitions)
+    for (std::size_t i : idx) partition_walls.push_back(&world_.obstacles[i]);
+  const double gap = partitions.empty() ? 0.05 : 2 * config_.robot.radius + 0.2;
+  std::uniform_real_distribution<double> ux(rz.xmin, rz.xmax), uy(rz.ymin, rz.ymax), uyaw(-M_PI, M_PI);
   for (const auto& [model, idx] : models) {
     // The draw puts the model's first collision at (x, y, yaw); the room it needs is a circle about the model's
     // own origin, which for a box or a table is that collision's centre (offset 0, every draw as it always was)
@@ -486,8 +502,11 @@ void Simulator::placeMovables(const Pose2D& start, const std::array<double, 2>& 
       const double cx = x + std::cos(yaw) * lx - std::sin(yaw) * ly, cy = y + std::sin(yaw) * lx + std::cos(yaw) * ly;
       const double keep = radius + config_.robot.radius + rz.clearance;
       if (std::hypot(cx - start.x, cy - start.y) < keep || std::hypot(cx - goal[0], cy - goal[1]) < keep) continue;
-      if (world_.clearance(cx, cy, nullptr, false) < radius + 0.05) continue;
+      if (world_.clearance(cx, cy, nullptr, false) < radius + gap) continue;
       if (actorPathGap(world_.actors, cx, cy) < radius + 0.05) continue;  // an actor never walks through a box
+      if (std::any_of(partition_walls.begin(), partition_walls.end(),
+                      [&](const Obstacle* w) { return w->planarDistance(cx, cy) < radius + gap; }))
+        continue;
       ok = std::all_of(placed.begin(), placed.end(), [&](const auto& p) {
         return std::hypot(p.first.x - cx, p.first.y - cy) >= p.second + radius + 0.05;
       });
@@ -498,12 +517,70 @@ void Simulator::placeMovables(const Pose2D& start, const std::array<double, 2>& 
     }
     // A box that finds no place is parked far outside the world rather than left in the way.
     if (!ok) delta = Transform::planar(1e4 + 10.0 * placed.size(), 1e4, 0);
-    const Vec3 origin = delta.apply(Vec3(ox, oy, 0));
-    for (std::size_t i : idx) {
-      world_.obstacles[i].model_x = origin.x, world_.obstacles[i].model_y = origin.y;
-      world_.obstacles[i].pose = delta * file_poses_[i].pose;
-      setGeomPose(ode_->obstacle_geoms[i], world_.obstacles[i].pose);
+    moveModel(idx, delta, ox, oy);
+  }
+}
+
+void Simulator::moveModel(const std::vector<std::size_t>& idx, const Transform& delta, double ox, double oy) {
+  const Vec3 origin = delta.apply(Vec3(ox, oy, 0));
+  for (std::size_t i : idx) {
+    world_.obstacles[i].model_x = origin.x, world_.obstacles[i].model_y = origin.y;
+    world_.obstacles[i].pose = delta * file_poses_[i].pose;
+    setGeomPose(ode_->obstacle_geoms[i], world_.obstacles[i].pose);
+  }
+}
+
+void Simulator::placePartitions(const std::map<std::string, std::vector<std::size_t>>& partitions,
+                                const Pose2D& start, const std::array<double, 2>& goal,
+                                std::vector<std::pair<Vec3, double>>& placed) {
+  const Randomizer& rz = world_.randomizer;
+  const double cx = 0.5 * (rz.xmin + rz.xmax), cy = 0.5 * (rz.ymin + rz.ymax);
+  const double turn = std::uniform_int_distribution<int>(0, 3)(placement_rng_) * 0.5 * M_PI;
+  std::uniform_real_distribution<double> uslide(-rz.partition_slide, rz.partition_slide),
+      ushift(-rz.partition_shift, rz.partition_shift);
+  const double keep = config_.robot.radius + rz.clearance;
+  std::vector<Vec3> doors;  // of the partitions placed so far, all parallel
+  for (const auto& [model, idx] : partitions) {
+    const Obstacle& first = file_poses_[idx.front()];
+    const double ox = first.model_x, oy = first.model_y;
+    // Half the door's width: its centre is the model's origin, so the nearest wall end is that far.
+    double door = kNoHit;
+    for (std::size_t i : idx) door = std::min(door, file_poses_[i].planarDistance(ox, oy));
+    const double yaw = first.pose.R.yaw() + turn;
+    const double ax = std::cos(yaw), ay = std::sin(yaw);
+    // The turned origin, before its slide and shift.
+    const double tx = cx + std::cos(turn) * (ox - cx) - std::sin(turn) * (oy - cy);
+    const double ty = cy + std::sin(turn) * (ox - cx) + std::cos(turn) * (oy - cy);
+    // A robot passes the door even with a fixed obstacle or a box beside it.
+    const double door_room = door + 2 * config_.robot.radius + 0.1;
+    bool ok = false;
+    Transform delta;
+    for (int attempt = 0; attempt < config_.reset.max_tries && !ok; ++attempt) {
+      const double u = uslide(placement_rng_), v = ushift(placement_rng_);
+      const double nx = tx + u * ax - v * ay, ny = ty + u * ay + v * ax;
+      if (nx < rz.xmin + door || nx > rz.xmax - door || ny < rz.ymin + door || ny > rz.ymax - door) continue;
+      if (world_.clearance(nx, ny, nullptr, false) < door_room) continue;
+      // Two parallel partitions closer than this would leave a strip between them that no robot drives along.
+      if (std::any_of(doors.begin(), doors.end(), [&](const Vec3& l) {
+            const double across = -ay * (nx - l.x) + ax * (ny - l.y);
+            return std::abs(across) < 2 * keep;
+          }))
+        continue;
+      const Transform d = Transform::planar(nx, ny, turn) * Transform::planar(ox, oy, 0).inverse();
+      ok = std::all_of(idx.begin(), idx.end(), [&](std::size_t i) {
+        Obstacle wall = file_poses_[i];
+        wall.pose = d * wall.pose;
+        return wall.planarDistance(start.x, start.y) >= keep && wall.planarDistance(goal[0], goal[1]) >= keep;
+      });
+      if (ok) {
+        delta = d;
+        doors.push_back(Vec3(nx, ny, 0));
+        placed.push_back({Vec3(nx, ny, 0), door_room});
+      }
     }
+    // Parked as a box is: the episode is drawn without it rather than with a start or goal in its wall.
+    if (!ok) delta = Transform::planar(1e4 + 50.0 * doors.size(), -1e4, 0) * Transform::planar(ox, oy, 0).inverse();
+    moveModel(idx, delta, ox, oy);
   }
 }
 

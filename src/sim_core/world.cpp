@@ -393,8 +393,45 @@ Randomizer parseRandomizer(const sdf::World& sdf_world, const std::string& label
       if (c.size() != 1 || !(c[0] >= 0)) throw WorldError(where + " <clearance> must be one number >= 0");
       r.clearance = c[0];
     }
+    if (p->HasElement("partition_prefix")) {
+      r.partition_prefix = text("partition_prefix");
+      if (r.partition_prefix.empty()) throw WorldError(where + " <partition_prefix> is empty");
+      if (r.partition_prefix.rfind(r.model_prefix, 0) == 0 || r.model_prefix.rfind(r.partition_prefix, 0) == 0)
+        throw WorldError(where + " <partition_prefix> '" + r.partition_prefix + "' and <model_prefix> '" +
+                         r.model_prefix + "' must not be prefixes of one another: a model would be both");
+      for (auto [child, value] : {std::pair<const char*, double*>{"partition_slide", &r.partition_slide},
+                                  {"partition_shift", &r.partition_shift}}) {
+        const auto v = parseNumbers(text(child));
+        if (v.size() != 1 || !(v[0] >= 0) || !std::isfinite(v[0]))
+          throw WorldError(where + " <" + child + "> must be one number >= 0");
+        *value = v[0];
+      }
+    }
   }
   return r;
+}
+
+// Partitions span the world, so they are checked as models here: their origin (the door's centre) must be known,
+// and they must be parallel, or two of them could cut the world into parts that no door joins.
+void markPartitions(World& world, const std::string& label) {
+  const Randomizer& r = world.randomizer;
+  const std::string where = label + ": drl_nav_randomizer: ";
+  std::map<std::string, const Obstacle*> first;
+  for (auto& ob : world.obstacles) {
+    if (ob.model.rfind(r.partition_prefix, 0) != 0) continue;
+    ob.movable = true;
+    if (!std::isfinite(ob.model_x) || !std::isfinite(ob.model_y))
+      throw WorldError(where + "partition " + ob.model + " has no model pose (its door's centre)");
+    first.emplace(ob.model, &ob);
+  }
+  if (first.empty()) throw WorldError(where + "no model name starts with '" + r.partition_prefix + "'");
+  if (!world.actors.empty() || !world.mover_groups.empty())
+    throw WorldError(where + "partitions are not re-placed in a world with actors or movers, whose paths they "
+                     "would cross");
+  const double yaw0 = first.begin()->second->pose.R.yaw();
+  for (const auto& [model, ob] : first)
+    if (std::abs(std::sin(ob->pose.R.yaw() - yaw0)) > 1e-6)
+      throw WorldError(where + "partition " + model + " is not parallel to " + first.begin()->first);
 }
 
 World buildWorld(sdf::Root& root, const sdf::Errors& errors, const std::string& label, const std::string& world_dir) {
@@ -417,6 +454,7 @@ World buildWorld(sdf::Root& root, const sdf::Errors& errors, const std::string& 
       throw WorldError(label + ": drl_nav_randomizer: no model name starts with '" + world.randomizer.model_prefix + "'");
   }
   parseMovers(sdf_world, label, world);  // after the movable boxes are known: movers are checked against the rest
+  if (!world.randomizer.partition_prefix.empty()) markPartitions(world, label);
   return world;
 }
 

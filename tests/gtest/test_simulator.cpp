@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "drl_nav/sim/episodes.h"
 #include "drl_nav/sim/simulator.h"
 
 using namespace drl_nav;
@@ -249,6 +250,92 @@ TEST(Simulator, TrainingTrapsAndCorridorsMoveAsOneAndFindRoom) {
     }
   }
   EXPECT_GE(placed, drawn * 8 / 10) << placed << " of " << drawn << " structures found room";
+}
+
+TEST(Simulator, TrainingPartitionsSlideTurnAndKeepTheGoalReachable) {
+  // train_partitions' two partitions run from wall to wall with one door each. On every reset each keeps its
+  // shape, stays parallel to the other and far enough from it to drive between, keeps its walls clear of the start
+  // and the goal, and its door inside the world; the doors move along the partitions and the partitions turn, so
+  // no door is where it was; and every goal is reachable from its start with every re-placed model in the way.
+  SimConfig c;
+  const World file = loadWorld(kWorlds + "/train_partitions.sdf", c.robot.radius);
+  auto partitions_of = [](const World& w) {
+    std::map<std::string, std::vector<const Obstacle*>> m;
+    for (const auto& ob : w.obstacles)
+      if (ob.model.rfind("random_partition", 0) == 0) m[ob.model].push_back(&ob);
+    return m;
+  };
+  const auto in_file = partitions_of(file);
+  ASSERT_EQ(in_file.size(), 2u);
+  const double keep = c.robot.radius + file.randomizer.clearance;
+  Simulator sim(file, c);
+  Simulator twin(file, c);
+  std::set<long> headings;
+  double door_min = kNoHit, door_max = -kNoHit;
+  int placed = 0, drawn = 0, reachable = 0, parked_models = 0;
+  const int episodes = 40;
+  for (int episode = 0; episode < episodes; ++episode) {
+    ResetOptions r;
+    r.seed = 100 + episode;
+    sim.reset(r);
+    twin.reset(r);
+    const Observation& o = sim.observation();
+    const auto now = partitions_of(sim.world());
+    const auto twin_now = partitions_of(twin.world());
+    std::vector<std::array<double, 3>> doors;  // x, y, heading
+    for (const auto& [model, parts] : now) {
+      const auto& before = in_file.at(model);
+      ASSERT_EQ(parts.size(), 2u) << model;
+      EXPECT_NEAR(std::hypot(parts[1]->pose.p.x - parts[0]->pose.p.x, parts[1]->pose.p.y - parts[0]->pose.p.y),
+                  std::hypot(before[1]->pose.p.x - before[0]->pose.p.x, before[1]->pose.p.y - before[0]->pose.p.y),
+                  1e-9) << model;
+      EXPECT_NEAR(wrapAngle(parts[1]->pose.R.yaw() - parts[0]->pose.R.yaw()), 0.0, 1e-9) << model;
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        // The same seed places it to the last bit.
+        EXPECT_EQ(parts[i]->pose.p.x, twin_now.at(model)[i]->pose.p.x) << model;
+        EXPECT_EQ(parts[i]->pose.p.y, twin_now.at(model)[i]->pose.p.y) << model;
+      }
+      ++drawn;
+      const double dx = parts[0]->model_x, dy = parts[0]->model_y;
+      if (std::abs(dx) > 9.2 || std::abs(dy) > 9.2) continue;  // parked: found no place
+      ++placed;
+      for (const Obstacle* p : parts) {
+        EXPECT_GE(p->planarDistance(o.pose.x, o.pose.y), keep - 1e-9) << model << " episode " << episode;
+        EXPECT_GE(p->planarDistance(o.goal_x, o.goal_y), keep - 1e-9) << model << " episode " << episode;
+      }
+      const double heading = parts[0]->pose.R.yaw();
+      headings.insert(std::lround(std::fmod(heading + 2 * M_PI, M_PI) / (0.5 * M_PI)) % 2);
+      const double along = std::cos(heading) * dx + std::sin(heading) * dy;
+      door_min = std::min(door_min, along), door_max = std::max(door_max, along);
+      doors.push_back({dx, dy, heading});
+    }
+    if (doors.size() == 2) {
+      EXPECT_NEAR(std::sin(doors[0][2] - doors[1][2]), 0.0, 1e-9);
+      const double across = -std::sin(doors[0][2]) * (doors[1][0] - doors[0][0]) +
+                            std::cos(doors[0][2]) * (doors[1][1] - doors[0][1]);
+      EXPECT_GE(std::abs(across), 2 * keep) << "episode " << episode;
+    }
+    // Every model where this reset put it, as a fixed obstacle: the way a disc of the robot's radius can drive.
+    // (A model that found no place is parked far outside, where it would only stretch the grid.)
+    World frozen = sim.world();
+    frozen.obstacles.clear();
+    for (Obstacle ob : sim.world().obstacles)
+      if (std::abs(ob.pose.p.x) < 1e3) ob.movable = false, frozen.obstacles.push_back(ob);
+      else ++parked_models;
+    const ReachGrid grid(frozen, c.robot.radius, 0.1);
+    const auto dist = grid.distancesFrom(grid.cell(o.pose.x, o.pose.y));
+    const int goal = grid.cell(o.goal_x, o.goal_y);
+    if (goal >= 0 && std::isfinite(dist[goal])) ++reachable;
+  }
+  EXPECT_GE(placed, drawn * 9 / 10) << placed << " of " << drawn << " partitions found a place";
+  EXPECT_EQ(headings.size(), 2u) << "the partitions never turned";
+  EXPECT_GT(door_max - door_min, 8.0) << "the doors stayed between " << door_min << " and " << door_max;
+  // A model that keeps a lane beside the partitions and blocks finds no place more often than in
+  // train_structures; most still do (200 resets parked 12 % of the re-placed collisions).
+  const auto movable = std::count_if(file.obstacles.begin(), file.obstacles.end(),
+                                     [](const Obstacle& ob) { return ob.movable; });
+  EXPECT_LE(parked_models, episodes * movable / 5) << parked_models << " collisions parked in " << episodes << " resets";
+  EXPECT_GE(reachable, episodes - 1) << reachable << " of " << episodes << " goals reachable";
 }
 
 TEST(Simulator, OdometryDriftsWithNoise) {

@@ -139,6 +139,53 @@ TEST(World, RandomizerPluginIsParsedAndChecked) {
       {"mem", "region"});
 }
 
+TEST(World, RandomizerPartitionsAreParsedAndChecked) {
+  // A partition is the model's origin (its door) between walls; each refusal names what is wrong.
+  auto plugin = [](const std::string& extra) {
+    return "<plugin name='drl_nav_randomizer' filename='x'><model_prefix>rb</model_prefix><region>-5 -5 5 5</region>" +
+           extra + "</plugin>" + boxModel("rb_1", "1 1 0 0 0 0", "0 0 0.25 0 0 0");
+  };
+  const std::string partitions = "<partition_prefix>door</partition_prefix><partition_slide>3</partition_slide>"
+                                 "<partition_shift>1</partition_shift>";
+  const std::string along = boxModel("door_a", "0 2 0 0 0 0", "-3 0 0.25 0 0 0");
+  const World w = loadWorldFromString(sdfWorld(plugin(partitions) + along), "mem");
+  EXPECT_EQ(w.randomizer.partition_prefix, "door");
+  EXPECT_DOUBLE_EQ(w.randomizer.partition_slide, 3.0);
+  EXPECT_DOUBLE_EQ(w.randomizer.partition_shift, 1.0);
+  ASSERT_EQ(w.obstacles.size(), 2u);
+  EXPECT_TRUE(w.obstacles[1].movable);
+  EXPECT_DOUBLE_EQ(w.obstacles[1].model_y, 2.0);
+  expectWorldError([&] { loadWorldFromString(sdfWorld(plugin(partitions)), "mem"); }, {"mem", "'door'"});
+  expectWorldError(
+      [&] {
+        loadWorldFromString(sdfWorld(plugin("<partition_prefix>door</partition_prefix><partition_slide>3"
+                                            "</partition_slide>") + along), "mem");
+      },
+      {"mem", "partition_shift"});
+  expectWorldError(
+      [&] {
+        loadWorldFromString(sdfWorld(plugin("<partition_prefix>door</partition_prefix><partition_slide>-1"
+                                            "</partition_slide><partition_shift>1</partition_shift>") + along),
+                            "mem");
+      },
+      {"partition_slide", ">= 0"});
+  expectWorldError(
+      [&] {
+        loadWorldFromString(sdfWorld(plugin("<partition_prefix>rb_</partition_prefix><partition_slide>3"
+                                            "</partition_slide><partition_shift>1</partition_shift>") + along),
+                            "mem");
+      },
+      {"partition_prefix", "prefixes of one another"});
+  // Two partitions across each other would cut the world into four parts that two doors cannot all join.
+  expectWorldError(
+      [&] {
+        loadWorldFromString(
+            sdfWorld(plugin(partitions) + along + boxModel("door_b", "2 0 0 0 0 1.5707963", "-3 0 0.25 0 0 0")),
+            "mem");
+      },
+      {"door_b", "not parallel"});
+}
+
 namespace {
 constexpr double kRes = 0.05, kLo = -10.0;
 constexpr int kCells = 400;
@@ -259,6 +306,24 @@ TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
   }
   EXPECT_EQ(walls.size(), 6u);
   for (const auto& [model, count] : walls) EXPECT_GE(count, 2) << model;
+  // train_partitions: train_structures' kinds and two partitions, each two walls in line with a 1.0-1.3 m door at
+  // the model's origin between them.
+  const World partitions = loadWorld(resolveWorldPath("train_partitions", kWorlds), 0.3);
+  EXPECT_TRUE(partitions.warnings.empty());
+  EXPECT_EQ(partitions.episodes.size(), 32u);
+  EXPECT_EQ(partitions.randomizer.partition_prefix, "random_partition");
+  std::map<std::string, std::vector<const Obstacle*>> doors;
+  for (const Obstacle& o : partitions.obstacles)
+    if (o.model.rfind("random_partition", 0) == 0) doors[o.model].push_back(&o);
+  ASSERT_EQ(doors.size(), 2u);
+  for (const auto& [model, parts] : doors) {
+    ASSERT_EQ(parts.size(), 2u) << model;
+    for (const Obstacle* o : parts) {
+      EXPECT_TRUE(o->movable) << o->name;
+      EXPECT_GE(2 * o->planarDistance(o->model_x, o->model_y), 1.0 - 1e-9) << o->name;
+      EXPECT_LE(2 * o->planarDistance(o->model_x, o->model_y), 1.3 + 1e-9) << o->name;
+    }
+  }
 }
 
 TEST(World, ShippedWorldsWithMovers) {

@@ -22,12 +22,14 @@ def test_bench_prints_one_json_line_with_the_contract_keys(tmp_path):
     assert set(figures["updates_per_s"]) == {"sac", "td3", "ddpg"}
     assert figures["step_latency_ms_p99"] >= figures["step_latency_ms_mean"] * 0.5
     assert figures["train_launch_steps_per_s"] > 0 and 0 < figures["lockstep_share_of_core"]
-    # Among 20 movers, beside the static run (the >= 0.8 goal is the bench's to show, not this test's).
+    # Among 20 movers, beside the static run (the >= 0.8 goal is the bench's to show, not this test's). The shares
+    # are bounded only against a wrong unit (a share of 100): on a machine busy with two trainings a 300-step
+    # run beside another gave 2.1, where these bounds were 2.
     assert figures["lockstep_movers20_steps_per_s"] > 0 and figures["core_movers20_steps_per_s"] > 0
-    assert 0 < figures["movers20_share_of_static"] < 2
+    assert 0 < figures["movers20_share_of_static"] < 10
     # Meshes beside the same boxes (the >= 0.7 goal, likewise, is the bench's).
     assert figures["mesh_triangles"] > 10000 and figures["mesh_walls_triangles"] > figures["mesh_triangles"]
-    assert 0 < figures["meshes_share_of_boxes"] < 2 and 0 < figures["mesh_walls_share_of_boxes"] < 2
+    assert 0 < figures["meshes_share_of_boxes"] < 10 and 0 < figures["mesh_walls_share_of_boxes"] < 10
     assert figures["core_meshes_steps_per_s"] > 0
     assert figures["lockstep_cloud_state_steps_per_s"] > 0 and figures["core_cloud_state_steps_per_s"] > 0
     assert 0 < figures["map_f1_movers10"] <= 1 and figures["map_precision_movers10"] <= figures["map_precision"]

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
@@ -178,6 +179,12 @@ class Simulator {
   Pose2D drawStart();
   std::array<double, 2> drawGoal(const Pose2D& start, double max_distance);
   void placeMovables(const Pose2D& start, const std::array<double, 2>& goal);
+  // The randomiser's partitions (world.h), each model's collisions by index; adds each door to `placed` (centre,
+  // radius), which the boxes placed after them keep off.
+  void placePartitions(const std::map<std::string, std::vector<std::size_t>>& partitions, const Pose2D& start,
+                       const std::array<double, 2>& goal, std::vector<std::pair<Vec3, double>>& placed);
+  // Moves a model's collisions rigidly by `delta`; (ox, oy): the model's origin in the file.
+  void moveModel(const std::vector<std::size_t>& idx, const Transform& delta, double ox, double oy);
   void checkFree(const char* what, double x, double y, bool include_movable = true) const;
   // Clear of the actors where they stand at t = 0, by `need` m.
   bool clearOfActors(double x, double y, double need) const;

@@ -22,13 +22,22 @@ class WorldError : public std::runtime_error {
 //     <model_prefix>random_box</model_prefix>
 //     <region>-9 -9 9 9</region>      <!-- xmin ymin xmax ymax -->
 //     <clearance>0.6</clearance>      <!-- free space kept around robot and goal -->
+//     <!-- optional: partitions from wall to wall with a door, the model's origin at the door's centre -->
+//     <partition_prefix>random_partition</partition_prefix>
+//     <partition_slide>9</partition_slide>  <!-- m the door moves along its partition, either way -->
+//     <partition_shift>2</partition_shift>  <!-- m the partition moves across itself, either way -->
 //   </plugin>
 // Gazebo ignores the plugin it cannot load; the models stay where the file puts them.
+// A partition cannot be re-placed as a box is, anywhere in a circle of room: it spans the world. It slides along
+// itself, which moves its door, and across itself, and all of them turn together by a quarter turn about the
+// region's centre, so that a policy never meets the same door twice and cannot learn where doors are.
 struct Randomizer {
   bool enabled = false;
   std::string model_prefix;
   double xmin = 0, ymin = 0, xmax = 0, ymax = 0;
   double clearance = 0.6;
+  std::string partition_prefix;  // empty: no partitions
+  double partition_slide = 0, partition_shift = 0;
 };
 
 struct Episode {
