@@ -205,6 +205,16 @@ TEST(Simulator, TrainingTablesMoveAsOneInsideTheWorld) {
   }
 }
 
+namespace {
+// The collisions of each model whose name starts with `prefix`, in the world's order.
+std::map<std::string, std::vector<const Obstacle*>> collisionsByModel(const World& w, const std::string& prefix) {
+  std::map<std::string, std::vector<const Obstacle*>> m;
+  for (const auto& ob : w.obstacles)
+    if (ob.model.rfind(prefix, 0) == 0) m[ob.model].push_back(&ob);
+  return m;
+}
+}  // namespace
+
 TEST(Simulator, TrainingTrapsAndCorridorsMoveAsOneAndFindRoom) {
   // train_structures re-places U-shaped traps, pockets and corridors, three walls each or two, none of them at
   // the model's middle. Each keeps its shape; each finds room in the world, measured about the model's origin
@@ -213,12 +223,7 @@ TEST(Simulator, TrainingTrapsAndCorridorsMoveAsOneAndFindRoom) {
   SimConfig c;
   const World file = loadWorld(kWorlds + "/train_structures.sdf", c.robot.radius);
   Simulator sim(file, c);
-  auto walls_of = [](const World& w) {
-    std::map<std::string, std::vector<const Obstacle*>> m;
-    for (const auto& ob : w.obstacles)
-      if (ob.model.rfind("random_box_structure", 0) == 0) m[ob.model].push_back(&ob);
-    return m;
-  };
+  auto walls_of = [](const World& w) { return collisionsByModel(w, "random_box_structure"); };
   const auto in_file = walls_of(file);
   ASSERT_EQ(in_file.size(), 6u);
   const double keep = c.robot.radius + file.randomizer.clearance;
@@ -259,12 +264,7 @@ TEST(Simulator, TrainingPartitionsSlideTurnAndKeepTheGoalReachable) {
   // no door is where it was; and every goal is reachable from its start with every re-placed model in the way.
   SimConfig c;
   const World file = loadWorld(kWorlds + "/train_partitions.sdf", c.robot.radius);
-  auto partitions_of = [](const World& w) {
-    std::map<std::string, std::vector<const Obstacle*>> m;
-    for (const auto& ob : w.obstacles)
-      if (ob.model.rfind("random_partition", 0) == 0) m[ob.model].push_back(&ob);
-    return m;
-  };
+  auto partitions_of = [](const World& w) { return collisionsByModel(w, "random_partition"); };
   const auto in_file = partitions_of(file);
   ASSERT_EQ(in_file.size(), 2u);
   const double keep = c.robot.radius + file.randomizer.clearance;
