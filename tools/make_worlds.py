@@ -2,8 +2,8 @@
 """Writes the shipped worlds (train, train_clutter, train_doors, train_doors_near, validation, validation_open,
 sparse, cluttered), the worlds with moving obstacles (train_dynamic, validation_dynamic, validation_crowd,
 sparse_dynamic, crowd), those of narrow corridors and local minima (corridors, validation_corridors,
-validation_traps, and train_structures and train_partitions to train in), those with obstacles below the scan plane (train_low,
-validation_low, low_obstacles) and their fixed episodes.
+validation_traps, and train_structures and train_partitions to train in), those with obstacles below the scan
+plane (train_low, validation_low, low_obstacles) and their fixed episodes.
 
 The output is committed; run this only to change the worlds:
     /usr/bin/python3 tools/make_worlds.py worlds/
@@ -591,15 +591,20 @@ def main(out_dir):
     partition_world(out_dir, tr)
 
 
+def scatter_structure_kinds(rng, shapes):
+    """train_structures' re-placed models among `shapes`: two each of U-shaped traps, dead-end pockets and
+    1.0-1.3 m corridors, three 3 m walls and 12 boxes and cylinders."""
+    shapes = scatter_structures(rng, shapes, 6, "random_box_structure", (-8, -8, 8, 8), gap=1.0)
+    shapes = scatter_walls(rng, shapes, 3, "random_box_wall", (-8, -8, 8, 8), gap=1.0, length=3.0)
+    return scatter(rng, shapes, 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.4, 1.0), cylinders=0.3)
+
+
 def structure_world(out_dir, train_fixed):
     """train_structures: the local minima and narrow passages of the corridor worlds, for a policy to meet in
     training without any test layout: train.sdf's walls and four blocks, and re-placed on every reset two each of
     U-shaped traps, dead-end pockets and 1.0-1.3 m corridors, three 3 m walls and 12 boxes and cylinders, with
     train.sdf's clearance round the starts and goals."""
-    rng = random.Random(61)
-    shapes = scatter_structures(rng, list(train_fixed), 6, "random_box_structure", (-8, -8, 8, 8), gap=1.0)
-    shapes = scatter_walls(rng, shapes, 3, "random_box_wall", (-8, -8, 8, 8), gap=1.0, length=3.0)
-    shapes = scatter(rng, shapes, 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.4, 1.0), cylinders=0.3)
+    shapes = scatter_structure_kinds(random.Random(61), list(train_fixed))
     write_training_world(out_dir, "train_structures", shapes, train_fixed, 62,
                          "Training world of local minima and narrow passages: train.sdf's walls and four blocks, and "
                          "two\n     U-shaped traps, two dead-end pockets, two 1.0-1.3 m corridors, three 3 m walls and "
@@ -616,9 +621,7 @@ def partition_world(out_dir, train_fixed):
     rng = random.Random(71)
     parts = [Structure("random_partition_%d" % k, 0.0, y, 0.0, partition(rng.uniform(1.0, 1.3)))
              for k, y in enumerate((-3.3, 3.3))]
-    shapes = scatter_structures(rng, list(train_fixed) + parts, 6, "random_box_structure", (-8, -8, 8, 8), gap=1.0)
-    shapes = scatter_walls(rng, shapes, 3, "random_box_wall", (-8, -8, 8, 8), gap=1.0, length=3.0)
-    shapes = scatter(rng, shapes, 12, "random_box", (-9, -9, 9, 9), gap=0.8, size_range=(0.4, 1.0), cylinders=0.3)
+    shapes = scatter_structure_kinds(rng, list(train_fixed) + parts)
     write_training_world(out_dir, "train_partitions", shapes, train_fixed, 72,
                          "Training world of doors to search for: train_structures.sdf's kinds (train.sdf's walls and "
                          "four\n     blocks; two U-shaped traps, two dead-end pockets, two 1.0-1.3 m corridors, "
