@@ -391,6 +391,54 @@ def test_successes_are_split_by_goals_behind_walls(tmp_path):
     assert walls.behind_walls_table(cells, {"sparse": (set(), 4)}) is None
 
 
+def test_partitions_between_start_and_goal_are_counted_however_the_straight_line_runs(tmp_path):
+    def box(name, x, y, yaw, sx, sy=0.2):
+        return ("<model name='%s'><pose>%g %g 0 0 0 %g</pose><link name='l'><collision name='c'><geometry>"
+                "<box><size>%g %g 1</size></box></geometry></collision></link></model>" % (name, x, y, yaw, sx, sy))
+
+    # Partition 0 along y = 0 with a door at x = 0; partition 1 along x = 6 as boxes turned by 90 degrees, its
+    # second segment given as a box long in y; a block named like neither.
+    sdf = tmp_path / "w.sdf"
+    sdf.write_text("<sdf version='1.6'><world name='w'>%s</world></sdf>" % "".join(
+        [box("partition_0_a", -2.75, 0, 0, 4.5), box("partition_0_b", 2.75, 0, 0, 4.5),
+         box("partition_1_a", 6, -3, 1.5708, 4.0), box("partition_1_b", 6, 3, 0, 0.2, 4.0),
+         box("partitioned_block", 3, 3, 0, 1.0)]))
+    eps = tmp_path / "w.episodes.yaml"
+    eps.write_text(yaml.safe_dump([{"start": list(s), "goal": list(g)} for s, g in [
+        ([-3, -2, 0], [-3, -1]),  # both below partition 0, left of partition 1
+        ([0, -2, 0], [0, 2]),     # straight through partition 0's door: still beyond it
+        ([-3, -2, 0], [8, 2]),    # across both
+        ([8, -2, 0], [8, 2]),     # across partition 0 right of partition 1, beyond its walls' ends
+        ([3, 3.5, 0], [3, 5]),    # around the block only
+    ]]))
+    assert walls.partitions_between(str(sdf), str(eps)) == [0, 1, 2, 1, 0]
+    assert walls.partitions_between(str(sdf), str(eps), prefix="wall") is None
+    # One partition of three segments (cluttered's partition_a, _b, _c) is one line.
+    sdf.write_text("<sdf version='1.6'><world name='w'>%s</world></sdf>" % "".join(
+        box("partition_" + k, x, 0, 0, 3.0) for k, x in (("a", -4), ("b", 0), ("c", 4))))
+    assert walls.partitions_between(str(sdf), str(eps)) == [0, 1, 1, 1, 0]
+
+
+def test_successes_are_split_by_partitions_crossed_for_each_grid_set_beside(tmp_path):
+    cells = {}
+    for folder, per_seed in (("here", [[0, 1, 2, 3], [1]]), ("there", [[0]])):
+        pol = tmp_path / folder
+        for seed, goals in enumerate(per_seed):
+            d = make_run(pol, "sac", "dense", seed, (4, len(goals)))
+            summary = json.loads((d / "eval_cluttered.json").read_text())
+            summary["bags"][0]["episodes"] = [{"index": i, "outcome": "goal" if i in goals else "timeout"}
+                                              for i in range(4)]
+            (d / "eval_cluttered.json").write_text(json.dumps(summary))
+        cells[folder], _ = collect.collect(str(pol))
+    groups = [("", cells["here"]), (" (`there/`)", cells["there"])]
+    lines = walls.beyond_partitions_table(groups, {"sparse": None, "cluttered": [0, 1, 1, 2]}).splitlines()
+    assert lines[0] == "| Algorithm | Cluttered: 0 (of 1) | Cluttered: 1 (of 2) | Cluttered: 2 (of 1) |"
+    assert lines[2:] == ["| SAC-Dense | 0.5 (1, 0) | 1.5 (2, 1) | 0.5 (1, 0) |",
+                         "| SAC-Dense (`there/`) | 1.0 (1) | 0.0 (0) | 0.0 (0) |"]
+    # A world whose episodes all stay on one side has nothing to split.
+    assert walls.beyond_partitions_table(groups, {"cluttered": [0, 0, 0, 0]}) is None
+
+
 def test_collisions_are_told_apart_by_the_height_of_what_they_hit(tmp_path):
     # A wall, a 0.2 m box under the scan plane and a table (its top 0.335-0.375 m over a leg): in the SDF as posed
     # models whose links are lifted, as make_worlds writes them.

@@ -1,7 +1,7 @@
 """docs/results.md from a folder of published runs: the thesis's Tables 4.2 and 4.3 with the mean and 95 %
 confidence interval across seeds, the thesis's figures beside ours, how the episodes end, what the collisions hit
-(below, above or across the scan plane), goals behind walls, how the runs were trained, one figure per metric, and
-statements checked against the numbers."""
+(below, above or across the scan plane), goals behind walls and beyond partitions, how the runs were trained, one
+figure per metric, and statements checked against the numbers."""
 import math
 import os
 
@@ -15,7 +15,7 @@ from drl_nav.analysis.heights import SCAN_PLANE, collision_heights_table, obstac
 from drl_nav.analysis.method import method_text, validation_text
 from drl_nav.analysis.movers import movers_findings, movers_text
 from drl_nav.analysis.tables import episodes_of, grids_table, outcomes_table, runs_table, world_table
-from drl_nav.analysis.walls import behind_walls_table, goals_behind_walls
+from drl_nav.analysis.walls import beyond_partitions_table, behind_walls_table, goals_behind_walls, partitions_between
 from drl_nav.common import files
 from drl_nav.common.names import WORLDS
 from drl_nav.common.paths import world_variant
@@ -138,9 +138,18 @@ def report(policies, out_md, notes=None, worlds_dir=None, title=None, shipped_re
         parts += ["## Goals behind a wall", "",
                   "Successes, mean over seeds (per seed in brackets), on the episodes whose straight line from "
                   "start to goal crosses a wall (a box at least 3.5 m long: in `cluttered` a segment of the "
-                  "partition; `sparse` has none inside), and on the others. The policy's state holds the goal's "
-                  "bearing and 21 sector minima but no memory, so a goal behind a wall asks it to find a door it "
-                  "may not see.", "", walls, ""]
+                  "partition; `sparse` has none inside), and on the others. The thesis's state holds the goal's "
+                  "bearing and 21 sector minima but no memory, so a goal behind a wall asks the policy to find a "
+                  "door it may not see.", "", walls, ""]
+    crossed = {w: partitions_between(base + ".sdf", base + ".episodes.yaml") for w, base in bases.items()}
+    beyond = beyond_partitions_table([("", cells)] + [(" (`%s/`)" % f, c) for f, c in compared], crossed) \
+        if cells else None
+    if beyond:
+        parts += ["## Goals beyond partitions", "",
+                  "Successes, mean over seeds (per seed in brackets), by how many partitions lie between start and "
+                  "goal (walls across the world whose doors a path must pass, however it runs: the boxes named "
+                  "`partition_*`), this grid's runs and those set beside it. Each column is one world's episodes "
+                  "with that many partitions between their start and goal.", "", beyond, ""]
     method = method_text(runs, shipped_rewards)
     if method:
         parts += ["## How the runs were trained", "", method, ""]
