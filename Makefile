@@ -31,7 +31,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud retrain-memory retrain-memory-structures pilot-memory pilot-structures pilot-structures-220k pilot-partitions pilot-long evaluate-corridors status carry queue clean
+  retrain-dynamic retrain-randomised retrain-cloud retrain-memory retrain-memory-structures pilot-memory pilot-structures pilot-structures-220k pilot-partitions pilot-gamma pilot-long evaluate-corridors status carry queue clean
 
 all: build
 
@@ -167,6 +167,11 @@ pilot-structures-220k: build venv
 # corridor validation worlds only, by a rule written before its runs.
 pilot-partitions: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_partitions.yaml
+
+# The same SAC-Dense in train_structures with the discount 0.995 (config/grids/pilot_gamma.yaml): a longer horizon
+# for the door search, on the corridor validation worlds only, by a rule written before its runs.
+pilot-gamma: build venv
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_gamma.yaml
 
 # The issue's held-back corridor and local-minimum figures are at a 1,000-step limit: their stand-in on the corridor
 # validation worlds (no test world), SAC-Dense's three seeds of the thesis-method grid, the grid with memory and the
