@@ -589,6 +589,7 @@ def main(out_dir):
     low_worlds(out_dir, doors, boxes)
     structure_world(out_dir, tr)
     partition_world(out_dir, tr)
+    cluttered_validation_world(out_dir)
 
 
 def scatter_structure_kinds(rng, shapes):
@@ -659,6 +660,29 @@ def low_worlds(out_dir, doors, door_boxes):
         write_episodes(os.path.join(out_dir, name + ".episodes.yaml"), episodes(random.Random(seed + 100), shapes,
                                                                               count=count),
                        "The %d fixed episodes of %s.sdf, all reachable." % (count, name))
+
+
+def cluttered_validation_world(out_dir):
+    """A validation world of `cluttered`'s kind, by its recipe (a partition from wall to wall with two 1 m doors, a
+    dead-end pocket, a 0.9 m slot, 40 obstacles 1 m apart), another layout: the partition runs north-south. The
+    pick's own `validation` is easier (25 obstacles 1.2 m apart, no slot) and chooses the checkpoint, so its score
+    is no estimate for the cluttered kind; this one chooses nothing unless a rule says so."""
+    vc = walls()
+    vc += [wall("partition_a", 1.5, -10, 1.5, -6.5), wall("partition_b", 1.5, -5.5, 1.5, 3.0),
+           wall("partition_c", 1.5, 4.0, 1.5, 10)]
+    # Dead end: a U open to the east, 2 m wide and 3 m deep.
+    vc += [wall("dead_end_south", -8.0, -6.0, -5.0, -6.0), wall("dead_end_north", -8.0, -4.0, -5.0, -4.0),
+           wall("dead_end_back", -8.0, -6.1, -8.0, -3.9)]
+    # A narrow slot between two long blocks, north-south.
+    vc += [Shape("slot_south", "box", 6.0, 1.5, 0.0, (0.6, 3.0, 0.8)),
+           Shape("slot_north", "box", 6.0, 5.4, 0.0, (0.6, 3.0, 0.8))]
+    vc = scatter(random.Random(19), vc, 40, "clutter", (-9, -9, 9, 9), gap=1.0, size_range=(0.4, 0.9))
+    write_world(os.path.join(out_dir, "validation_cluttered.sdf"), "validation_cluttered", vc,
+                "Validation world of `cluttered`'s kind, another layout: 20 x 20 m, walled, a north-south partition\n"
+                "     with two 1 m doors, a 0.9 m slot, a dead-end pocket and 40 obstacles 1 m apart.")
+    write_episodes(os.path.join(out_dir, "validation_cluttered.episodes.yaml"),
+                   episodes(random.Random(25), vc, count=32),
+                   "The 32 fixed episodes of validation_cluttered.sdf, all reachable.")
 
 
 def corridor_worlds(out_dir):

@@ -227,7 +227,7 @@ bool reachable(const std::vector<char>& free, const Episode& e) {
 TEST(World, ShippedWorldsLoadWithReachableEpisodes) {
   for (const char* name : {"sparse", "cluttered", "validation", "validation_open", "validation_dynamic",
                            "validation_crowd", "sparse_dynamic", "crowd", "corridors", "validation_corridors",
-                           "validation_traps", "low_obstacles", "validation_low"}) {
+                           "validation_traps", "low_obstacles", "validation_low", "validation_cluttered"}) {
     const World w = loadWorld(resolveWorldPath(name, kWorlds), 0.3);
     const bool test_world = std::string(name).rfind("validation", 0) != 0;
     EXPECT_EQ(w.episodes.size(), test_world ? 64u : 32u) << name;
