@@ -31,7 +31,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud retrain-memory retrain-memory-structures pilot-memory pilot-structures pilot-structures-220k pilot-partitions pilot-gamma pilot-long evaluate-corridors status carry queue clean
+  retrain-dynamic retrain-randomised retrain-cloud retrain-memory retrain-memory-structures pilot-memory pilot-structures pilot-structures-220k pilot-partitions pilot-gamma pilot-long estimate-cluttered evaluate-corridors status carry queue clean
 
 all: build
 
@@ -188,6 +188,24 @@ pilot-long: build
 	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/$(LONG)/thesis_method \
 	  --out $(CURDIR)/$(LONG)/report/results.md --test-worlds $(LONG_WORLDS) --compare $(CURDIR)/$(LONG)/memory \
 	  $(CURDIR)/$(LONG)/rest --title "Pilot: SAC-Dense and A*+DWA on the corridor validation worlds at a 1,000-step limit"
+
+# Estimates for the cluttered kind on validation_cluttered, which no pick reads (issue 38): the SAC-Dense seeds of the
+# thesis-method grid and of the grid with memory, those of the structures and discount pilots, and A*+DWA, each
+# evaluated once on its 32 episodes. It chooses nothing unless a pilot's rule names it. Needs make pilot-gamma.
+CLUTTERED_KIND := results/pilots/cluttered_kind
+CLUTTERED_FROM := grids/thesis_method grids/memory pilots/structures_220k pilots/gamma
+estimate-cluttered: build
+	for src in $(CLUTTERED_FROM); do for run in sac_dense_s0 sac_dense_s1 sac_dense_s2; do \
+	  [ -d results/$$src/$$run ] || continue; \
+	  mkdir -p $(CLUTTERED_KIND)/$$(basename $$src)/$$run && cp -n results/$$src/$$run/{$(PICKED_RUN)} \
+	    $(CLUTTERED_KIND)/$$(basename $$src)/$$run/; done; done
+	$(SETUP) && for src in $(CLUTTERED_FROM); do rosrun drl_nav experiments evaluate \
+	  --runs $(CURDIR)/$(CLUTTERED_KIND)/$$(basename $$src) $$([ $$src = grids/thesis_method ] || echo --no-baseline) \
+	  --test-worlds validation_cluttered || exit 1; done
+	$(SETUP) && rosrun drl_nav experiments report --policies $(CURDIR)/$(CLUTTERED_KIND)/thesis_method \
+	  --out $(CURDIR)/$(CLUTTERED_KIND)/report/results.md --test-worlds validation_cluttered \
+	  --compare $(foreach src,$(wordlist 2,9,$(CLUTTERED_FROM)),$(CURDIR)/$(CLUTTERED_KIND)/$(notdir $(src))) \
+	  --title "Estimates for the cluttered kind: SAC-Dense of two grids and two pilots, and A*+DWA, on validation_cluttered"
 
 # The grid with memory (issue 38.4): the thesis's method with the memory the pilot chose (config/grids/memory.yaml),
 # SAC with the three rewards, TD3 and DDPG with the dense one, 3 seeds each, beside the memoryless grids.
