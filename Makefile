@@ -31,7 +31,7 @@ VENV := .venv
 RAY_VERSION := 2.61.0
 
 .PHONY: all deps venv build test demo demo-sim bench results retrain retrain-initial-zero retrain-thesis-method \
-  retrain-dynamic retrain-randomised retrain-cloud retrain-memory retrain-memory-structures pilot-memory pilot-structures pilot-structures-220k pilot-partitions pilot-gamma pilot-long estimate-cluttered evaluate-corridors status carry queue clean
+  retrain-dynamic retrain-randomised retrain-cloud retrain-memory retrain-memory-structures retrain-memory-gamma pilot-memory pilot-structures pilot-structures-220k pilot-partitions pilot-gamma pilot-long estimate-cluttered evaluate-corridors status carry queue clean
 
 all: build
 
@@ -142,6 +142,11 @@ PICKED_RUN := config.yaml,evals.csv,episodes.csv,selected.pt,validation.csv
 # combinations x 3 seeds in train_structures at 220,000 steps, the pilots' choice on the corridor validation worlds.
 retrain-memory-structures: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/memory_structures.yaml
+
+# SAC-Dense with memory and the discount 0.995 (config/grids/memory_gamma.yaml): three seeds in train_structures,
+# chosen on validation_cluttered (the recipe says how), tested once on every test world beside the grids without it.
+retrain-memory-gamma: build venv
+	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/memory_gamma.yaml
 
 pilot-memory: build venv
 	$(SETUP) && rosrun drl_nav experiments all --grid $(CURDIR)/config/grids/pilot_memory_gru.yaml
