@@ -15,7 +15,7 @@ from drl_nav.analysis.heights import SCAN_PLANE, collision_heights_table, obstac
 from drl_nav.analysis.method import method_text, validation_text
 from drl_nav.analysis.movers import movers_findings, movers_text
 from drl_nav.analysis.tables import episodes_of, grids_table, outcomes_table, runs_table, world_table
-from drl_nav.analysis.walls import beyond_partitions_table, behind_walls_table, goals_behind_walls, partitions_between
+from drl_nav.analysis.walls import behind_walls_table, beyond_partitions_table, goals_behind_walls, partitions_between
 from drl_nav.common import files
 from drl_nav.common.names import WORLDS
 from drl_nav.common.paths import world_variant
