@@ -78,7 +78,7 @@ bench: build
 # The reports and their figures from the committed runs (no training), each from its grid's recipe in
 # config/grids/: each grid in GRIDS reported from its published runs in results/grids/<grid>/ to its recipe's
 # report/out (docs/results.md for the shipped grid, beside the thesis-method grid and the first guided grid).
-GRIDS := rest thesis_method initial_zero dynamic randomised memory cloud
+GRIDS := rest thesis_method initial_zero dynamic randomised memory cloud memory_gamma
 results: build
 	for grid in $(GRIDS); do $(SETUP) && rosrun drl_nav experiments report --grid $(CURDIR)/config/grids/$$grid.yaml; done
 

@@ -483,10 +483,10 @@ def test_collisions_are_told_apart_by_the_height_of_what_they_hit(tmp_path):
 
 def test_the_committed_results_are_what_the_committed_runs_give(tmp_path):
     """docs/results.md, docs/results_thesis_method.md, docs/results_initial_zero.md, docs/results_dynamic.md,
-    docs/results_randomised.md, docs/results_memory.md and docs/results_cloud.md are make results' output: each
-    grid's recipe (config/grids/<grid>.yaml) reported from results/grids/<grid>/ as committed, nothing typed by
-    hand."""
-    for grid in ("rest", "thesis_method", "initial_zero", "dynamic", "randomised", "memory", "cloud"):
+    docs/results_randomised.md, docs/results_memory.md, docs/results_cloud.md and docs/results_memory_gamma.md are
+    make results' output: each grid's recipe (config/grids/<grid>.yaml) reported from results/grids/<grid>/ as
+    committed, nothing typed by hand."""
+    for grid in ("rest", "thesis_method", "initial_zero", "dynamic", "randomised", "memory", "cloud", "memory_gamma"):
         recipe = load_recipe(os.path.join(REPO, "config", "grids", grid + ".yaml"))
         out = recipe.report.out
         text = rep.report(recipe.publish, str(tmp_path / os.path.basename(out)), recipe.report.notes,
