@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the shipped worlds (train, train_clutter, train_doors, train_doors_near, validation, validation_open,
-sparse, cluttered, validation_cluttered), the worlds with moving obstacles (train_dynamic, validation_dynamic, validation_crowd,
-sparse_dynamic, crowd), those of narrow corridors and local minima (corridors, validation_corridors,
+sparse, cluttered, validation_cluttered), the worlds with moving obstacles (train_dynamic, validation_dynamic,
+validation_crowd, sparse_dynamic, crowd), those of narrow corridors and local minima (corridors, validation_corridors,
 validation_traps, and train_structures and train_partitions to train in), those with obstacles below the scan
 plane (train_low, validation_low, low_obstacles) and their fixed episodes.
 

@@ -2,13 +2,9 @@
 # true goal, config/rewards.yaml, train_structures, 220,000 steps) with config/train_memory_stack_gamma.yaml, seeds
 # 0-2, tested once on every test world beside the grids without it (make retrain-memory-gamma). Its seeds 0 and 1
 # are the discount pilot's runs (config/grids/pilot_gamma.yaml), whose picks stand.
-# Why, and what chose it (docs/choices.md): the discount pilot's own rule, on the corridor validation worlds, did not
-# adopt it (48 goals of 128 against the structures pilot's 49). On validation_cluttered, the cluttered kind's
-# validation world that no pick reads and that rule did not name (make estimate-cluttered), its two seeds made 28 and
-# 26 of 32 against the structures pilot's 25 and 21 and the thesis-method runs' 25, 20 and 19; through the partition
-# 12.5 of 17 against 8.0 for each of the others. So this grid was chosen on a validation world after its scores were
-# seen, not by a rule written before them; its test-world figures are reported beside the thesis's method, as a
-# change with its 95 % interval, never in its place.
+# What chose it, and how (docs/choices.md, the row 'The grid memory_gamma'): a validation world, validation_cluttered,
+# after its scores were seen, by no rule written before them; its test-world figures are reported beside the
+# thesis's method, as a change with its 95 % interval, never in its place.
 combinations: [sac-dense]
 seeds: [0, 1, 2]
 steps: 220000
